@@ -1,0 +1,9 @@
+add_library(sasmc_analysis src/claims.cpp src/reproduce.cpp src/output.cpp)
+add_library(sasmc::analysis ALIAS sasmc_analysis)
+target_include_directories(sasmc_analysis PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios PRIVATE nlohmann_json::nlohmann_json sasmc::warnings)
+
+add_executable(sasmc src/main.cpp)
+target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)

@@ -1,0 +1,37 @@
+// Desired trajectories. The paper's (6-2) trajectory with analytic derivatives.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "sasmc/core/types.hpp"
+
+namespace sasmc {
+
+template <int N>
+struct Desired {
+  Vec<N> q_d;
+  Vec<N> q_d_dot;
+  Vec<N> q_d_ddot;
+};
+
+// (6-2): q_d1 = 1.5 (1.181 − 0.3343 e^{−5t} − cos(π t − 0.561)),
+//        q_d2 = 1.2716 − 0.4851 e^{−5t} − cos(1.25 π t − 0.666)   [rad], t in [0, 10] s.
+struct PaperTrajectory {
+  static constexpr int n = 2;
+  Desired<2> operator()(double t) const noexcept {
+    constexpr double pi = std::numbers::pi;
+    constexpr double w1 = pi, w2 = 1.25 * pi;
+    const double ex = std::exp(-5.0 * t);
+    const double a1 = w1 * t - 0.561, a2 = w2 * t - 0.666;
+    const double c1 = std::cos(a1), s1 = std::sin(a1);
+    const double c2 = std::cos(a2), s2 = std::sin(a2);
+    Desired<2> d;
+    d.q_d << 1.5 * (1.181 - 0.3343 * ex - c1), 1.2716 - 0.4851 * ex - c2;
+    d.q_d_dot << 1.5 * (5.0 * 0.3343 * ex + w1 * s1), 5.0 * 0.4851 * ex + w2 * s2;
+    d.q_d_ddot << 1.5 * (-25.0 * 0.3343 * ex + w1 * w1 * c1), -25.0 * 0.4851 * ex + w2 * w2 * c2;
+    return d;
+  }
+};
+
+}  // namespace sasmc

@@ -1,0 +1,18 @@
+#include "sasmc/scenarios/paper_sim.hpp"
+
+namespace sasmc {
+
+PaperSim paper_sim(const ScaraDesign& design, double true_payload) {
+  PaperSim s;
+  s.design = design;
+  s.true_payload = true_payload;
+  s.plant.model = Scara2::with_payload(true_payload);
+  const auto d0 = s.trajectory(0.0);
+  s.q0 = d0.q_d;          // zero initial error (6-2)
+  s.q0_dot = d0.q_d_dot;
+  s.options = SimOptions{};  // ΔT = 1 ms, T_f = 10 s, delay 1, rk4 one step per sample
+  for (const auto& name : paper_sim_cases()) s.cases.push_back({name, scara_preset(name, GainSet::simulation, design)});
+  return s;
+}
+
+}  // namespace sasmc
