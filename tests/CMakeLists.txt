@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+add_executable(sasmc_tests
+  test_scara.cpp
+  test_compensator.cpp
+  test_robust_term.cpp
+  test_adaptation.cpp
+  test_metrics.cpp
+  test_controller.cpp
+  test_closed_loop.cpp
+  test_reproduce.cpp)
+target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json rapidcheck rapidcheck_gtest
+                      GTest::gtest GTest::gtest_main sasmc::warnings)
+gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# A binary of its own: it replaces the global operator new to count allocations.
+add_executable(sasmc_no_alloc_tests test_no_alloc.cpp)
+target_link_libraries(sasmc_no_alloc_tests PRIVATE sasmc::scenarios GTest::gtest GTest::gtest_main sasmc::warnings)
+if(SASMC_EIGEN_NO_MALLOC)
+  target_compile_definitions(sasmc_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
+gtest_discover_tests(sasmc_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The command line: exit codes and messages (0 ok, 1 a claim or check failed, 2 usage or input error).
+function(sasmc_cli_test name expect_rc regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=${expect_rc} -DREGEX=${regex}
+                   -DCMD=$<TARGET_FILE:sasmc> -DARGS=${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endfunction()
+sasmc_cli_test(help 0 "reproduce" "--help")
+sasmc_cli_test(version 0 "sasmc ${PROJECT_VERSION}" "--version")
+sasmc_cli_test(no_subcommand 2 "subcommand" "")
+sasmc_cli_test(unknown_case 2 "paper-sim" "reproduce|paper-simulation")
+sasmc_cli_test(bad_dt 2 "dt = -0.001: expected a finite number > 0" "reproduce|paper-sim|--dt|-0.001")
+sasmc_cli_test(bad_delay 2 "delay = -1" "reproduce|paper-sim|--delay|-1")
+sasmc_cli_test(bad_stepper 2 "--stepper = \"euler\": expected one of rk4" "reproduce|paper-sim|--stepper|euler")
+sasmc_cli_test(bad_hf 2 "h_f = -1: expected a finite number >= 0" "reproduce|paper-sim|--hf|-1")
+sasmc_cli_test(bad_mp_hat0 2 "beta_hat_E\\(0\\)\\[0\\] = 7" "reproduce|paper-sim|--mp-hat0|7")
+sasmc_cli_test(bad_json_path 2 "--json = \"/nonexistent/dir/x.json\"" "reproduce|paper-sim|--json|/nonexistent/dir/x.json")
+# The paper's conventions: claims 2-4 pass, claim 1 fails for SASMC I (a finding, see the issue note):
+# the command says so and exits 1.
+sasmc_cli_test(paper_sim_claims 1 "FAIL  claim 1.*PASS  claim 2.*PASS  claim 3.*PASS  claim 4" "reproduce|paper-sim")
+# Continuous time (the theorems' setting): every claim but 4 (chattering needs the sample delay).
+sasmc_cli_test(paper_sim_continuous 1 "PASS  claim 1.*PASS  claim 2.*FAIL  claim 4"
+               "reproduce|paper-sim|--mode|continuous|--stepper|dopri5|--abs-tol|1e-9|--rel-tol|1e-9")

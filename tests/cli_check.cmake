@@ -1,0 +1,10 @@
+# Runs CMD with ARGS (a |-separated list), checks the exit code and that stdout+stderr match REGEX.
+string(REPLACE "|" ";" ARGS "${ARGS}")
+execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REPLACE "\n" " " all "${out} ${err}")
+if(NOT rc EQUAL EXPECT_RC)
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}\n${out}\n${err}")
+endif()
+if(NOT all MATCHES "${REGEX}")
+  message(FATAL_ERROR "output does not match '${REGEX}':\n${out}\n${err}")
+endif()
