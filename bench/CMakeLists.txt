@@ -1,0 +1,5 @@
+# Google Benchmark programs for the core kernels and the paper-sim closed loop (bench/RESULTS.md).
+find_package(benchmark REQUIRED)
+
+add_executable(sasmc_bench bench_core.cpp)
+target_link_libraries(sasmc_bench PRIVATE sasmc::scenarios benchmark::benchmark sasmc::warnings)
