@@ -37,7 +37,7 @@ TEST(NoAlloc, EveryPresetStepAndUpdate) {
     const Controller<Scara2> ctrl(scara_preset(name, GainSet::simulation));
     const auto d0 = traj(0.0);
     auto s = ctrl.initial_state(d0.q_d, d0.q_d_dot, d0);
-    const Plant<Scara2> plant{Scara2::with_payload(0.0)};
+    const Plant<Scara2> plant{Scara2::with_payload(0.0), {}};
     Vec<4> x;
     x << d0.q_d + Vec<2>(1e-3, -1e-3), d0.q_d_dot;
     const long before = g_allocations.load();
@@ -74,7 +74,7 @@ TEST(NoAlloc, CounterSeesAllocations) {
 TEST(NoAlloc, ClosedLoopAllocationsDoNotGrowWithLength) {
   const PaperTrajectory traj;
   const Controller<Scara2> ctrl(scara_preset("SASMC I", GainSet::simulation));
-  const Plant<Scara2> plant{Scara2::with_payload(0.0)};
+  const Plant<Scara2> plant{Scara2::with_payload(0.0), {}};
   const auto d0 = traj(0.0);
   auto count = [&](double T_f) {
     SimOptions opt;

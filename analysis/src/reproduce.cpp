@@ -130,7 +130,7 @@ int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
                     rep.worst_index.c_str(), rep.verdict.c_str());
       out << line;
       if (!rep.sensitive_indices.empty()) {
-        out << "; sensitive (a 1e-12 rad change of q(0) moves them beyond the contract too):";
+        out << " (a 1e-12 rad change of q(0) also moves these beyond the contract):";
         for (const auto& s : rep.sensitive_indices) out << ' ' << s;
       }
       if (!rep.unconverged_indices.empty()) {

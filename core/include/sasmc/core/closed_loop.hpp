@@ -1,44 +1,35 @@
 // The closed loop owns time (DESIGN.md). Two modes:
-//  - sampled data (PAPER_NOTES, conventions of 6-4): the controller samples q, q̇ at t_k = k ΔT;
-//    the torque computed from the sample at t_k is applied, held, on [t_{k+d}, t_{k+d+1})
-//    (d = delay in samples, zero-order hold); before t_d the torque is 0. z and β̂ advance by
-//    forward Euler at ΔT; a projected estimate is clamped to its box. The plant is integrated by
-//    Boost.Odeint between samples.
-//  - continuous time: the controller is evaluated inside the ODE (the theorems as stated); the
-//    augmented state [q, q̇, z, β̂_E] is integrated and sampled at t_k for the indices.
+//  - sampled data (PAPER_NOTES, conventions of 6-4): the controller samples the sensors at
+//    t_k = k ΔT; the torque computed from the sample at t_k passes the actuator (saturation, DAC)
+//    and is applied, held, on [t_{k+d}, t_{k+d+1}) (d = delay in samples, zero-order hold); before
+//    t_d the torque is 0. z and β̂ advance by forward Euler at ΔT; a projected estimate is clamped
+//    to its box. The plant is integrated by Boost.Odeint between samples (split at a payload step).
+//  - continuous time: the controller is evaluated inside the ODE (the theorems as stated) on the
+//    exact sensed state; of the actuator only saturation applies; the augmented state
+//    [plant, z, β̂_E] is integrated and sampled at t_k for the indices.
+// Indices use the true link error e_k = q(t_k) − q_d(t_k) and the applied torque u_k.
 // A run that produces NaN/Inf or leaves |q|∞ <= q_bound, |q̇|∞ <= q_dot_bound ends "diverged" at
 // the sample time; one that needs more than max_steps_per_sample integrator steps ends
 // "step_budget". Neither throws.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include <boost/numeric/odeint.hpp>
-#include <boost/numeric/odeint/external/eigen/eigen.hpp>
-
 #include "sasmc/core/controller.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/integrator.hpp"
 #include "sasmc/core/metrics.hpp"
-#include "sasmc/core/plant.hpp"
+#include "sasmc/core/realistic_plant.hpp"
 
 namespace sasmc {
 
 enum class LoopMode { sampled, continuous };
-enum class StepperKind { rk4, rkck54, dopri5, rkf78 };
 enum class RunStatus { ok, diverged, step_budget };
 
 inline const char* to_string(LoopMode m) noexcept { return m == LoopMode::sampled ? "sampled" : "continuous"; }
-inline const char* to_string(StepperKind s) noexcept {
-  switch (s) {
-    case StepperKind::rk4: return "rk4";
-    case StepperKind::rkck54: return "rkck54";
-    case StepperKind::dopri5: return "dopri5";
-    case StepperKind::rkf78: return "rkf78";
-  }
-  return "?";
-}
 inline const char* to_string(RunStatus s) noexcept {
   switch (s) {
     case RunStatus::ok: return "ok";
@@ -47,31 +38,7 @@ inline const char* to_string(RunStatus s) noexcept {
   }
   return "?";
 }
-StepperKind parse_stepper(const std::string& field, const std::string& s);
 LoopMode parse_loop_mode(const std::string& field, const std::string& s);
-
-struct IntegratorOptions {
-  StepperKind stepper = StepperKind::rk4;
-  int substeps = 1;          // rk4: fixed steps per sample interval
-  double abs_tol = 1e-10;    // controlled steppers
-  double rel_tol = 1e-10;
-  long max_steps_per_sample = 100000;
-
-  // The run the accuracy contract compares with: tenfold tighter tolerance, or half the step.
-  IntegratorOptions refined() const {
-    IntegratorOptions r = *this;
-    if (stepper == StepperKind::rk4) r.substeps *= 2;
-    else { r.abs_tol /= 10.0; r.rel_tol /= 10.0; }
-    return r;
-  }
-  void validate() const {
-    if (substeps < 1) throw InputError("substeps", std::to_string(substeps), "an integer >= 1");
-    require_positive("abs_tol", abs_tol);
-    require_positive("rel_tol", rel_tol);
-    if (max_steps_per_sample < 1)
-      throw InputError("max_steps_per_sample", std::to_string(max_steps_per_sample), "an integer >= 1");
-  }
-};
 
 struct SimOptions {
   LoopMode mode = LoopMode::sampled;
@@ -100,9 +67,10 @@ struct SimOptions {
 template <int N, int Nc, int KE>
 struct SampleRecord {
   double t;
-  Vec<N> q, q_dot, q_d, e, xi;
-  Vec<N> u;        // torque applied on [t_k, t_{k+1})
-  Vec<N> tau_cmd;  // torque computed from the sample at t_k
+  Vec<N> q, q_dot, q_d, e, xi;  // true link state and error; the controller's ξ
+  Vec<N> q_meas, q_dot_meas;    // what the controller saw
+  Vec<N> u;                     // torque applied on [t_k, t_{k+1})
+  Vec<N> tau_cmd;               // torque computed from the sample at t_k
   Vec<KE> beta_hat_E;
   Vec<Nc> z;
 };
@@ -119,90 +87,181 @@ struct RunResult {
 
 namespace detail {
 
-// Integrate x over [t0, t1] with the chosen stepper; returns false when the step budget is spent.
-template <typename State, typename System, typename Stepper>
-bool integrate_interval_controlled(Stepper& st, System& sys, State& x, double t0, double t1, double& h,
-                                   long budget, long& steps) {
-  namespace odeint = boost::numeric::odeint;
-  double t = t0;
-  long used = 0;
-  while (t < t1) {
-    double step = std::min(h, t1 - t);
-    const bool last = (t + step >= t1);
-    if (last) step = t1 - t;
-    const double t_before = t;
-    odeint::controlled_step_result r = st.try_step(sys, x, t, step);
-    if (++used > budget) { steps += used; return false; }
-    if (r == odeint::success) {
-      if (last) {
-        t = t1;  // land on the sample exactly; a truncated last step does not shrink h
-        h = std::max(h, step);
-      } else {
-        h = step;  // suggested next step
-      }
-      if (!x.allFinite()) break;
-    } else {
-      h = step;
-      t = t_before;
-    }
-  }
-  steps += used;
-  return true;
+template <typename P, typename X>
+bool out_of_bounds(const X& x, const SimOptions& o) noexcept {
+  return !x.allFinite() || P::q_of(x).cwiseAbs().maxCoeff() > o.q_bound ||
+         P::q_dot_of(x).cwiseAbs().maxCoeff() > o.q_dot_bound;
 }
 
-template <typename State>
-struct Integrator {
-  IntegratorOptions opt;
-  double h_ctrl;
-  boost::numeric::odeint::runge_kutta4<State, double, State, double, boost::numeric::odeint::vector_space_algebra> rk4;
-  decltype(boost::numeric::odeint::make_controlled(1.0, 1.0,
-      boost::numeric::odeint::runge_kutta_cash_karp54<State, double, State, double,
-                                                      boost::numeric::odeint::vector_space_algebra>())) rkck;
-  decltype(boost::numeric::odeint::make_controlled(1.0, 1.0,
-      boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
-                                                 boost::numeric::odeint::vector_space_algebra>())) dopri;
-  decltype(boost::numeric::odeint::make_controlled(1.0, 1.0,
-      boost::numeric::odeint::runge_kutta_fehlberg78<State, double, State, double,
-                                                     boost::numeric::odeint::vector_space_algebra>())) rkf;
+template <RobotModel Model, int Nc, typename Trajectory, bool Flexible>
+RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const Controller<Model, Nc>& ctrl,
+                                               const Trajectory& traj, const Vec<Model::n>& q0,
+                                               const Vec<Model::n>& q0_dot, const SimOptions& opt) {
+  constexpr int n = Model::n, kE = Model::kE;
+  using P = RealPlant<Model, Flexible>;
+  using X = typename P::X;
+  using Out = typename Controller<Model, Nc>::Output;
+  const P rp(plant, ctrl.params().robust.h_f);
+  const auto& sensor = plant.effects.sensor;
+  const auto& act = plant.effects.actuator;
+  const long N = opt.samples();
+  const double dt = opt.dt;
+  RunResult<n, Nc, kE> res;
+  IndexAccumulator<n, kE> acc(N, dt);
+  if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
+  auto fail = [&](RunStatus st, double t, std::string why) {
+    res.status = st;
+    res.t_end = t;
+    res.reason = std::move(why);
+    res.indices = Indices<n, kE>::nan();
+    return res;
+  };
 
-  explicit Integrator(const IntegratorOptions& o, double dt)
-      : opt(o), h_ctrl(dt),
-        rkck(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol,
-             boost::numeric::odeint::runge_kutta_cash_karp54<State, double, State, double,
-                                                             boost::numeric::odeint::vector_space_algebra>())),
-        dopri(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol,
-              boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
-                                                         boost::numeric::odeint::vector_space_algebra>())),
-        rkf(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol,
-            boost::numeric::odeint::runge_kutta_fehlberg78<State, double, State, double,
-                                                           boost::numeric::odeint::vector_space_algebra>())) {}
+  std::array<RandomStream, n> noise = [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<RandomStream, n>{RandomStream(plant.effects.seed, plant.effects.sample,
+                                                    "sensor/noise/joint" + std::to_string(I))...};
+  }(std::make_index_sequence<n>{});
+  const bool noisy = (sensor.noise_std.array() > 0.0).any();
+  const double a_v = std::exp(-2.0 * std::numbers::pi * sensor.velocity_cutoff_hz * dt);  // velocity filter pole
 
-  // The right-hand side may change at t0 (a new held torque): FSAL caches are reset.
-  template <typename System>
-  bool step_interval(System& sys, State& x, double t0, double t1, long& steps) {
-    switch (opt.stepper) {
-      case StepperKind::rk4: {
-        const double h = (t1 - t0) / opt.substeps;
-        for (int i = 0; i < opt.substeps; ++i) rk4.do_step(sys, x, t0 + i * h, h);
-        steps += opt.substeps;
-        return true;
-      }
-      case StepperKind::rkck54:
-        return integrate_interval_controlled(rkck, sys, x, t0, t1, h_ctrl, opt.max_steps_per_sample, steps);
-      case StepperKind::dopri5:
-        dopri.reset();
-        return integrate_interval_controlled(dopri, sys, x, t0, t1, h_ctrl, opt.max_steps_per_sample, steps);
-      case StepperKind::rkf78:
-        return integrate_interval_controlled(rkf, sys, x, t0, t1, h_ctrl, opt.max_steps_per_sample, steps);
+  X x = rp.initial(q0, q0_dot);
+  Integrator<X> integ(opt.integrator, dt);
+  std::vector<Vec<n>> pending(static_cast<std::size_t>(opt.delay) + 1, Vec<n>::Zero());  // τ_{k-d}..τ_k
+  Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), q_meas_prev = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
+  typename Controller<Model, Nc>::State cs{};
+  auto sys = [&](const X& xs, X& dxdt, double t) {
+    Vec<n> xi = xi_held;
+    if (rp.needs_xi)  // ξ(t) from the true sensed state and the held compensator state z_k
+      xi = ctrl.compensator().eval(cs.z, rp.sensed_q(xs), rp.sensed_q_dot(xs), traj(t)).xi;
+    dxdt = rp.rhs(t, xs, u, xi);
+  };
+  for (long k = 0; k <= N; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (out_of_bounds<P>(x, opt)) return fail(RunStatus::diverged, t, "state non-finite or beyond bounds");
+    // Sensors: noise, quantisation, velocity.
+    Vec<n> q_meas = rp.sensed_q(x);
+    for (int i = 0; i < n; ++i) {
+      if (noisy) q_meas[i] += sensor.noise_std[i] * noise[static_cast<std::size_t>(i)].normal(static_cast<std::uint64_t>(k));
+      q_meas[i] = sensor.quantise(q_meas[i]);
     }
-    return true;
-  }
-};
+    if (sensor.velocity == VelocitySource::exact || k == 0) v_meas = rp.sensed_q_dot(x);
+    else v_meas = a_v * v_meas + (1.0 - a_v) * (q_meas - q_meas_prev) / dt;
+    q_meas_prev = q_meas;
 
-template <int N>
-bool out_of_bounds(const Vec<N>& q, const Vec<N>& q_dot, const SimOptions& o) noexcept {
-  return !(q.allFinite() && q_dot.allFinite()) || q.cwiseAbs().maxCoeff() > o.q_bound ||
-         q_dot.cwiseAbs().maxCoeff() > o.q_dot_bound;
+    const auto d = traj(t);
+    if (k == 0) cs = ctrl.initial_state(q_meas, v_meas, d);  // (17) from the first measurement
+    const Out out = ctrl.evaluate(t, cs, q_meas, v_meas, d);
+    if (!out.tau.allFinite()) return fail(RunStatus::diverged, t, "controller output non-finite");
+    pending[static_cast<std::size_t>(k % (opt.delay + 1))] = act.apply(out.tau);
+    // u_k = actuator(τ_{k−d}), 0 before t_d.
+    u = (k >= opt.delay) ? pending[static_cast<std::size_t>((k - opt.delay) % (opt.delay + 1))] : Vec<n>::Zero();
+    xi_held = out.xi;
+    const Vec<n> q = P::q_of(x);
+    const Vec<n> e = q - d.q_d;
+    acc.add(k, e, out.xi, u);
+    if (opt.record) {
+      SampleRecord<n, Nc, kE> r;
+      r.t = t; r.q = q; r.q_dot = P::q_dot_of(x); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
+      r.q_meas = q_meas; r.q_dot_meas = v_meas; r.u = u; r.tau_cmd = out.tau; r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      res.series.push_back(r);
+    }
+    if (k == N) break;
+    const double t1 = t + dt;
+    bool ok = true;
+    if (rp.t_step > t && rp.t_step < t1) {  // split the interval at the payload step
+      ok = integ.step_interval(sys, x, t, rp.t_step, res.integrator_steps) &&
+           integ.step_interval(sys, x, rp.t_step, t1, res.integrator_steps);
+    } else {
+      ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
+    }
+    if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    ctrl.advance_euler(cs, out, dt);
+  }
+  res.t_end = static_cast<double>(N) * dt;
+  res.indices = acc.finish(cs.beta_hat_E);
+  return res;
+}
+
+template <RobotModel Model, int Nc, typename Trajectory, bool Flexible>
+RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, const Controller<Model, Nc>& ctrl,
+                                                  const Trajectory& traj, const Vec<Model::n>& q0,
+                                                  const Vec<Model::n>& q0_dot, const SimOptions& opt) {
+  constexpr int n = Model::n, kE = Model::kE;
+  using P = RealPlant<Model, Flexible>;
+  using Ctrl = Controller<Model, Nc>;
+  using Out = typename Ctrl::Output;
+  constexpr int SP = P::S, S = SP + Nc + kE;
+  using X = Vec<S>;
+  const P rp(plant, ctrl.params().robust.h_f);
+  const auto& tau_max = plant.effects.actuator.tau_max;
+  const long N = opt.samples();
+  const double dt = opt.dt;
+  RunResult<n, Nc, kE> res;
+  IndexAccumulator<n, kE> acc(N, dt);
+  if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
+  auto fail = [&](RunStatus st, double t, std::string why) {
+    res.status = st;
+    res.t_end = t;
+    res.reason = std::move(why);
+    res.indices = Indices<n, kE>::nan();
+    return res;
+  };
+  X x;
+  x.template head<SP>() = rp.initial(q0, q0_dot);
+  {
+    const auto cs0 = ctrl.initial_state(rp.sensed_q(x.template head<SP>()), rp.sensed_q_dot(x.template head<SP>()), traj(0.0));
+    x.template segment<Nc>(SP) = cs0.z;
+    x.template segment<kE>(SP + Nc) = cs0.beta_hat_E;
+  }
+  Integrator<X> integ(opt.integrator, dt);
+  auto unpack = [](const X& xs) {
+    typename Ctrl::State s;
+    s.z = xs.template segment<Nc>(SP);
+    s.beta_hat_E = xs.template segment<kE>(SP + Nc);
+    return s;
+  };
+  auto sys = [&](const X& xs, X& dxdt, double t) {
+    const typename P::X xp = xs.template head<SP>();
+    const Out out = ctrl.evaluate(t, unpack(xs), rp.sensed_q(xp), rp.sensed_q_dot(xp), traj(t));
+    const Vec<n> tau = out.tau.cwiseMax(-tau_max).cwiseMin(tau_max);
+    dxdt.template head<SP>() = rp.rhs(t, xp, tau, out.xi);
+    dxdt.template segment<Nc>(SP) = out.z_dot;
+    dxdt.template segment<kE>(SP + Nc) = out.beta_hat_E_dot;
+  };
+  for (long k = 0; k <= N; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const typename P::X xp = x.template head<SP>();
+    if (out_of_bounds<P>(xp, opt) || !x.allFinite()) return fail(RunStatus::diverged, t, "state non-finite or beyond bounds");
+    const auto cs = unpack(x);
+    const auto d = traj(t);
+    const Out out = ctrl.evaluate(t, cs, rp.sensed_q(xp), rp.sensed_q_dot(xp), d);
+    const Vec<n> u = out.tau.cwiseMax(-tau_max).cwiseMin(tau_max);
+    const Vec<n> e = P::q_of(xp) - d.q_d;
+    acc.add(k, e, out.xi, u);
+    if (opt.record) {
+      SampleRecord<n, Nc, kE> r;
+      r.t = t; r.q = P::q_of(xp); r.q_dot = P::q_dot_of(xp); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
+      r.q_meas = rp.sensed_q(xp); r.q_dot_meas = rp.sensed_q_dot(xp); r.u = u; r.tau_cmd = out.tau;
+      r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      res.series.push_back(r);
+    }
+    if (k == N) break;
+    const double t1 = t + dt;
+    bool ok = true;
+    if (rp.t_step > t && rp.t_step < t1) {
+      ok = integ.step_interval(sys, x, t, rp.t_step, res.integrator_steps) &&
+           integ.step_interval(sys, x, rp.t_step, t1, res.integrator_steps);
+    } else {
+      ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
+    }
+    if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    typename Ctrl::State s = unpack(x);
+    ctrl.project(s);  // projection (36): the closed box, also against integration error
+    x.template segment<kE>(SP + Nc) = s.beta_hat_E;
+  }
+  res.t_end = static_cast<double>(N) * dt;
+  res.indices = acc.finish(unpack(x).beta_hat_E);
+  return res;
 }
 
 }  // namespace detail
@@ -212,94 +271,15 @@ template <RobotModel Model, int Nc, typename Trajectory>
 RunResult<Model::n, Nc, Model::kE> simulate(const Plant<Model>& plant, const Controller<Model, Nc>& ctrl,
                                             const Trajectory& traj, const Vec<Model::n>& q0,
                                             const Vec<Model::n>& q0_dot, const SimOptions& opt) {
-  constexpr int n = Model::n, kE = Model::kE;
-  using Ctrl = Controller<Model, Nc>;
-  using Out = typename Ctrl::Output;
   opt.validate();
-  const long N = opt.samples();
-  const double dt = opt.dt;
-  RunResult<n, Nc, kE> res;
-  IndexAccumulator<n, kE> acc(N, dt);
-  if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
-
-  typename Ctrl::State cs = ctrl.initial_state(q0, q0_dot, traj(0.0));
-  auto fail = [&](RunStatus st, double t, std::string why) {
-    res.status = st;
-    res.t_end = t;
-    res.reason = std::move(why);
-    res.indices = Indices<n, kE>::nan();
-    return res;
-  };
-
-  if (opt.mode == LoopMode::sampled) {
-    using X = Vec<2 * n>;
-    X x;
-    x << q0, q0_dot;
-    detail::Integrator<X> integ(opt.integrator, dt);
-    std::vector<Vec<n>> pending(static_cast<std::size_t>(opt.delay) + 1, Vec<n>::Zero());  // τ_{k-d}..τ_k
-    Vec<n> u = Vec<n>::Zero();
-    auto sys = [&](const X& xs, X& dxdt, double) { dxdt = plant.rhs(xs, u); };
-    for (long k = 0; k <= N; ++k) {
-      const double t = static_cast<double>(k) * dt;
-      const Vec<n> q = x.template head<n>(), q_dot = x.template tail<n>();
-      if (detail::out_of_bounds(q, q_dot, opt)) return fail(RunStatus::diverged, t, "state non-finite or beyond bounds");
-      const auto d = traj(t);
-      const Out out = ctrl.evaluate(t, cs, q, q_dot, d);
-      if (!out.tau.allFinite()) return fail(RunStatus::diverged, t, "controller output non-finite");
-      pending[static_cast<std::size_t>(k % (opt.delay + 1))] = out.tau;
-      // u_k = τ_{k−d}, 0 before t_d.
-      u = (k >= opt.delay) ? pending[static_cast<std::size_t>((k - opt.delay) % (opt.delay + 1))] : Vec<n>::Zero();
-      acc.add(k, out.e, out.xi, u);
-      if (opt.record) res.series.push_back({t, q, q_dot, d.q_d, out.e, out.xi, u, out.tau, cs.beta_hat_E, cs.z});
-      if (k == N) break;
-      if (!integ.step_interval(sys, x, t, t + dt, res.integrator_steps))
-        return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
-      ctrl.advance_euler(cs, out, dt);
-    }
-    res.t_end = static_cast<double>(N) * dt;
-    res.indices = acc.finish(cs.beta_hat_E);
-    return res;
-  } else {
-    constexpr int S = 2 * n + Nc + kE;
-    using X = Vec<S>;
-    X x;
-    x << q0, q0_dot, cs.z, cs.beta_hat_E;
-    detail::Integrator<X> integ(opt.integrator, dt);
-    auto unpack = [](const X& xs) {
-      typename Ctrl::State s;
-      s.z = xs.template segment<Nc>(2 * n);
-      s.beta_hat_E = xs.template segment<kE>(2 * n + Nc);
-      return s;
-    };
-    auto sys = [&](const X& xs, X& dxdt, double t) {
-      const Vec<n> q = xs.template head<n>(), q_dot = xs.template segment<n>(n);
-      const Out out = ctrl.evaluate(t, unpack(xs), q, q_dot, traj(t));
-      dxdt.template head<n>() = q_dot;
-      dxdt.template segment<n>(n) = plant.acceleration(q, q_dot, out.tau);
-      dxdt.template segment<Nc>(2 * n) = out.z_dot;
-      dxdt.template segment<kE>(2 * n + Nc) = out.beta_hat_E_dot;
-    };
-    for (long k = 0; k <= N; ++k) {
-      const double t = static_cast<double>(k) * dt;
-      const Vec<n> q = x.template head<n>(), q_dot = x.template segment<n>(n);
-      cs = unpack(x);
-      if (detail::out_of_bounds(q, q_dot, opt) || !x.allFinite())
-        return fail(RunStatus::diverged, t, "state non-finite or beyond bounds");
-      const auto d = traj(t);
-      const Out out = ctrl.evaluate(t, cs, q, q_dot, d);
-      acc.add(k, out.e, out.xi, out.tau);
-      if (opt.record) res.series.push_back({t, q, q_dot, d.q_d, out.e, out.xi, out.tau, out.tau, cs.beta_hat_E, cs.z});
-      if (k == N) break;
-      if (!integ.step_interval(sys, x, t, t + dt, res.integrator_steps))
-        return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
-      typename Ctrl::State s = unpack(x);
-      ctrl.project(s);  // projection (36): the closed box, also against integration error
-      x.template segment<kE>(2 * n + Nc) = s.beta_hat_E;
-    }
-    res.t_end = static_cast<double>(N) * dt;
-    res.indices = acc.finish(unpack(x).beta_hat_E);
-    return res;
-  }
+  if (!q0.allFinite() || !q0_dot.allFinite())
+    throw InputError("initial state (q, q_dot)", format_value(q0) + ", " + format_value(q0_dot), "finite values");
+  const bool flex = plant.effects.flexible();
+  if (opt.mode == LoopMode::sampled)
+    return flex ? detail::run_sampled<Model, Nc, Trajectory, true>(plant, ctrl, traj, q0, q0_dot, opt)
+                : detail::run_sampled<Model, Nc, Trajectory, false>(plant, ctrl, traj, q0, q0_dot, opt);
+  return flex ? detail::run_continuous<Model, Nc, Trajectory, true>(plant, ctrl, traj, q0, q0_dot, opt)
+              : detail::run_continuous<Model, Nc, Trajectory, false>(plant, ctrl, traj, q0, q0_dot, opt);
 }
 
 }  // namespace sasmc

@@ -73,6 +73,7 @@ class Controller {
   explicit Controller(Params p) : p_(std::move(p)), comp_{p_.compensator} { p_.validate(); }
 
   const Params& params() const noexcept { return p_; }
+  const Compensator<n, Nc>& compensator() const noexcept { return comp_; }
 
   // z(0) from (17) unless params.z0 is given; β̂_E(0) from beta_nominal.
   State initial_state(const Vec<n>& q0, const Vec<n>& q0_dot, const Desired<n>& d0) const {

@@ -38,6 +38,14 @@ struct Scara2 {
     return m;
   }
 
+  // The same robot carrying another payload (Remark 8: a payload step).
+  Scara2 with_payload_mass(double payload) const {
+    require_finite("payload m_p", payload);
+    Scara2 m = *this;
+    m.m_p = payload;
+    return m;
+  }
+
   double p1() const noexcept { return p_a1 + c_p1 * m_p; }
   double p2() const noexcept { return p_a2 + c_p2 * m_p; }
   double p3() const noexcept { return p_a3 + c_p3 * m_p; }
