@@ -10,7 +10,8 @@ add_executable(sasmc_tests
   test_metrics.cpp
   test_controller.cpp
   test_closed_loop.cpp
-  test_reproduce.cpp)
+  test_reproduce.cpp
+  test_effects.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -107,7 +107,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   const long N = opt.samples();
   const double dt = opt.dt;
   RunResult<n, Nc, kE> res;
-  IndexAccumulator<n, kE> acc(N, dt);
+  IndexAccumulator<n, kE> acc(N, dt, std::min(3.0, opt.T_f));  // 6-2: the last 3 s
   if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
   auto fail = [&](RunStatus st, double t, std::string why) {
     res.status = st;
@@ -122,12 +122,12 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
                                                     "sensor/noise/joint" + std::to_string(I))...};
   }(std::make_index_sequence<n>{});
   const bool noisy = (sensor.noise_std.array() > 0.0).any();
-  const double a_v = std::exp(-2.0 * std::numbers::pi * sensor.velocity_cutoff_hz * dt);  // velocity filter pole
+  VelocityFilter<n> vfilter(sensor.velocity_cutoff_hz, dt);
 
   X x = rp.initial(q0, q0_dot);
   Integrator<X> integ(opt.integrator, dt);
   std::vector<Vec<n>> pending(static_cast<std::size_t>(opt.delay) + 1, Vec<n>::Zero());  // τ_{k-d}..τ_k
-  Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), q_meas_prev = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
+  Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
   typename Controller<Model, Nc>::State cs{};
   auto sys = [&](const X& xs, X& dxdt, double t) {
     Vec<n> xi = xi_held;
@@ -144,9 +144,14 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       if (noisy) q_meas[i] += sensor.noise_std[i] * noise[static_cast<std::size_t>(i)].normal(static_cast<std::uint64_t>(k));
       q_meas[i] = sensor.quantise(q_meas[i]);
     }
-    if (sensor.velocity == VelocitySource::exact || k == 0) v_meas = rp.sensed_q_dot(x);
-    else v_meas = a_v * v_meas + (1.0 - a_v) * (q_meas - q_meas_prev) / dt;
-    q_meas_prev = q_meas;
+    if (sensor.velocity == VelocitySource::exact) {
+      v_meas = rp.sensed_q_dot(x);
+    } else if (k == 0) {
+      v_meas = rp.sensed_q_dot(x);  // the filter starts from the known initial velocity
+      vfilter.reset(q_meas, v_meas);
+    } else {
+      v_meas = vfilter.update(q_meas);
+    }
 
     const auto d = traj(t);
     if (k == 0) cs = ctrl.initial_state(q_meas, v_meas, d);  // (17) from the first measurement
@@ -197,7 +202,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
   const long N = opt.samples();
   const double dt = opt.dt;
   RunResult<n, Nc, kE> res;
-  IndexAccumulator<n, kE> acc(N, dt);
+  IndexAccumulator<n, kE> acc(N, dt, std::min(3.0, opt.T_f));  // 6-2: the last 3 s
   if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
   auto fail = [&](RunStatus st, double t, std::string why) {
     res.status = st;

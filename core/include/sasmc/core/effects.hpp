@@ -206,6 +206,23 @@ struct SensorModel {
   }
 };
 
+// The velocity estimate of SensorModel: backward difference through a first-order low-pass.
+template <int N>
+struct VelocityFilter {
+  double a = 0.0;  // exp(−2π f_c ΔT)
+  double dt = 1.0;
+  Vec<N> v = Vec<N>::Zero();
+  Vec<N> q_prev = Vec<N>::Zero();
+
+  VelocityFilter(double cutoff_hz, double dt_) : a(std::exp(-2.0 * std::numbers::pi * cutoff_hz * dt_)), dt(dt_) {}
+  void reset(const Vec<N>& q_meas, const Vec<N>& v0) noexcept { q_prev = q_meas; v = v0; }
+  const Vec<N>& update(const Vec<N>& q_meas) noexcept {
+    v = a * v + (1.0 - a) * (q_meas - q_prev) / dt;
+    q_prev = q_meas;
+    return v;
+  }
+};
+
 // Torque saturation per joint, then DAC quantisation: levels k·s, s = 2 FS / 2^bits,
 // k ∈ [−2^{bits−1}, 2^{bits−1} − 1] (bits = 0: no DAC).
 template <int N>
