@@ -5,5 +5,6 @@ target_include_directories(sasmc_analysis PUBLIC
 target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios PRIVATE nlohmann_json::nlohmann_json sasmc::warnings)
 
 add_executable(sasmc src/main.cpp)
-target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}"
+                           SASMC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)

@@ -11,9 +11,11 @@ add_executable(sasmc_tests
   test_controller.cpp
   test_closed_loop.cpp
   test_reproduce.cpp
-  test_effects.cpp)
+  test_effects.cpp
+  test_scenario_runs.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
+target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # A binary of its own: it replaces the global operator new to count allocations.
@@ -47,3 +49,9 @@ sasmc_cli_test(paper_sim_claims 1 "FAIL  claim 1.*PASS  claim 2.*PASS  claim 3.*
 # Continuous time (the theorems' setting): every claim but 4 (chattering needs the sample delay).
 sasmc_cli_test(paper_sim_continuous 1 "PASS  claim 1.*PASS  claim 2.*FAIL  claim 4"
                "reproduce|paper-sim|--mode|continuous|--stepper|dopri5|--abs-tol|1e-9|--rel-tol|1e-9")
+# Scenario files.
+sasmc_cli_test(run_paper_sim 0 "SASMC I +ok +2.631e-04" "run|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml")
+sasmc_cli_test(run_missing_file 2 "nonexistent.toml" "run|nonexistent.toml")
+sasmc_cli_test(run_bad_scenario 2 "bad_delay.toml:[0-9]+: actuator.delay = -1" "run|${CMAKE_CURRENT_SOURCE_DIR}/scenarios_bad/bad_delay.toml")
+sasmc_cli_test(paper_experiment 0 "PASS  claim 5" "reproduce|paper-experiment")
+sasmc_cli_test(paper_experiment_rejects_sim_options 2 "paper-experiment" "reproduce|paper-experiment|--dt|0.002")

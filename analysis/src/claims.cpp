@@ -98,4 +98,34 @@ std::vector<ClaimResult> check_paper_claims(const CaseResults& r, double true_pa
   return out;
 }
 
+ClaimResult check_claim5(const CaseResults& ex, double true_payload, const CaseResults& sim_ex,
+                         const CaseResults& sim_ideal, const ClaimThresholds& th) {
+  ClaimResult c{5, "experiment plant: SASMC L[e_f] < half of SSMC; AC estimate drifts; simulation gains chatter or diverge",
+                true, {}};
+  for (const auto& [a, b] : {std::pair<std::string, std::string>{"SASMC I", "SSMC I"}, {"SASMC II", "SSMC II"}})
+    for (int i = 0; i < 2; ++i)
+      less(c, "L[e" + std::to_string(i + 1) + "f] " + a + " vs " + fmt(th.experiment_final_ratio) + " x " + b,
+           get(ex, a).Lef[i], th.experiment_final_ratio * get(ex, b).Lef[i]);
+  for (const auto& a : {"AC(i)", "AC(ii)"}) {
+    const double drift = std::abs(get(ex, a).beta_hat_E_final[0] - true_payload);
+    const bool ok = drift > th.drift_threshold;
+    c.pass = c.pass && ok;
+    c.details.push_back(std::string(ok ? "  ok   " : "  FAIL ") + "|m̂_p(T_f) - m_p| " + a + ": " + fmt(drift) + " > " +
+                        fmt(th.drift_threshold));
+  }
+  for (const auto& [name, idx] : sim_ex) {
+    if (std::isnan(idx.L2_e)) {
+      c.details.push_back("  ok   " + name + ": diverged on the experiment plant");
+      continue;
+    }
+    const auto& ideal = get(sim_ideal, name);
+    const double lhs = idx.Ldu.maxCoeff(), rhs = th.chatter_factor * ideal.Ldu.maxCoeff();
+    const bool ok = lhs >= rhs;
+    c.pass = c.pass && ok;
+    c.details.push_back(std::string(ok ? "  ok   " : "  FAIL ") + "max L[du] " + name + " experiment plant vs " +
+                        fmt(th.chatter_factor) + " x ideal plant: " + fmt(lhs) + " >= " + fmt(rhs));
+  }
+  return c;
+}
+
 }  // namespace sasmc

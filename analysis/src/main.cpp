@@ -12,6 +12,19 @@
 #ifndef SASMC_VERSION
 #define SASMC_VERSION "unknown"
 #endif
+#ifndef SASMC_SCENARIO_DIR
+#define SASMC_SCENARIO_DIR "scenarios"
+#endif
+
+namespace {
+void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
+  app->add_option("--json", o.json_path, "Write {case: {index: value}} to this JSON file");
+  app->add_option("--csv", o.csv_dir, "Write the time series of every case as CSV into this directory");
+  app->add_flag("--verify-convergence", o.verify_convergence,
+                "Rerun every case at tenfold tighter tolerance (or half the step) and report the worst relative "
+                "difference of the indices");
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sasmc: Monte Carlo robustness analysis and verification of the controllers of\n"
@@ -21,28 +34,35 @@ int main(int argc, char** argv) {
 
   auto* rep = app.add_subcommand("reproduce", "Reproduce a case of the paper and check its claims");
   std::string which;
-  rep->add_option("case", which, "Which reproduction")->required()->check(CLI::IsMember({"paper-sim"}));
+  rep->add_option("case", which, "paper-sim (section 6-4) or paper-experiment (6-5, from a scenario file)")
+      ->required()
+      ->check(CLI::IsMember({"paper-sim", "paper-experiment"}));
   sasmc::ReproduceOptions o;
   std::string stepper = "rk4", mode = "sampled";
-  rep->add_option("--json", o.json_path, "Write {case: {index: value}} to this JSON file");
-  rep->add_option("--csv", o.csv_dir, "Write the time series of every case as CSV into this directory");
-  rep->add_flag("--verify-convergence", o.verify_convergence,
-                "Rerun every case at tenfold tighter tolerance (or half the step) and report the worst relative "
-                "difference of the indices");
-  rep->add_option("--mode", mode, "Loop: sampled (the paper's simulation) or continuous (controller inside the ODE)")
+  std::string experiment_file = std::string(SASMC_SCENARIO_DIR) + "/paper-experiment.toml";
+  add_output_options(rep, o);
+  rep->add_option("--scenario", experiment_file, "paper-experiment: the scenario file")->capture_default_str();
+  auto* g = rep->add_option_group("paper-sim conventions", "Change one convention of 6-4 at a time (paper-sim only)");
+  g->add_option("--mode", mode, "Loop: sampled (the paper's simulation) or continuous (controller inside the ODE)")
       ->capture_default_str();
-  rep->add_option("--stepper", stepper, "Odeint stepper: rk4 (fixed), rkck54, dopri5, rkf78 (controlled)")
+  g->add_option("--stepper", stepper, "Odeint stepper: rk4 (fixed), rkck54, dopri5, rkf78 (controlled)")
       ->capture_default_str();
-  rep->add_option("--substeps", o.sim.integrator.substeps, "rk4 steps per sample interval")->capture_default_str();
-  rep->add_option("--abs-tol", o.sim.integrator.abs_tol, "Absolute tolerance of controlled steppers")->capture_default_str();
-  rep->add_option("--rel-tol", o.sim.integrator.rel_tol, "Relative tolerance of controlled steppers")->capture_default_str();
-  rep->add_option("--max-steps", o.sim.integrator.max_steps_per_sample, "Step budget per sample interval")
+  g->add_option("--substeps", o.sim.integrator.substeps, "rk4 steps per sample interval")->capture_default_str();
+  g->add_option("--abs-tol", o.sim.integrator.abs_tol, "Absolute tolerance of controlled steppers")->capture_default_str();
+  g->add_option("--rel-tol", o.sim.integrator.rel_tol, "Relative tolerance of controlled steppers")->capture_default_str();
+  g->add_option("--max-steps", o.sim.integrator.max_steps_per_sample, "Step budget per sample interval")
       ->capture_default_str();
-  rep->add_option("--dt", o.sim.dt, "Sample time dT [s]")->capture_default_str();
-  rep->add_option("--delay", o.sim.delay, "Delay in samples")->capture_default_str();
-  rep->add_option("--hf", o.design.h_f, "h_f used by the controllers (bound on ||f~||, (3))")->capture_default_str();
-  rep->add_option("--payload", o.true_payload, "True payload m_p of the plant [kg]")->capture_default_str();
-  rep->add_option("--mp-hat0", o.design.m_p_hat0, "Initial payload estimate [kg]")->capture_default_str();
+  g->add_option("--dt", o.sim.dt, "Sample time dT [s]")->capture_default_str();
+  g->add_option("--delay", o.sim.delay, "Delay in samples")->capture_default_str();
+  g->add_option("--hf", o.design.h_f, "h_f used by the controllers (bound on ||f~||, (3))")->capture_default_str();
+  g->add_option("--payload", o.true_payload, "True payload m_p of the plant [kg]")->capture_default_str();
+  g->add_option("--mp-hat0", o.design.m_p_hat0, "Initial payload estimate [kg]")->capture_default_str();
+
+  auto* run = app.add_subcommand("run", "Run every controller of a scenario file and print the indices");
+  std::string scenario_file;
+  sasmc::OutputOptions ro;
+  run->add_option("scenario", scenario_file, "Scenario file (TOML), see scenarios/README.md")->required();
+  add_output_options(run, ro);
 
   try {
     app.parse(argc, argv);
@@ -51,9 +71,16 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
     o.sim.integrator.stepper = sasmc::parse_stepper("--stepper", stepper);
     o.sim.mode = sasmc::parse_loop_mode("--mode", mode);
-    if (rep->parsed()) return sasmc::reproduce_paper_sim(o, std::cout);
+    if (which == "paper-experiment") {
+      if (g->count_all() > 0)
+        throw sasmc::InputError("reproduce paper-experiment", "a paper-sim convention option",
+                                "no --mode/--stepper/--dt/... (edit the scenario file instead)");
+      return sasmc::reproduce_paper_experiment(experiment_file, o, std::cout);
+    }
+    return sasmc::reproduce_paper_sim(o, std::cout);
   } catch (const sasmc::InputError& e) {
     std::cerr << "sasmc: error: " << e.what() << "\n";
     return 2;
@@ -61,5 +88,4 @@ int main(int argc, char** argv) {
     std::cerr << "sasmc: internal error: " << e.what() << "\n";
     return 3;
   }
-  return 2;
 }

@@ -3,14 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <ostream>
-
-#include <nlohmann/json.hpp>
-
-#include "sasmc/analysis/output.hpp"
 
 namespace sasmc {
 
@@ -36,121 +30,225 @@ double relative_difference(double a, double b) {
   return s == 0.0 ? 0.0 : std::abs(a - b) / s;
 }
 
-ScaraRun run_case(const PaperSim& sim, const PaperSimCase& c, const SimOptions& opt) {
+ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt) {
   const Controller<Scara2> ctrl(c.controller);
-  return simulate(sim.plant, ctrl, sim.trajectory, sim.q0, sim.q0_dot, opt);
+  return simulate(setup.plant, ctrl, setup.trajectory, setup.q0, setup.q0_dot, opt);
 }
 
-ConvergenceReport verify_convergence(const PaperSim& sim, const PaperSimCase& c, const SimOptions& opt,
+std::vector<NamedRun> run_all(const RunSetup& setup, const SimOptions& opt) {
+  std::vector<NamedRun> runs;
+  for (const auto& c : setup.cases) runs.emplace_back(c.name, run_case(setup, c, opt));
+  return runs;
+}
+
+ConvergenceReport verify_convergence(const RunSetup& setup, const RunCase& c, const SimOptions& opt,
                                      const ScaraRun& base, double contract) {
   ConvergenceReport rep;
   rep.case_name = c.name;
   SimOptions fine = opt;
   fine.record = false;
   fine.integrator = opt.integrator.refined();
-  const ScaraRun refined = run_case(sim, c, fine);
+  const ScaraRun refined = run_case(setup, c, fine);
   if (base.status != RunStatus::ok || refined.status != RunStatus::ok) {
     rep.verdict = "failed";
     rep.worst_rel = std::numeric_limits<double>::infinity();
     return rep;
   }
-  // The same run with q(0) moved by 1e-12 rad: how much the loop itself amplifies tiny differences.
+  // The probe: the same run with q(0) moved by 1e-12 rad and a ±δ jitter of q after every sample
+  // interval, δ the size of the refined run's own error (1e-12 rad for rk4, the refined absolute
+  // tolerance otherwise). An index that this moves beyond the contract is not determined at that
+  // level by any integration (the loop amplifies such differences: chattering, quantisation
+  // levels that flip): "sensitive". One that it does not move is "not converged".
   SimOptions pert = opt;
   pert.record = false;
-  const Controller<Scara2> ctrl(c.controller);
-  Vec<2> q0p = sim.q0;
-  q0p.array() += 1e-12;
-  const ScaraRun perturbed = simulate(sim.plant, ctrl, sim.trajectory, q0p, sim.q0_dot, pert);
+  pert.state_jitter = opt.integrator.stepper == StepperKind::rk4 ? 1e-12 : std::max(1e-12, fine.integrator.abs_tol);
+  rep.perturbation = pert.state_jitter;
+  RunSetup moved = setup;
+  moved.q0.array() += 1e-12;
+  const auto p = flatten(run_case(moved, c, pert).indices);
 
-  const auto a = flatten(base.indices), b = flatten(refined.indices), p = flatten(perturbed.indices);
+  // A quantised sensor or DAC makes the indices discontinuous in the plant state: a difference of
+  // any size can flip a count, so no integration meets the contract; such indices are sensitive.
+  const auto& fx = setup.plant.effects;
+  const bool quantised = opt.mode == LoopMode::sampled && (fx.sensor.quantised() || fx.actuator.dac_bits > 0);
+  const auto a = flatten(base.indices), b = flatten(refined.indices);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double d = relative_difference(a[i].second, b[i].second);
     if (d > rep.worst_rel || rep.worst_index.empty()) {
       rep.worst_rel = d;
       rep.worst_index = a[i].first;
     }
-    if (d > contract) {
-      if (relative_difference(a[i].second, p[i].second) > contract) rep.sensitive_indices.push_back(a[i].first);
-      else rep.unconverged_indices.push_back(a[i].first);
-    }
+    if (d > contract)
+      (quantised || relative_difference(a[i].second, p[i].second) > contract ? rep.sensitive_indices
+                                                                              : rep.unconverged_indices)
+          .push_back(a[i].first);
   }
+  rep.quantised = quantised;
   rep.verdict = !rep.unconverged_indices.empty() ? "not converged"
                 : !rep.sensitive_indices.empty() ? "sensitive"
                                                  : "converged";
   return rep;
 }
 
-int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const PaperSim sim = paper_sim(o.design, o.true_payload);
-  SimOptions opt = o.sim;
-  opt.record = !o.csv_dir.empty();
+namespace {
 
-  CaseResults results;
-  std::vector<std::pair<std::string, ScaraRun>> runs;
-  for (const auto& c : sim.cases) {
-    runs.emplace_back(c.name, run_case(sim, c, opt));
-    results[c.name] = runs.back().second.indices;
-  }
-  int code = 0;
-
-  out << "sasmc reproduce paper-sim: Yao & Tomizuka (1996), section 6-4\n";
+void print_header(std::ostream& out, const std::string& title, const RunSetup& s, const SimOptions& opt) {
+  out << title << "\n";
   out << "  loop " << to_string(opt.mode) << ", dT = " << opt.dt << " s, delay " << opt.delay
       << " sample(s), T_f = " << opt.T_f << " s, integrator " << to_string(opt.integrator.stepper);
   if (opt.integrator.stepper == StepperKind::rk4) out << " x" << opt.integrator.substeps << " per sample";
   else out << " (abs " << opt.integrator.abs_tol << ", rel " << opt.integrator.rel_tol << ")";
-  out << "\n  true m_p = " << o.true_payload << " kg, controller h_f = " << o.design.h_f
-      << ", m_p_hat(0) = " << o.design.m_p_hat0 << " kg\n\n";
-  print_index_table(out, runs);
+  out << "\n  true m_p = " << s.true_payload << " kg, controller h_f = " << s.design.h_f
+      << ", m_p_hat(0) = " << s.design.m_p_hat0 << " kg\n\n";
+}
 
+// Prints failures of runs; returns true when all ran to T_f.
+bool print_statuses(std::ostream& out, const std::vector<NamedRun>& runs) {
+  bool all = true;
   for (const auto& [name, r] : runs)
     if (r.status != RunStatus::ok) {
-      out << "CHECK FAIL  " << name << ": " << to_string(r.status) << " at t = " << r.t_end << " s (" << r.reason << ")\n";
-      code = 1;
+      out << "  " << name << ": " << to_string(r.status) << " at t = " << r.t_end << " s (" << r.reason << ")\n";
+      all = false;
     }
+  return all;
+}
 
-  if (code == 0) {
-    out << "\nClaims of 6-4 (thresholds: final error <= 0.1 x min SSMC, |m_p_hat - m_p| <= 0.06 kg, effort within 10%):\n";
-    for (const auto& c : check_paper_claims(results, o.true_payload)) {
-      out << (c.pass ? "PASS" : "FAIL") << "  claim " << c.id << ": " << c.statement << "\n";
-      for (const auto& d : c.details) out << "    " << d << "\n";
-      if (!c.pass) code = 1;
-    }
-  }
-
-  if (o.verify_convergence) {
-    out << "\nAccuracy contract: every index within " << o.contract << " relative of a run with "
-        << (opt.integrator.stepper == StepperKind::rk4 ? "half the step" : "tenfold tighter tolerance") << "\n";
-    double worst = 0.0;
-    for (std::size_t i = 0; i < sim.cases.size(); ++i) {
-      const auto rep = verify_convergence(sim, sim.cases[i], opt, runs[i].second, o.contract);
-      worst = std::max(worst, rep.worst_rel);
-      char line[256];
-      std::snprintf(line, sizeof line, "  %-11s worst %.3e (%s): %s", rep.case_name.c_str(), rep.worst_rel,
-                    rep.worst_index.c_str(), rep.verdict.c_str());
-      out << line;
-      if (!rep.sensitive_indices.empty()) {
-        out << " (a 1e-12 rad change of q(0) also moves these beyond the contract):";
-        for (const auto& s : rep.sensitive_indices) out << ' ' << s;
-      }
-      if (!rep.unconverged_indices.empty()) {
-        out << "; NOT converged:";
-        for (const auto& s : rep.unconverged_indices) out << ' ' << s;
-      }
-      out << "\n";
-      if (rep.verdict == "not converged" || rep.verdict == "failed") code = 1;
-    }
-    char line[96];
-    std::snprintf(line, sizeof line, "  worst relative difference over all cases: %.3e\n", worst);
+// --verify-convergence; returns false when an index is not converged.
+bool check_convergence(std::ostream& out, const RunSetup& s, const SimOptions& opt, const std::vector<NamedRun>& runs,
+                       double contract) {
+  out << "\nAccuracy contract: every index within " << contract << " relative of a run with "
+      << (opt.integrator.stepper == StepperKind::rk4 ? "half the step" : "tenfold tighter tolerance") << "\n";
+  double worst = 0.0;
+  bool ok = true;
+  for (std::size_t i = 0; i < s.cases.size(); ++i) {
+    const auto rep = verify_convergence(s, s.cases[i], opt, runs[i].second, contract);
+    worst = std::max(worst, rep.worst_rel);
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-11s worst %.3e (%s): %s", rep.case_name.c_str(), rep.worst_rel,
+                  rep.worst_index.c_str(), rep.verdict.c_str());
     out << line;
+    if (!rep.sensitive_indices.empty()) {
+      char buf[128];
+      if (rep.quantised)
+        std::snprintf(buf, sizeof buf, " (quantised sensor/DAC: indices discontinuous in the state):");
+      else
+        std::snprintf(buf, sizeof buf, " (moved beyond the contract by a %.0e rad jitter of q, the refined run's error):",
+                      rep.perturbation);
+      out << buf;
+      for (const auto& x : rep.sensitive_indices) out << ' ' << x;
+    }
+    if (!rep.unconverged_indices.empty()) {
+      out << "; NOT converged:";
+      for (const auto& x : rep.unconverged_indices) out << ' ' << x;
+    }
+    out << "\n";
+    if (rep.verdict == "not converged" || rep.verdict == "failed") ok = false;
   }
+  char line[96];
+  std::snprintf(line, sizeof line, "  worst relative difference over all cases: %.3e\n", worst);
+  out << line;
+  return ok;
+}
 
+void print_claims(std::ostream& out, const std::vector<ClaimResult>& claims, int& code) {
+  for (const auto& c : claims) {
+    out << (c.pass ? "PASS" : "FAIL") << "  claim " << c.id << ": " << c.statement << "\n";
+    for (const auto& d : c.details) out << "    " << d << "\n";
+    if (!c.pass) code = 1;
+  }
+}
+
+void write_outputs(const OutputOptions& o, const std::vector<NamedRun>& runs) {
   if (!o.json_path.empty()) write_json(o.json_path, runs);
   if (!o.csv_dir.empty()) write_csv_dir(o.csv_dir, runs);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+void print_wall(std::ostream& out, std::chrono::steady_clock::time_point t0) {
   char line[64];
-  std::snprintf(line, sizeof line, "\nwall time %.3f s\n", wall);
+  std::snprintf(line, sizeof line, "\nwall time %.3f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   out << line;
+}
+
+CaseResults to_results(const std::vector<NamedRun>& runs) {
+  CaseResults r;
+  for (const auto& [name, run] : runs) r[name] = run.indices;
+  return r;
+}
+
+}  // namespace
+
+int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSetup sim = paper_sim(o.design, o.true_payload);
+  SimOptions opt = o.sim;
+  opt.record = !o.csv_dir.empty();
+  const auto runs = run_all(sim, opt);
+  int code = 0;
+  print_header(out, "sasmc reproduce paper-sim: Yao & Tomizuka (1996), section 6-4", sim, opt);
+  print_index_table(out, runs);
+  if (!print_statuses(out, runs)) code = 1;
+  if (code == 0) {
+    out << "\nClaims of 6-4 (thresholds: final error <= 0.1 x min SSMC, |m_p_hat - m_p| <= 0.06 kg, effort within 10%):\n";
+    print_claims(out, check_paper_claims(to_results(runs), o.true_payload), code);
+  }
+  if (o.verify_convergence && !check_convergence(out, sim, opt, runs, o.contract)) code = 1;
+  write_outputs(o, runs);
+  print_wall(out, t0);
+  return code;
+}
+
+int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSetup s = make_setup(load_scenario(path));
+  SimOptions opt = s.options;
+  opt.record = !o.csv_dir.empty();
+  const auto runs = run_all(s, opt);
+  print_header(out, "sasmc run " + path + ": " + s.name, s, opt);
+  print_index_table(out, runs);
+  print_statuses(out, runs);  // a diverged controller is a result of the scenario, not an error
+  int code = 0;
+  if (o.verify_convergence && !check_convergence(out, s, opt, runs, o.contract)) code = 1;
+  write_outputs(o, runs);
+  print_wall(out, t0);
+  return code;
+}
+
+int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSetup exp = make_setup(load_scenario(scenario_path));
+  SimOptions opt = exp.options;
+  opt.record = !o.csv_dir.empty();
+  const auto runs = run_all(exp, opt);
+  print_header(out, "sasmc reproduce paper-experiment (" + scenario_path + "): section 6-5", exp, opt);
+  print_index_table(out, runs);
+  print_statuses(out, runs);
+
+  // The simulation gains (6-4) on the same experiment plant, against the same gains on the ideal plant.
+  RunSetup sim_gains = exp;
+  sim_gains.cases.clear();
+  for (const auto& c : exp.cases) {
+    const std::string preset = c.name == "SSMC I" ? "SSMC I(i)" : c.name;
+    sim_gains.cases.push_back({preset + " [6-4 gains]", scara_preset(preset, GainSet::simulation, exp.design)});
+  }
+  SimOptions opt_sim = opt;
+  opt_sim.record = false;
+  const auto runs_sim = run_all(sim_gains, opt_sim);
+  RunSetup ideal = paper_sim(exp.design, exp.true_payload);
+  ideal.cases = sim_gains.cases;
+  const auto runs_ideal = run_all(ideal, SimOptions{});
+  out << "\nSimulation gains (6-4) on the experiment plant:\n";
+  print_index_table(out, runs_sim);
+  print_statuses(out, runs_sim);
+
+  int code = 0;
+  out << "\nClaim 5 of 6-5 (thresholds: SASMC L[e_f] < 0.5 x SSMC per joint; AC drift |m_p_hat - m_p| > 0.06 kg;\n"
+         "chatter = max_i L[du_i] >= 5 x the same gains on the ideal plant, or divergence):\n";
+  print_claims(out, {check_claim5(to_results(runs), exp.true_payload, to_results(runs_sim), to_results(runs_ideal))},
+               code);
+  if (o.verify_convergence && !check_convergence(out, exp, opt, runs, o.contract)) code = 1;
+  write_outputs(o, runs);
+  print_wall(out, t0);
   return code;
 }
 

@@ -49,6 +49,11 @@ struct SimOptions {
   bool record = false;   // keep the time series
   double q_bound = 1e3;  // divergence guard [rad]
   double q_dot_bound = 1e4;  // [rad/s]
+  // Sensitivity probe (0: off): after every sample interval each joint angle of the plant moves by
+  // ±state_jitter rad, the sign from the counter-based stream "probe/jitter". It mimics an
+  // integration error of that size, to tell a loop that amplifies such errors from one whose
+  // integrator has not converged (--verify-convergence).
+  double state_jitter = 0.0;
 
   long samples() const { return std::lround(T_f / dt); }
   void validate() const {
@@ -60,6 +65,7 @@ struct SimOptions {
     if (delay < 0 || delay > 1000) throw InputError("delay", std::to_string(delay), "an integer in [0, 1000] samples");
     require_positive("q_bound", q_bound);
     require_positive("q_dot_bound", q_dot_bound);
+    require_nonnegative("state_jitter", state_jitter);
     integrator.validate();
   }
 };
@@ -91,6 +97,14 @@ template <typename P, typename X>
 bool out_of_bounds(const X& x, const SimOptions& o) noexcept {
   return !x.allFinite() || P::q_of(x).cwiseAbs().maxCoeff() > o.q_bound ||
          P::q_dot_of(x).cwiseAbs().maxCoeff() > o.q_dot_bound;
+}
+
+// The sensitivity probe of SimOptions::state_jitter: q_i += ±δ.
+template <int n, typename X>
+void apply_jitter(X& x, double delta, long k) noexcept {
+  static constexpr RandomStream probe(0, 0, "probe/jitter");
+  for (int i = 0; i < n; ++i)
+    x[i] += (probe.bits(static_cast<std::uint64_t>(k * n + i)) & 1u) ? delta : -delta;
 }
 
 template <RobotModel Model, int Nc, typename Trajectory, bool Flexible>
@@ -180,6 +194,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
     }
     if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
     ctrl.advance_euler(cs, out, dt);
   }
   res.t_end = static_cast<double>(N) * dt;
@@ -260,6 +275,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
       ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
     }
     if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
     typename Ctrl::State s = unpack(x);
     ctrl.project(s);  // projection (36): the closed box, also against integration error
     x.template segment<kE>(SP + Nc) = s.beta_hat_E;

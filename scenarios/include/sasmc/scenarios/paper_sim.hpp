@@ -1,7 +1,9 @@
-// The simulation of section 6-4 as data (PAPER_NOTES, conventions): true m_p = 0, no friction,
-// disturbance or noise, q(0) = q_d(0), q̇(0) = q̇_d(0), ΔT = 1 ms, one sample of delay, T_f = 10 s,
-// and the seven cases with the gains of 6-4. Scenario files (scenarios/*.toml) come with the
-// plant issue; this is the built-in reference case they must reproduce.
+// A run set-up: the plant with its effects, the trajectory and initial state, the loop options and
+// the controllers to run. paper_sim() is the simulation of section 6-4 as data (PAPER_NOTES,
+// conventions): true m_p = 0, no friction, disturbance or noise, q(0) = q_d(0), q̇(0) = q̇_d(0),
+// ΔT = 1 ms, one sample of delay, T_f = 10 s, and the seven cases with the gains of 6-4.
+// make_setup() turns a scenario file (scenario.hpp) into the same thing, so both run through
+// the same code.
 #pragma once
 
 #include <string>
@@ -10,24 +12,30 @@
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/core/trajectory.hpp"
+#include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {
 
-struct PaperSimCase {
+struct RunCase {
   std::string name;
   ControllerParams<Scara2> controller;
 };
 
-struct PaperSim {
+struct RunSetup {
+  std::string name;
   ScaraDesign design;
   double true_payload = 0.0;
   Plant<Scara2> plant;
   PaperTrajectory trajectory;
   Vec<2> q0, q0_dot;
   SimOptions options;
-  std::vector<PaperSimCase> cases;
+  std::vector<RunCase> cases;
 };
 
-PaperSim paper_sim(const ScaraDesign& design = {}, double true_payload = 0.0);
+using PaperSim = RunSetup;
+using PaperSimCase = RunCase;
+
+RunSetup paper_sim(const ScaraDesign& design = {}, double true_payload = 0.0);
+RunSetup make_setup(const Scenario& s);
 
 }  // namespace sasmc

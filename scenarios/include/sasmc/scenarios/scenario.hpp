@@ -1,0 +1,51 @@
+// A scenario: everything one `sasmc run` needs, as plain structs in SI units (DESIGN.md). Parsed
+// from scenarios/*.toml by load_scenario(); see scenarios/README.md for every key.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sasmc/core/closed_loop.hpp"
+#include "sasmc/core/effects.hpp"
+#include "sasmc/core/presets.hpp"
+
+namespace sasmc {
+
+struct ControllerSpec {
+  std::string name;    // display name, unique within the scenario (default: the preset name)
+  std::string preset;  // one of preset_names()
+  GainSet gains = GainSet::simulation;
+  ControllerParams<Scara2> params;  // the preset with the scenario's overrides applied, validated
+};
+
+struct Scenario {
+  std::string path;                 // file it came from ("" when built in code)
+  std::string name;                 // [scenario] name
+  std::string description;
+  // [robot]
+  std::string model = "scara2";
+  double payload = 0.0;             // true m_p [kg]
+  // [design]: what every controller knows (h_f, Ω, m̂_p(0), β_max, compensator gains)
+  ScaraDesign design;
+  // [trajectory]
+  std::string trajectory = "paper";
+  // [initial]: initial tracking error e(0), ė(0); z(0) from (17) unless a controller sets z0
+  Vec<2> e0 = Vec<2>::Zero();
+  Vec<2> e0_dot = Vec<2>::Zero();
+  // [simulation], [integrator], [actuator].delay
+  SimOptions sim;
+  // [friction], [[disturbance]], [flexible_mode], [joint_elasticity], [payload_step], [sensor],
+  // [actuator], [simulation].seed
+  PlantEffects<2> effects;
+  // [[controller]]
+  std::vector<ControllerSpec> controllers;
+};
+
+// Parse and validate a scenario file. Every error is an InputError whose message starts with
+// "FILE:LINE: " and names the key, the value and what is allowed.
+Scenario load_scenario(const std::string& path);
+// The same from text (path is used in messages only).
+Scenario parse_scenario(const std::string& text, const std::string& path);
+
+}  // namespace sasmc

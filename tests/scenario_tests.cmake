@@ -1,0 +1,16 @@
+# The scenario parser's tests: included from tests/CMakeLists.txt (which has already found GTest
+# and rapidcheck and included GoogleTest). The bad-input corpus (scenarios_bad/), the scenario
+# files (../scenarios/*.toml) and the fuzz seeds are read from the source tree.
+add_executable(sasmc_scenario_tests test_scenario_parser.cpp)
+target_link_libraries(sasmc_scenario_tests PRIVATE sasmc::scenarios rapidcheck rapidcheck_gtest
+                      GTest::gtest GTest::gtest_main sasmc::warnings)
+target_compile_definitions(sasmc_scenario_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sasmc_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The libFuzzer target (clang only). The reliable way is the separate tree that .ci/fuzz builds
+# (cmake -S tests/fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++), where every library is
+# instrumented; in this tree only the harness is (see tests/fuzz/CMakeLists.txt).
+option(SASMC_FUZZ "Build the libFuzzer target fuzz_scenario (needs clang++)" OFF)
+if(SASMC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
