@@ -5,6 +5,7 @@
 //   BM_PlantRhs                           Plant<Scara2>::rhs
 //   BM_ClosedLoop10s/<case>               one 10-s sampled-data run of a 6-4 case (default SimOptions)
 //   BM_ReproducePaperSim                  the seven 6-4 cases, as `sasmc reproduce paper-sim` runs them
+//   BM_ExperimentClosedLoop10s/<case>     one 10-s run of scenarios/paper-experiment.toml (6-5 gains)
 // The kernel benchmarks cycle through kInputs inputs recorded from a closed-loop run of the same
 // preset (the paper's trajectory and plant), so neither constant folding nor a perfectly trained
 // branch predictor makes the number meaningless. Consecutive kernel calls are independent, so the
@@ -204,6 +205,17 @@ int main(int argc, char** argv) {
                                  &case_controllers[c])
         ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReproducePaperSim", BM_ReproducePaperSim)->Unit(benchmark::kMillisecond);
+
+  // scenarios/paper-experiment.toml: friction, 100 Hz torque-path mode, resolver, filtered
+  // velocity, 12-bit DAC, saturation, noise; the scenario's own integrator (dopri5, 1e-9).
+  const RunSetup exp = make_setup(load_scenario(std::string(SASMC_SOURCE_DIR) + "/scenarios/paper-experiment.toml"));
+  std::vector<Ctrl> exp_controllers;
+  exp_controllers.reserve(exp.cases.size());
+  for (const auto& c : exp.cases) exp_controllers.emplace_back(c.controller);
+  for (std::size_t c = 0; c < exp.cases.size(); ++c)
+    benchmark::RegisterBenchmark(("BM_ExperimentClosedLoop10s/" + exp.cases[c].name).c_str(), BM_ClosedLoop10s, &exp,
+                                 &exp_controllers[c])
+        ->Unit(benchmark::kMillisecond);
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

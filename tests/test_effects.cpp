@@ -292,3 +292,30 @@ TEST(PlantEffects, InvalidValuesNameTheField) {
   Disturbance<2> w; w.kind = DisturbanceKind::worst_case; w.rho = -1;
   b = e; b.disturbances = {w}; expect_field(b, "disturbance[0].rho");
 }
+
+// The exact solution of mode (a) under a held input against the mode integrated as ODE states
+// (RealPlant's flexible layout), over input steps at every "sample".
+TEST(FlexibleMode, ExactSolutionMatchesIntegratedStates) {
+  Plant<Scara2> plant{Scara2::with_payload(0.0), {}};
+  plant.effects.flexible_mode = {true, 2 * pi * 100.0, 0.05};
+  const RealPlant<Scara2, true> rp(plant, 7.0);
+  TorquePathSolution<2> exact(plant.effects.flexible_mode);
+  auto x = rp.initial(Vec<2>::Zero(), Vec<2>::Zero());
+  const double h = 1e-6;
+  double worst = 0.0;
+  for (int k = 0; k < 20; ++k) {  // 20 samples of 1 ms, a new held input each
+    const Vec<2> u(std::sin(0.7 * k) * 30.0, std::cos(1.3 * k) * 5.0);
+    exact.restart(k * 1e-3, u);
+    for (int j = 0; j < 1000; ++j) {
+      const double t = k * 1e-3 + j * h;
+      const auto k1 = rp.rhs(t, x, u, Vec<2>::Zero());
+      const auto k2 = rp.rhs(t + h / 2, decltype(x)(x + h / 2 * k1), u, Vec<2>::Zero());
+      const auto k3 = rp.rhs(t + h / 2, decltype(x)(x + h / 2 * k2), u, Vec<2>::Zero());
+      const auto k4 = rp.rhs(t + h, decltype(x)(x + h * k3), u, Vec<2>::Zero());
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      const Vec<2> ta = exact.tau_a(t + h);
+      worst = std::max(worst, (ta - x.segment<2>(4)).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}

@@ -143,11 +143,14 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   std::vector<Vec<n>> pending(static_cast<std::size_t>(opt.delay) + 1, Vec<n>::Zero());  // τ_{k-d}..τ_k
   Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
   typename Controller<Model, Nc>::State cs{};
+  // Mode (a) alone, rigid state layout: the mode is solved exactly under the held torque.
+  const bool analytic_mode = !Flexible && plant.effects.flexible_mode.enabled;
+  TorquePathSolution<n> mode(plant.effects.flexible_mode);
   auto sys = [&](const X& xs, X& dxdt, double t) {
     Vec<n> xi = xi_held;
     if (rp.needs_xi)  // ξ(t) from the true sensed state and the held compensator state z_k
       xi = ctrl.compensator().eval(cs.z, rp.sensed_q(xs), rp.sensed_q_dot(xs), traj(t)).xi;
-    dxdt = rp.rhs(t, xs, u, xi);
+    dxdt = rp.rhs(t, xs, analytic_mode ? mode.tau_a(t) : u, xi);
   };
   for (long k = 0; k <= N; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -175,6 +178,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
     // u_k = actuator(τ_{k−d}), 0 before t_d.
     u = (k >= opt.delay) ? pending[static_cast<std::size_t>((k - opt.delay) % (opt.delay + 1))] : Vec<n>::Zero();
     xi_held = out.xi;
+    if (analytic_mode) mode.restart(t, u);
     const Vec<n> q = P::q_of(x);
     const Vec<n> e = q - d.q_d;
     acc.add(k, e, out.xi, u);
@@ -296,9 +300,13 @@ RunResult<Model::n, Nc, Model::kE> simulate(const Plant<Model>& plant, const Con
   if (!q0.allFinite() || !q0_dot.allFinite())
     throw InputError("initial state (q, q_dot)", format_value(q0) + ", " + format_value(q0_dot), "finite values");
   const bool flex = plant.effects.flexible();
-  if (opt.mode == LoopMode::sampled)
-    return flex ? detail::run_sampled<Model, Nc, Trajectory, true>(plant, ctrl, traj, q0, q0_dot, opt)
-                : detail::run_sampled<Model, Nc, Trajectory, false>(plant, ctrl, traj, q0, q0_dot, opt);
+  if (opt.mode == LoopMode::sampled) {
+    // Mode (a) without joint elasticity is solved exactly between samples (TorquePathSolution),
+    // unless overdamped: then it is integrated as part of the state like elasticity.
+    const bool exact_mode = !plant.effects.elasticity.enabled && TorquePathSolution<Model::n>::applicable(plant.effects.flexible_mode);
+    return flex && !exact_mode ? detail::run_sampled<Model, Nc, Trajectory, true>(plant, ctrl, traj, q0, q0_dot, opt)
+                               : detail::run_sampled<Model, Nc, Trajectory, false>(plant, ctrl, traj, q0, q0_dot, opt);
+  }
   return flex ? detail::run_continuous<Model, Nc, Trajectory, true>(plant, ctrl, traj, q0, q0_dot, opt)
               : detail::run_continuous<Model, Nc, Trajectory, false>(plant, ctrl, traj, q0, q0_dot, opt);
 }

@@ -164,6 +164,45 @@ struct FlexibleMode {
   }
 };
 
+// The exact solution of the mode (a) under a held input u (zero-order hold, 0 <= ζ_f < 1): with
+// y = τ_a − u, σ = ζ_f ω_f, ω_d = ω_f sqrt(1 − ζ_f²), s = t − t0,
+//   y(s) = e^{−σ s} [y0 cos ω_d s + (ẏ0 + σ y0)/ω_d sin ω_d s],
+//   ẏ(s) = e^{−σ s} [ẏ0 cos ω_d s − (σ ẏ0 + ω_f² y0)/ω_d sin ω_d s].
+// The sampled loop uses it when the mode is the only flexible effect: the plant ODE then carries
+// only [q, q̇] and its integrator need not resolve the mode's own states.
+template <int N>
+struct TorquePathSolution {
+  double sigma = 0.0, omega_d = 1.0, omega2 = 1.0;
+  double t0 = 0.0;
+  Vec<N> tau_a0 = Vec<N>::Zero(), tau_a_dot0 = Vec<N>::Zero(), u = Vec<N>::Zero();
+
+  explicit TorquePathSolution(const FlexibleMode& m)
+      : sigma(m.zeta_f * m.omega_f), omega_d(m.omega_f * std::sqrt(1.0 - m.zeta_f * m.zeta_f)), omega2(m.omega_f * m.omega_f) {}
+  static bool applicable(const FlexibleMode& m) noexcept { return m.enabled && m.zeta_f < 1.0; }
+
+  // τ_a(t) and τ̇_a(t) for t >= t0 under the held input u.
+  void at(double t, Vec<N>& tau_a, Vec<N>& tau_a_dot) const noexcept {
+    const double s = t - t0, e = std::exp(-sigma * s), c = std::cos(omega_d * s), sn = std::sin(omega_d * s);
+    const Vec<N> y0 = tau_a0 - u;
+    tau_a = u + e * (c * y0 + (sn / omega_d) * (tau_a_dot0 + sigma * y0));
+    tau_a_dot = e * (c * tau_a_dot0 - (sn / omega_d) * (sigma * tau_a_dot0 + omega2 * y0));
+  }
+  Vec<N> tau_a(double t) const noexcept {
+    Vec<N> a, b;
+    at(t, a, b);
+    return a;
+  }
+  // Move the reference time to t1 (the state is continuous there) and hold a new input.
+  void restart(double t1, const Vec<N>& u_new) noexcept {
+    Vec<N> a, b;
+    at(t1, a, b);
+    t0 = t1;
+    tau_a0 = a;
+    tau_a_dot0 = b;
+    u = u_new;
+  }
+};
+
 // (b) Joint elasticity, a two-mass model per joint: J_m θ̈ = τ_a − K (θ − q) − D (θ̇ − q̇), the link
 //     sees K (θ − q) + D (θ̇ − q̇) as its torque; the sensor is on the motor side (θ).
 template <int N>
