@@ -6,8 +6,9 @@ target_link_libraries(sasmc_scenarios PUBLIC sasmc::core PRIVATE sasmc::warnings
 
 # The scenario parser (src/scenario_toml.cpp) uses toml++ 3. By default it links Debian's shared
 # libtomlplusplus; SASMC_TOML_HEADER_ONLY compiles toml++ into the parser instead (the fuzz build
-# uses it so that the TOML parser itself is instrumented, tests/fuzz/).
-find_package(tomlplusplus REQUIRED)
+# uses it so that the TOML parser itself is instrumented, tests/fuzz/). GLOBAL: other directories
+# (analysis/) link tomlplusplus::tomlplusplus too.
+find_package(tomlplusplus REQUIRED GLOBAL)
 option(SASMC_TOML_HEADER_ONLY "Compile toml++ header-only into sasmc_scenarios" OFF)
 if(SASMC_TOML_HEADER_ONLY)
   get_target_property(sasmc_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)

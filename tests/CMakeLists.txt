@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
+find_package(SQLite3 REQUIRED)
 include(GoogleTest)
 
 add_executable(sasmc_tests
@@ -12,8 +13,11 @@ add_executable(sasmc_tests
   test_closed_loop.cpp
   test_reproduce.cpp
   test_effects.cpp
-  test_scenario_runs.cpp)
-target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json rapidcheck rapidcheck_gtest
+  test_scenario_runs.cpp
+  test_sweep.cpp
+  test_stats.cpp
+  test_store.cpp)
+target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -25,6 +29,8 @@ if(SASMC_EIGEN_NO_MALLOC)
   target_compile_definitions(sasmc_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()
 gtest_discover_tests(sasmc_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+include(scenario_tests.cmake)
 
 # The command line: exit codes and messages (0 ok, 1 a claim or check failed, 2 usage or input error).
 function(sasmc_cli_test name expect_rc regex)
@@ -55,3 +61,9 @@ sasmc_cli_test(run_missing_file 2 "nonexistent.toml" "run|nonexistent.toml")
 sasmc_cli_test(run_bad_scenario 2 "bad_delay.toml:[0-9]+: actuator.delay = -1" "run|${CMAKE_CURRENT_SOURCE_DIR}/scenarios_bad/bad_delay.toml")
 sasmc_cli_test(paper_experiment 0 "PASS  claim 5" "reproduce|paper-experiment")
 sasmc_cli_test(paper_experiment_rejects_sim_options 2 "paper-experiment" "reproduce|paper-experiment|--dt|0.002")
+
+# Sweeps: resume after kill -9 gives exactly the uninterrupted rows.
+add_test(NAME sweep.resume_after_kill
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/resume.toml)
+set_tests_properties(sweep.resume_after_kill PROPERTIES LABELS cli TIMEOUT 300)
+sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_key.toml|--db|/tmp/sasmc_never.db")

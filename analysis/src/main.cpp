@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 #ifndef SASMC_VERSION
@@ -64,6 +67,40 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_file, "Scenario file (TOML), see scenarios/README.md")->required();
   add_output_options(run, ro);
 
+  auto* sw = app.add_subcommand("sweep", "Run a Monte Carlo sweep into a SQLite results store");
+  std::string sweep_file;
+  sasmc::SweepOptions so;
+  sw->add_option("sweep", sweep_file, "Sweep file (TOML), see scenarios/README.md")->required();
+  sw->add_option("--db", so.db_path, "Results store (SQLite) to create, or to continue with --resume")->required();
+  sw->add_flag("--resume", so.resume, "Continue an interrupted sweep in --db (same sweep file and seed)");
+  sw->add_option("--threads", so.threads, "Worker threads (0: all cores)")->capture_default_str();
+  sw->add_option("--batch", so.batch, "Samples per store transaction (0: 16 x threads)")->capture_default_str();
+  sw->add_flag("--quiet", so.quiet, "No progress on stderr");
+
+  auto* sum = app.add_subcommand("summary", "Statistics of a sweep's results store");
+  std::string sum_db;
+  sasmc::SummaryOptions sumo;
+  sum->add_option("db", sum_db, "Results store")->required();
+  sum->add_option("--metrics", sumo.metrics, "Metrics to report")->delimiter(',');
+  sum->add_option("--chatter-threshold", sumo.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
+      ->capture_default_str();
+
+  auto* cmp = app.add_subcommand("compare", "Compare two sweeps' stores; exit 1 on a regression");
+  std::string cmp_old, cmp_new;
+  sasmc::CompareOptions cmpo;
+  cmp->add_option("old", cmp_old, "Older results store")->required();
+  cmp->add_option("new", cmp_new, "Newer results store")->required();
+  cmp->add_option("--metrics", cmpo.metrics, "Metrics to compare")->delimiter(',');
+  cmp->add_option("--alpha", cmpo.alpha, "Significance level of the two-sample test")->capture_default_str();
+  cmp->add_option("--threshold", cmpo.threshold, "Relative median increase that counts as a regression")
+      ->capture_default_str();
+
+  auto* exp = app.add_subcommand("export", "Export a results store as CSV or JSON");
+  std::string exp_db, exp_csv, exp_json;
+  exp->add_option("db", exp_db, "Results store")->required();
+  exp->add_option("--csv", exp_csv, "CSV file to write");
+  exp->add_option("--json", exp_json, "JSON file to write");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,6 +109,25 @@ int main(int argc, char** argv) {
   }
   try {
     if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
+    if (sw->parsed()) {
+      const auto r = sasmc::run_sweep(sasmc::load_sweep(sweep_file), so, std::cerr);
+      std::cout << "sweep " << sweep_file << " -> " << so.db_path << ": " << r.samples_run << " samples run, "
+                << r.samples_skipped << " already in the store; results ok " << r.ok << ", diverged "
+                << r.diverged << ", failed " << r.failed << "; " << r.wall_seconds << " s, "
+                << (r.wall_seconds > 0 ? static_cast<double>(r.samples_run) / r.wall_seconds : 0.0)
+                << " samples/s\n";
+      return 0;
+    }
+    if (sum->parsed()) return sasmc::summary_command(sum_db, sumo, std::cout);
+    if (cmp->parsed()) return sasmc::compare_command(cmp_old, cmp_new, cmpo, std::cout);
+    if (exp->parsed()) {
+      if (exp_csv.empty() && exp_json.empty())
+        throw sasmc::InputError("export", "(no output)", "--csv FILE and/or --json FILE");
+      const auto store = sasmc::ResultStore::open(exp_db);
+      if (!exp_csv.empty()) store.export_csv(exp_csv);
+      if (!exp_json.empty()) store.export_json(exp_json);
+      return 0;
+    }
     o.sim.integrator.stepper = sasmc::parse_stepper("--stepper", stepper);
     o.sim.mode = sasmc::parse_loop_mode("--mode", mode);
     if (which == "paper-experiment") {

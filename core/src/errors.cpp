@@ -5,7 +5,8 @@
 namespace sasmc {
 
 InputError::InputError(const std::string& field, const std::string& value, const std::string& expected)
-    : std::invalid_argument(field + " = " + value + ": expected " + expected), field_(field) {}
+    : std::invalid_argument(field + " = " + value + ": expected " + expected), field_(field), value_(value),
+      expected_(expected) {}
 
 std::string format_value(double v) {
   std::ostringstream os;

@@ -1064,6 +1064,11 @@ class Parser {
 
 Scenario parse_scenario(const std::string& text, const std::string& path) { return Parser(path).parse(text); }
 
+void check_toml_text(const std::string& text, const std::string& path) {
+  if (const AsciiProblem bad = non_ascii_outside_strings(text); bad.line > 0)
+    throw InputError(path + ":" + std::to_string(bad.line) + ": TOML syntax", "(invalid)", std::string("valid TOML: ") + bad.what);
+}
+
 Scenario load_scenario(const std::string& path) {
   auto cannot = [&](const std::string& why) -> ScenarioFileError {
     return ScenarioFileError(path, "(cannot open)", "a readable scenario file (" + why + ")",

@@ -297,6 +297,9 @@ RunResult<Model::n, Nc, Model::kE> simulate(const Plant<Model>& plant, const Con
                                             const Trajectory& traj, const Vec<Model::n>& q0,
                                             const Vec<Model::n>& q0_dot, const SimOptions& opt) {
   opt.validate();
+  if (plant.effects.payload_step && plant.effects.payload_step->time > opt.T_f)
+    throw InputError("payload_step.time", format_value(plant.effects.payload_step->time),
+                     "a time within the run (<= T_f = " + format_value(opt.T_f) + " s)");
   if (!q0.allFinite() || !q0_dot.allFinite())
     throw InputError("initial state (q, q_dot)", format_value(q0) + ", " + format_value(q0_dot), "finite values");
   const bool flex = plant.effects.flexible();

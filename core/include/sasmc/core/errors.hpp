@@ -15,9 +15,11 @@ class InputError : public std::invalid_argument {
  public:
   InputError(const std::string& field, const std::string& value, const std::string& expected);
   const std::string& field() const noexcept { return field_; }
+  const std::string& value() const noexcept { return value_; }
+  const std::string& expected() const noexcept { return expected_; }
 
  private:
-  std::string field_;
+  std::string field_, value_, expected_;
 };
 
 // Format a scalar or Eigen matrix for an error message (full precision, rows in brackets).

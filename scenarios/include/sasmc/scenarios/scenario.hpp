@@ -48,4 +48,9 @@ Scenario load_scenario(const std::string& path);
 // The same from text (path is used in messages only).
 Scenario parse_scenario(const std::string& text, const std::string& path);
 
+// For other TOML readers (sweep files): rejects, as "PATH:LINE: TOML syntax", the text toml++ 3.3
+// mishandles (non-ASCII outside strings and comments; see scenarios/README.md). Call before
+// toml::parse.
+void check_toml_text(const std::string& text, const std::string& path);
+
 }  // namespace sasmc

@@ -1,0 +1,86 @@
+// The results store of a sweep: one SQLite file (libsqlite3), WAL mode, batched transactions.
+// Tables (see the schema in store.cpp):
+//   run      the one run: sweep file text and hash, seed, sasmc version, start/end, status,
+//            total samples, controllers and parameter names
+//   samples  (sample index, parameter values)
+//   results  (sample, controller, status ok/diverged/failed, t_end, reason)
+//   metrics  (sample, controller, metric name, value)
+// A batch (samples with all their results and metrics) is committed in one transaction, so after
+// a crash or kill -9 at any moment the file holds whole samples only; completed_samples() tells a
+// resumed run what to skip.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sasmc {
+
+struct RunInfo {
+  std::string sweep_text;        // the sweep file, verbatim
+  std::string sweep_hash;        // hex digest of sweep_text
+  std::uint64_t seed = 0;
+  std::string sasmc_version;
+  long n_samples = 0;            // total samples of the sweep
+  std::vector<std::string> controllers;  // in sweep order
+  std::vector<std::string> parameters;   // varied parameter names, in sweep order
+  // Filled by the store:
+  std::string started_at, finished_at;   // ISO 8601 UTC
+  std::string status;                    // "running", "complete", "interrupted"
+};
+
+struct SampleRow {
+  long index = 0;
+  std::vector<double> params;    // one value per RunInfo::parameters entry
+};
+
+struct ResultRow {
+  long sample = 0;
+  std::string controller;
+  std::string status;            // "ok", "diverged", "failed"
+  double t_end = 0.0;
+  std::string reason;
+  std::vector<std::pair<std::string, double>> metrics;  // NaN stored as NULL
+};
+
+class ResultStore {
+ public:
+  // A new store; throws InputError naming the path if it exists or cannot be created.
+  static ResultStore create(const std::string& path, const RunInfo& info);
+  // An existing store (resume, summary, compare, export); throws InputError naming the path if it
+  // is missing or not a sasmc store.
+  static ResultStore open(const std::string& path);
+
+  ResultStore(ResultStore&&) noexcept;
+  ResultStore& operator=(ResultStore&&) noexcept;
+  ~ResultStore();
+
+  RunInfo run_info() const;
+  std::vector<long> completed_samples() const;  // sorted
+  // One transaction: the samples and all their results and metrics. A sample already present is
+  // an error (InputError naming the sample).
+  void write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results);
+  void set_status(const std::string& status);  // also sets finished_at for "complete"
+
+  std::vector<SampleRow> samples() const;       // by index
+  std::vector<ResultRow> results() const;       // by (sample, controller order of RunInfo)
+
+  // Exports: CSV with one row per (sample, controller): sample, the parameters, controller,
+  // status, t_end, reason, then one column per metric name (sorted); JSON {run: {...},
+  // rows: [{sample, params: {name: value}, controller, status, t_end, reason, metrics: {...}}]}.
+  void export_csv(const std::string& path) const;
+  void export_json(const std::string& path) const;
+
+ private:
+  struct Impl;
+  explicit ResultStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Hex SHA-256 would need a crypto library; a 64-bit FNV-1a/SplitMix digest is enough to tell sweep
+// files apart (it is not a security property). 16 hex digits.
+std::string digest_hex(const std::string& text);
+
+}  // namespace sasmc

@@ -1,0 +1,86 @@
+// Monte Carlo sweeps: a sweep file (TOML) names a base scenario, the parameters to vary with
+// their distributions, the design, the number of samples, the controllers and the seed. The engine
+// runs samples in parallel (oneTBB) and writes them to a ResultStore in sample order, so the
+// stored rows are bit-identical for any thread count and resume after an interruption.
+//
+// Sample i's random streams derive from (seed, i, stream name) (core/random.hpp): the design point
+// ("design/<param>"), sensor noise and random disturbances (the scenario's effects with
+// seed = sweep seed, sample = i). All controllers of a sample see the same plant, noise and
+// disturbance realisation (common random numbers).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/scenarios/paper_sim.hpp"
+
+namespace sasmc {
+
+enum class Distribution { fixed, uniform, normal, truncated_normal, log_uniform, choice, grid };
+enum class Design { random, lhs, sobol, grid };
+
+struct SweepParameter {
+  std::string name;  // one of sweep_parameter_names()
+  Distribution distribution = Distribution::fixed;
+  double value = 0, low = 0, high = 1, mean = 0, sd = 1;
+  std::vector<double> values;  // choice, grid
+  int line = 0;                // in the sweep file, for messages
+};
+
+struct Sweep {
+  std::string path, text;      // the file and its verbatim text
+  std::string name;
+  std::string base_path;       // the base scenario (resolved against the sweep file's folder)
+  Scenario base;
+  long samples = 0;            // for grid: the product of the grid sizes
+  Design design = Design::random;
+  std::uint64_t seed = 0;
+  std::vector<std::string> controllers;  // names from the base scenario
+  std::vector<SweepParameter> parameters;
+};
+
+// The parameters a sweep may vary, with what each sets:
+//   payload [kg]            true m_p of the plant
+//   m_p_hat0 [kg]           initial payload estimate of every controller
+//   h_f [N·m]               the controllers' bound on ‖f̃‖
+//   rho [-]                 a worst-case disturbance ‖f̃‖ = ρ h_f opposing ξ (added if absent)
+//   noise_std [rad]         sensor noise on both joints
+//   omega_f [rad/s]         torque-path mode frequency (enables the mode)
+//   zeta_f [-]              torque-path mode damping (enables the mode)
+//   friction_scale [-]      multiplies the scenario's F_v and F_c
+//   velocity_cutoff_hz [Hz] the velocity filter's cutoff
+const std::vector<std::string>& sweep_parameter_names();
+
+// Parse and validate; errors are InputError "FILE:LINE: key = value: expected ...".
+Sweep load_sweep(const std::string& path);
+Sweep parse_sweep(const std::string& text, const std::string& path);
+
+// Parameter values of sample i (in Sweep::parameters order).
+std::vector<double> sample_point(const Sweep& s, long i);
+// The run set-up of sample i: the base scenario with the values applied; throws InputError when a
+// value is not admissible (the engine records that sample as "failed").
+RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values);
+
+struct SweepOptions {
+  std::string db_path;
+  bool resume = false;
+  int threads = 0;               // 0: oneTBB's default
+  long batch = 0;                // samples per transaction; 0: 16 × threads
+  bool quiet = false;
+  long shard_index = 0, shard_count = 1;  // reserved for the cluster issue
+};
+
+struct SweepReport {
+  long samples_run = 0, samples_skipped = 0;
+  double wall_seconds = 0;
+  long ok = 0, diverged = 0, failed = 0;  // results (sample × controller)
+};
+
+// Runs the sweep into the store (creates it, or resumes it), with progress on `progress`.
+SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress);
+
+}  // namespace sasmc

@@ -1,0 +1,369 @@
+// Statistics for Monte Carlo sweeps (see stats.hpp). Distribution functions come from Boost.Math
+// (beta quantiles for Clopper–Pearson, the standard normal for z-tests); randomness only from the
+// counter-based sasmc::RandomStream, so every result is a pure function of its arguments.
+#include "sasmc/analysis/stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/normal.hpp>
+
+#include "sasmc/core/errors.hpp"
+#include "sasmc/core/random.hpp"
+
+namespace sasmc::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double to_d(std::size_t v) { return static_cast<double>(v); }
+
+void require_nonempty(const std::string& field, const std::vector<double>& x) {
+  if (x.empty()) throw InputError(field, "[] (empty)", "a non-empty sample");
+}
+
+void require_all_finite(const std::string& field, const std::vector<double>& x) {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw InputError(field + "[" + std::to_string(i) + "]", format_value(x[i]), "a finite number");
+}
+
+void require_same_length(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size())
+    throw InputError("y", "a vector of length " + std::to_string(y.size()),
+                     "the length of x (" + std::to_string(x.size()) + ")");
+}
+
+// Non-empty, finite, equal-length pairs.
+void require_pairs(const std::vector<double>& x, const std::vector<double>& y) {
+  require_nonempty("x", x);
+  require_same_length(x, y);
+  require_all_finite("x", x);
+  require_all_finite("y", y);
+}
+
+void require_level(double level) {
+  if (!(std::isfinite(level) && level > 0.0 && level < 1.0))
+    throw InputError("level", format_value(level), "a number in (0, 1)");
+}
+
+// Type-7 quantile of an already sorted, non-empty sample.
+double quantile_sorted(const std::vector<double>& s, double p) {
+  const double h = to_d(s.size() - 1) * p;
+  const double fl = std::floor(h);
+  const auto lo = static_cast<std::size_t>(fl);
+  if (lo + 1 >= s.size()) return s.back();
+  return s[lo] + (h - fl) * (s[lo + 1] - s[lo]);
+}
+
+// Median (type 7) of a non-empty sample, reordering it.
+double median_inplace(std::vector<double>& v) {
+  const std::size_t n = v.size();
+  const std::size_t mid = (n - 1) / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  const double a = v[mid];
+  if (n % 2 == 1) return a;
+  const double b = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(mid + 1), v.end());
+  return a + 0.5 * (b - a);
+}
+
+// Mid-ranks (1-based) of v; `tie_term` receives sum over tie groups of (t^3 - t).
+std::vector<double> midranks(const std::vector<double>& v, double* tie_term = nullptr) {
+  const std::size_t n = v.size();
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(n);
+  double ties = 0.0;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    while (j < n && v[idx[j]] == v[idx[i]]) ++j;
+    const double rank = 0.5 * (to_d(i + 1) + to_d(j));  // mean of ranks i+1 .. j
+    for (std::size_t k = i; k < j; ++k) r[idx[k]] = rank;
+    const double t = to_d(j - i);
+    ties += t * t * t - t;
+    i = j;
+  }
+  if (tie_term) *tie_term = ties;
+  return r;
+}
+
+// Two-sided p-value of a normal score (already continuity-corrected).
+double two_sided_normal_p(double z) {
+  const boost::math::normal_distribution<double> N01(0.0, 1.0);
+  return std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(N01, std::fabs(z))));
+}
+
+// Two-sided exact p-value from a null frequency table counts[s] (s = 0..max) of an integer
+// statistic symmetric about its mean: 2 min(P(S <= s_obs), P(S >= s_obs)), capped at 1 (R's rule).
+double two_sided_exact_p(const std::vector<double>& counts, std::size_t s_obs) {
+  double total = 0.0, le = 0.0, ge = 0.0;
+  for (std::size_t s = 0; s < counts.size(); ++s) {
+    total += counts[s];
+    if (s <= s_obs) le += counts[s];
+    if (s >= s_obs) ge += counts[s];
+  }
+  return std::min(1.0, 2.0 * std::min(le, ge) / total);
+}
+
+}  // namespace
+
+double quantile(std::vector<double> x, double p) {
+  require_nonempty("x", x);
+  if (!(p >= 0.0 && p <= 1.0)) throw InputError("p", format_value(p), "a number in [0, 1]");
+  require_all_finite("x", x);
+  const double h = to_d(x.size() - 1) * p;
+  const double fl = std::floor(h);
+  const auto lo = static_cast<std::size_t>(fl);
+  const auto lo_it = x.begin() + static_cast<std::ptrdiff_t>(lo);
+  std::nth_element(x.begin(), lo_it, x.end());
+  const double a = *lo_it;
+  if (lo + 1 >= x.size() || h == fl) return a;
+  const double b = *std::min_element(lo_it + 1, x.end());
+  return a + (h - fl) * (b - a);
+}
+
+Summary summarize(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed) {
+  require_nonempty("x", x);
+  require_all_finite("x", x);
+  require_level(level);
+  if (n_boot < 1) throw InputError("n_boot", std::to_string(n_boot), "an integer >= 1");
+
+  Summary s;
+  const std::size_t n = x.size();
+  s.n = n;
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  // Two-pass mean and variance.
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  s.mean = sum / to_d(n);
+  if (n > 1) {
+    double ss = 0.0;
+    for (double v : x) ss += (v - s.mean) * (v - s.mean);
+    s.sd = std::sqrt(ss / to_d(n - 1));
+  }
+  s.p5 = quantile_sorted(sorted, 0.05);
+  s.p50 = quantile_sorted(sorted, 0.50);
+  s.p95 = quantile_sorted(sorted, 0.95);
+  s.p99 = quantile_sorted(sorted, 0.99);
+  s.max = sorted.back();
+
+  // Percentile bootstrap of the median: resample b, element i uses draw b·n + i of the stream.
+  const RandomStream rs(seed, 0, "bootstrap");
+  std::vector<double> medians(static_cast<std::size_t>(n_boot));
+  std::vector<double> res(n);
+  const double nd = to_d(n);
+  for (std::size_t b = 0; b < medians.size(); ++b) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = rs.uniform(static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(n) + i);
+      const auto j = std::min(static_cast<std::size_t>(u * nd), n - 1);
+      res[i] = sorted[j];
+    }
+    medians[b] = median_inplace(res);
+  }
+  std::sort(medians.begin(), medians.end());
+  const double alpha = 1.0 - level;
+  s.median_ci = {quantile_sorted(medians, 0.5 * alpha), quantile_sorted(medians, 1.0 - 0.5 * alpha)};
+  return s;
+}
+
+Interval clopper_pearson(std::size_t k, std::size_t n, double level) {
+  if (k > n) throw InputError("k", std::to_string(k), "k <= n (n = " + std::to_string(n) + ")");
+  require_level(level);
+  if (n == 0) return {0.0, 1.0};  // no trials: no information
+  const double alpha = 1.0 - level;
+  const double kd = to_d(k), nd = to_d(n);
+  Interval ci{0.0, 1.0};
+  if (k > 0) ci.lo = boost::math::quantile(boost::math::beta_distribution<double>(kd, nd - kd + 1.0), 0.5 * alpha);
+  if (k < n)
+    ci.hi = boost::math::quantile(boost::math::beta_distribution<double>(kd + 1.0, nd - kd), 1.0 - 0.5 * alpha);
+  return ci;
+}
+
+WilcoxonResult wilcoxon_signed_rank(const std::vector<double>& x, const std::vector<double>& y) {
+  require_pairs(x, y);
+  std::vector<double> d;
+  d.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double di = x[i] - y[i];
+    if (!std::isfinite(di))
+      throw InputError("x[" + std::to_string(i) + "] - y[" + std::to_string(i) + "]", format_value(di),
+                       "a finite difference");
+    if (di != 0.0) d.push_back(di);
+  }
+  WilcoxonResult r;
+  r.n = d.size();
+  if (r.n == 0) return r;  // every pair tied: no evidence, p = 1
+  std::vector<double> ad(r.n);
+  for (std::size_t i = 0; i < r.n; ++i) ad[i] = std::fabs(d[i]);
+  double tie_term = 0.0;
+  const std::vector<double> rk = midranks(ad, &tie_term);
+  for (std::size_t i = 0; i < r.n; ++i)
+    if (d[i] > 0.0) r.w_plus += rk[i];
+
+  const double nd = to_d(r.n);
+  if (r.n <= 25 && tie_term == 0.0) {
+    // Null distribution of W+ = sum of a random subset of {1..n}: subset-sum counts.
+    const std::size_t max_sum = r.n * (r.n + 1) / 2;
+    std::vector<double> counts(max_sum + 1, 0.0);
+    counts[0] = 1.0;
+    for (std::size_t k = 1; k <= r.n; ++k)
+      for (std::size_t s = max_sum; s >= k; --s) counts[s] += counts[s - k];
+    r.exact = true;
+    r.p_value = two_sided_exact_p(counts, static_cast<std::size_t>(std::llround(r.w_plus)));
+    return r;
+  }
+  const double mean = nd * (nd + 1.0) / 4.0;
+  const double var = nd * (nd + 1.0) * (2.0 * nd + 1.0) / 24.0 - tie_term / 48.0;
+  const double diff = r.w_plus - mean;
+  const double corr = diff > 0.0 ? 0.5 : (diff < 0.0 ? -0.5 : 0.0);
+  r.z = (diff - corr) / std::sqrt(var);
+  r.p_value = two_sided_normal_p(r.z);
+  return r;
+}
+
+WinRate win_rate(const std::vector<double>& x, const std::vector<double>& y, double level) {
+  require_pairs(x, y);
+  require_level(level);
+  WinRate w;
+  w.n = x.size();
+  for (std::size_t i = 0; i < w.n; ++i) {
+    if (x[i] < y[i]) ++w.wins;
+    else if (x[i] == y[i]) ++w.ties;
+  }
+  w.rate = (to_d(w.wins) + 0.5 * to_d(w.ties)) / to_d(w.n);
+  w.ci = clopper_pearson(w.wins, w.n - w.ties, level);
+  return w;
+}
+
+double median_paired_ratio(const std::vector<double>& x, const std::vector<double>& y) {
+  require_pairs(x, y);
+  std::vector<double> r;
+  r.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (y[i] != 0.0) r.push_back(x[i] / y[i]);
+  if (r.empty()) return kNaN;
+  return median_inplace(r);
+}
+
+double spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  require_pairs(x, y);
+  const std::vector<double> rx = midranks(x), ry = midranks(y);
+  const double mean = (to_d(x.size()) + 1.0) / 2.0;  // mid-ranks always average (n + 1) / 2
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double a = rx[i] - mean, b = ry[i] - mean;
+    sxy += a * b;
+    sxx += a * a;
+    syy += b * b;
+  }
+  if (sxx == 0.0 || syy == 0.0) return kNaN;
+  return std::clamp(sxy / std::sqrt(sxx * syy), -1.0, 1.0);
+}
+
+double sobol_first_order(const std::vector<double>& xi, const std::vector<double>& y, int bins) {
+  require_nonempty("xi", xi);
+  if (xi.size() != y.size())
+    throw InputError("y", "a vector of length " + std::to_string(y.size()),
+                     "the length of xi (" + std::to_string(xi.size()) + ")");
+  require_all_finite("xi", xi);
+  require_all_finite("y", y);
+  const std::size_t n = xi.size();
+  if (n < 2) throw InputError("xi", "a sample of size 1", "at least 2 samples");
+  if (bins < 0 || static_cast<std::size_t>(bins) >= n)
+    throw InputError("bins", std::to_string(bins),
+                     "0 (sqrt(n)) or an integer in [1, n - 1] (n = " + std::to_string(n) + ")");
+  std::size_t B = static_cast<std::size_t>(bins);
+  if (B == 0) B = std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(std::sqrt(to_d(n)))), 1, n - 1);
+
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return xi[a] < xi[b]; });
+
+  double ybar = 0.0;
+  for (double v : y) ybar += v;
+  ybar /= to_d(n);
+  double sst = 0.0;
+  for (double v : y) sst += (v - ybar) * (v - ybar);
+  if (sst == 0.0) return kNaN;  // constant output: the index is undefined
+
+  // Equal-count bins in the order of xi; a boundary never splits a run of tied xi values.
+  double ssb = 0.0, ssw = 0.0;
+  std::size_t groups = 0;
+  std::size_t start = 0;
+  for (std::size_t b = 1; b <= B && start < n; ++b) {
+    std::size_t end = b == B ? n : std::max(start + 1, (b * n) / B);
+    while (end < n && xi[idx[end]] == xi[idx[end - 1]]) ++end;
+    double m = 0.0;
+    for (std::size_t k = start; k < end; ++k) m += y[idx[k]];
+    const double cnt = to_d(end - start);
+    m /= cnt;
+    for (std::size_t k = start; k < end; ++k) ssw += (y[idx[k]] - m) * (y[idx[k]] - m);
+    ssb += cnt * (m - ybar) * (m - ybar);
+    ++groups;
+    start = end;
+  }
+  // Under no effect, E[SSB] = (G − 1) σ²_within; subtract that with σ² estimated by SSW / (n − G).
+  const double g = to_d(groups);
+  const double bias = groups > 1 && n > groups ? (g - 1.0) * ssw / (to_d(n) - g) : 0.0;
+  return std::clamp((ssb - bias) / sst, 0.0, 1.0);
+}
+
+TwoSampleResult mann_whitney(const std::vector<double>& a, const std::vector<double>& b) {
+  require_nonempty("a", a);
+  require_nonempty("b", b);
+  require_all_finite("a", a);
+  require_all_finite("b", b);
+  const std::size_t na = a.size(), nb = b.size(), N = na + nb;
+  std::vector<double> all(a);
+  all.insert(all.end(), b.begin(), b.end());
+  double tie_term = 0.0;
+  const std::vector<double> rk = midranks(all, &tie_term);
+  double ra = 0.0;
+  for (std::size_t i = 0; i < na; ++i) ra += rk[i];
+
+  TwoSampleResult r;
+  const double nad = to_d(na), nbd = to_d(nb), Nd = to_d(N);
+  r.u = ra - nad * (nad + 1.0) / 2.0;  // #{a_i > b_j} + ½ #{a_i = b_j}
+  r.cliffs_delta = 1.0 - 2.0 * r.u / (nad * nbd);
+
+  if (na <= 20 && nb <= 20 && tie_term == 0.0) {
+    // Null distribution of the rank sum of a: w[j][s] = #subsets of j ranks with sum s.
+    const std::size_t max_sum = N * (N + 1) / 2;
+    std::vector<std::vector<double>> w(na + 1, std::vector<double>(max_sum + 1, 0.0));
+    w[0][0] = 1.0;
+    for (std::size_t rank = 1; rank <= N; ++rank)
+      for (std::size_t j = std::min(rank, na); j >= 1; --j)
+        for (std::size_t s = max_sum; s >= rank; --s) w[j][s] += w[j - 1][s - rank];
+    // Counts of U = S − na(na+1)/2, u = 0 .. na·nb.
+    const std::size_t off = na * (na + 1) / 2;
+    std::vector<double> counts(na * nb + 1, 0.0);
+    for (std::size_t u = 0; u < counts.size(); ++u) counts[u] = w[na][u + off];
+    r.exact = true;
+    r.p_value = two_sided_exact_p(counts, static_cast<std::size_t>(std::llround(r.u)));
+  } else {
+    const double sigma2 = nad * nbd / 12.0 * ((Nd + 1.0) - tie_term / (Nd * (Nd - 1.0)));
+    const double diff = r.u - nad * nbd / 2.0;
+    if (sigma2 > 0.0) {
+      const double corr = diff > 0.0 ? 0.5 : (diff < 0.0 ? -0.5 : 0.0);
+      r.p_value = two_sided_normal_p((diff - corr) / std::sqrt(sigma2));
+    } else {
+      r.p_value = 1.0;  // every value tied: no evidence of a shift
+    }
+  }
+
+  std::vector<double> ca(a), cb(b);
+  const double ma = median_inplace(ca), mb = median_inplace(cb);
+  r.median_shift = mb - ma;
+  if (ma != 0.0) r.relative_shift = r.median_shift / std::fabs(ma);
+  else if (r.median_shift != 0.0) r.relative_shift = std::copysign(std::numeric_limits<double>::infinity(), r.median_shift);
+  else r.relative_shift = 0.0;
+  return r;
+}
+
+}  // namespace sasmc::stats

@@ -1,0 +1,204 @@
+#include "sasmc/analysis/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <ostream>
+#include <set>
+
+#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/core/errors.hpp"
+
+namespace sasmc {
+namespace {
+
+// controller → metric → (sample → value), ok runs only; plus status counts.
+struct Table {
+  RunInfo info;
+  std::vector<SampleRow> samples;
+  std::map<std::string, std::map<std::string, std::map<long, double>>> values;
+  std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
+  std::map<std::string, long> runs;
+};
+
+Table load(const std::string& db) {
+  const ResultStore st = ResultStore::open(db);
+  Table t;
+  t.info = st.run_info();
+  t.samples = st.samples();
+  for (const auto& r : st.results()) {
+    ++t.runs[r.controller];
+    ++t.status[r.controller][r.status];
+    if (r.status != "ok") continue;
+    for (const auto& [k, v] : r.metrics)
+      if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
+  }
+  return t;
+}
+
+std::vector<double> column(const std::map<long, double>& m) {
+  std::vector<double> v;
+  for (const auto& [i, x] : m) v.push_back(x);
+  return v;
+}
+
+void check_metrics(const Table& t, const std::vector<std::string>& metrics, const std::string& db) {
+  std::set<std::string> known;
+  for (const auto& [c, mm] : t.values)
+    for (const auto& [k, v] : mm) known.insert(k);
+  for (const auto& m : metrics)
+    if (!known.empty() && !known.count(m)) {
+      std::string all;
+      for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+      throw InputError("--metrics", "\"" + m + "\"", "a metric of " + db + ": " + all);
+    }
+}
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out) {
+  const Table t = load(db);
+  check_metrics(t, o.metrics, db);
+  char line[512];
+  out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "
+      << t.samples.size() << "/" << t.info.n_samples << " samples, status " << t.info.status << "\n";
+
+  out << "\nPer controller and metric (runs with status ok):\n";
+  std::snprintf(line, sizeof line, "%-12s %-8s %6s %10s %10s %10s %10s %10s %10s %10s  %s\n", "controller", "metric", "n",
+                "mean", "sd", "p5", "p50", "p95", "p99", "max", "median CI");
+  out << line;
+  for (const auto& c : t.info.controllers) {
+    auto it = t.values.find(c);
+    if (it == t.values.end()) continue;
+    for (const auto& m : o.metrics) {
+      auto jt = it->second.find(m);
+      if (jt == it->second.end() || jt->second.empty()) continue;
+      const auto s = stats::summarize(column(jt->second), o.level, o.bootstrap, t.info.seed);
+      std::snprintf(line, sizeof line, "%-12s %-8s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  [%.4g, %.4g]\n",
+                    c.c_str(), m.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, s.median_ci.lo,
+                    s.median_ci.hi);
+      out << line;
+    }
+  }
+
+  out << "\nRates (Clopper-Pearson " << g(100 * o.level) << "% intervals; chatter: max_i L[du_i] > "
+      << g(o.chatter_threshold) << " N*m):\n";
+  for (const auto& c : t.info.controllers) {
+    const long n = t.runs.count(c) ? t.runs.at(c) : 0;
+    if (n == 0) continue;
+    auto count = [&](const char* st) {
+      auto it = t.status.find(c);
+      if (it == t.status.end()) return 0L;
+      auto jt = it->second.find(st);
+      return jt == it->second.end() ? 0L : jt->second;
+    };
+    long chatter = 0;
+    if (t.values.count(c)) {
+      const auto& mm = t.values.at(c);
+      std::map<long, double> worst;
+      for (const char* k : {"Ldu[1]", "Ldu[2]"})
+        if (mm.count(k))
+          for (const auto& [i, v] : mm.at(k)) worst[i] = std::max(worst[i], v);
+      for (const auto& [i, v] : worst) chatter += v > o.chatter_threshold;
+    }
+    const auto un = static_cast<std::size_t>(n);
+    for (const auto& [label, k] : {std::pair<const char*, long>{"diverged", count("diverged")},
+                                   {"failed", count("failed")}, {"chatter", chatter}}) {
+      const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), un, o.level);
+      std::snprintf(line, sizeof line, "%-12s %-9s %6ld/%-6ld = %7.4f  [%.4f, %.4f]\n", c.c_str(), label, k, n,
+                    static_cast<double>(k) / static_cast<double>(n), ci.lo, ci.hi);
+      out << line;
+    }
+  }
+
+  out << "\nPaired comparisons on common samples (win: smaller; Wilcoxon signed-rank, two-sided):\n";
+  const auto& cs = t.info.controllers;
+  for (std::size_t a = 0; a < cs.size(); ++a)
+    for (std::size_t b = a + 1; b < cs.size(); ++b)
+      for (const auto& m : o.metrics) {
+        if (!t.values.count(cs[a]) || !t.values.count(cs[b])) continue;
+        const auto& A = t.values.at(cs[a]);
+        const auto& B = t.values.at(cs[b]);
+        if (!A.count(m) || !B.count(m)) continue;
+        std::vector<double> x, y;
+        for (const auto& [i, v] : A.at(m))
+          if (B.at(m).count(i)) { x.push_back(v); y.push_back(B.at(m).at(i)); }
+        if (x.size() < 2) continue;
+        const auto w = stats::win_rate(x, y, o.level);
+        const auto wt = stats::wilcoxon_signed_rank(x, y);
+        std::snprintf(line, sizeof line, "%-12s vs %-12s %-8s n=%-6zu win %.3f [%.3f, %.3f]  median ratio %.4g  p=%.3g\n",
+                      cs[a].c_str(), cs[b].c_str(), m.c_str(), x.size(), w.rate, w.ci.lo, w.ci.hi,
+                      stats::median_paired_ratio(x, y), wt.p_value);
+        out << line;
+      }
+
+  if (!t.info.parameters.empty()) {
+    out << "\nSensitivity (Spearman rank correlation; first-order Sobol index by binning):\n";
+    for (const auto& c : cs) {
+      if (!t.values.count(c)) continue;
+      for (const auto& m : o.metrics) {
+        if (!t.values.at(c).count(m)) continue;
+        const auto& col = t.values.at(c).at(m);
+        for (std::size_t p = 0; p < t.info.parameters.size(); ++p) {
+          std::vector<double> x, y;
+          for (const auto& s : t.samples)
+            if (col.count(s.index)) { x.push_back(s.params[p]); y.push_back(col.at(s.index)); }
+          if (x.size() < 10) continue;
+          const double rho = stats::spearman(x, y);
+          const double s1 = stats::sobol_first_order(x, y);
+          std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman %+.3f  S1 %.3f\n", c.c_str(), m.c_str(),
+                        t.info.parameters[p].c_str(), rho, s1);
+          out << line;
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+int compare_command(const std::string& old_db, const std::string& new_db, const CompareOptions& o, std::ostream& out) {
+  require_positive("--alpha", o.alpha);
+  require_nonnegative("--threshold", o.threshold);
+  const Table a = load(old_db), b = load(new_db);
+  check_metrics(a, o.metrics, old_db);
+  check_metrics(b, o.metrics, new_db);
+  char line[512];
+  out << "sasmc compare " << old_db << " -> " << new_db << " (Mann-Whitney two-sided, alpha " << g(o.alpha)
+      << "; regression: median up by > " << g(100 * o.threshold) << "% and significant)\n";
+  std::snprintf(line, sizeof line, "%-12s %-8s %7s %7s %11s %11s %9s %8s %10s  %s\n", "controller", "metric", "n_old",
+                "n_new", "med_old", "med_new", "shift", "delta", "p", "verdict");
+  out << line;
+  int regressions = 0;
+  for (const auto& c : b.info.controllers) {
+    if (!a.values.count(c) || !b.values.count(c)) {
+      out << c << ": not in both stores\n";
+      continue;
+    }
+    for (const auto& m : o.metrics) {
+      if (!a.values.at(c).count(m) || !b.values.at(c).count(m)) continue;
+      const auto x = column(a.values.at(c).at(m)), y = column(b.values.at(c).at(m));
+      if (x.size() < 2 || y.size() < 2) continue;
+      const auto r = stats::mann_whitney(x, y);
+      const bool regression = r.p_value < o.alpha && r.relative_shift > o.threshold;
+      const bool improvement = r.p_value < o.alpha && r.relative_shift < -o.threshold;
+      regressions += regression;
+      std::snprintf(line, sizeof line, "%-12s %-8s %7zu %7zu %11.4g %11.4g %+8.1f%% %+8.3f %10.3g  %s\n", c.c_str(),
+                    m.c_str(), x.size(), y.size(), stats::quantile(x, 0.5), stats::quantile(y, 0.5),
+                    100 * r.relative_shift, r.cliffs_delta, r.p_value,
+                    regression ? "REGRESSION" : improvement ? "improved" : "same");
+      out << line;
+    }
+  }
+  out << (regressions ? std::to_string(regressions) + " regression(s)\n" : std::string("no regression\n"));
+  return regressions ? 1 : 0;
+}
+
+}  // namespace sasmc

@@ -1,0 +1,176 @@
+// The sweep engine (sweep.hpp): oneTBB-parallel over the samples of a block, then one store
+// transaction per block in sample order, so the store's rows do not depend on the thread count;
+// a resumed run skips the samples the store already holds.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include <unistd.h>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/errors.hpp"
+
+#ifndef SASMC_VERSION
+#define SASMC_VERSION "unknown"
+#endif
+
+namespace sasmc {
+namespace {
+
+struct SampleOutcome {
+  SampleRow sample;
+  std::vector<ResultRow> results;
+};
+
+SampleOutcome run_sample(const Sweep& s, long i) {
+  SampleOutcome out;
+  out.sample.index = i;
+  out.sample.params = sample_point(s, i);
+  auto failed_all = [&](const std::string& why) {
+    for (const auto& name : s.controllers) {
+      ResultRow r;
+      r.sample = i;
+      r.controller = name;
+      r.status = "failed";
+      r.t_end = 0.0;
+      r.reason = why;
+      for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
+      out.results.push_back(std::move(r));
+    }
+  };
+  RunSetup setup;
+  try {
+    setup = sample_setup(s, i, out.sample.params);
+  } catch (const std::exception& e) {
+    failed_all(std::string("inadmissible sample: ") + e.what());
+    return out;
+  }
+  for (const auto& c : setup.cases) {
+    ResultRow r;
+    r.sample = i;
+    r.controller = c.name;
+    try {
+      const auto run = run_case(setup, c, setup.options);
+      r.status = run.status == RunStatus::ok ? "ok" : run.status == RunStatus::diverged ? "diverged" : "failed";
+      r.t_end = run.t_end;
+      r.reason = run.reason;
+      for (const auto& [k, v] : flatten(run.indices)) r.metrics.emplace_back(k, v);
+    } catch (const std::exception& e) {
+      r.status = "failed";
+      r.reason = e.what();
+      for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
+    }
+    out.results.push_back(std::move(r));
+  }
+  return out;
+}
+
+class Progress {
+ public:
+  Progress(std::ostream& os, long total, bool quiet)
+      : os_(os), total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1), t0_(std::chrono::steady_clock::now()),
+        last_(t0_) {}
+  void update(long done, bool final = false) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    if (!final && !tty_ && std::chrono::duration<double>(now - last_).count() < 5.0) return;
+    last_ = now;
+    const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    char line[160];
+    if (tty_) {
+      const int width = 30, filled = total_ > 0 ? static_cast<int>(width * done / total_) : width;
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(static_cast<std::size_t>(width), '.');
+      std::snprintf(line, sizeof line, "\r[%s] %ld/%ld samples  %.1f samples/s  ETA %.0f s ", bar.c_str(), done, total_,
+                    rate, eta);
+      os_ << line << (final ? "\n" : "") << std::flush;
+    } else {
+      std::snprintf(line, sizeof line, "sweep: %ld/%ld samples, %.1f samples/s, ETA %.0f s\n", done, total_, rate, eta);
+      os_ << line << std::flush;
+    }
+  }
+
+ private:
+  std::ostream& os_;
+  long total_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+}  // namespace
+
+SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.threads < 0) throw InputError("--threads", std::to_string(o.threads), "an integer >= 0 (0: all cores)");
+  if (o.batch < 0) throw InputError("--batch", std::to_string(o.batch), "an integer >= 0");
+  RunInfo info;
+  info.sweep_text = s.text;
+  info.sweep_hash = digest_hex(s.text);
+  info.seed = s.seed;
+  info.sasmc_version = SASMC_VERSION;
+  info.n_samples = s.samples;
+  info.controllers = s.controllers;
+  for (const auto& p : s.parameters) info.parameters.push_back(p.name);
+
+  ResultStore store = o.resume ? ResultStore::open(o.db_path) : ResultStore::create(o.db_path, info);
+  if (o.resume) {
+    const RunInfo old = store.run_info();
+    if (old.sweep_hash != info.sweep_hash || old.seed != info.seed)
+      throw InputError("--resume " + o.db_path, "a store of sweep " + old.sweep_hash + " seed " + std::to_string(old.seed),
+                       "the store of this sweep file (hash " + info.sweep_hash + ", seed " + std::to_string(info.seed) + ")");
+    store.set_status("running");
+  }
+  std::vector<char> done(static_cast<std::size_t>(s.samples), 0);
+  long skipped = 0;
+  for (long i : store.completed_samples())
+    if (i >= 0 && i < s.samples) { done[static_cast<std::size_t>(i)] = 1; ++skipped; }
+  std::vector<long> todo;
+  for (long i = 0; i < s.samples; ++i)
+    if (!done[static_cast<std::size_t>(i)]) todo.push_back(i);
+
+  std::unique_ptr<tbb::global_control> gc;
+  if (o.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                                static_cast<std::size_t>(o.threads));
+  const long threads = static_cast<long>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  const long B = o.batch > 0 ? o.batch : 16 * std::max(1L, threads);
+
+  SweepReport rep;
+  rep.samples_skipped = skipped;
+  Progress bar(progress, s.samples, o.quiet);
+  long finished = skipped;
+  for (std::size_t start = 0; start < todo.size(); start += static_cast<std::size_t>(B)) {
+    const std::size_t end = std::min(todo.size(), start + static_cast<std::size_t>(B));
+    std::vector<SampleOutcome> out(end - start);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(start, end, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t j = r.begin(); j < r.end(); ++j) out[j - start] = run_sample(s, todo[j]);
+    });
+    std::vector<SampleRow> samples;
+    std::vector<ResultRow> results;
+    for (auto& so : out) {
+      samples.push_back(std::move(so.sample));
+      for (auto& r : so.results) {
+        rep.ok += r.status == "ok";
+        rep.diverged += r.status == "diverged";
+        rep.failed += r.status == "failed";
+        results.push_back(std::move(r));
+      }
+    }
+    store.write_batch(samples, results);
+    finished += static_cast<long>(end - start);
+    rep.samples_run += static_cast<long>(end - start);
+    bar.update(finished);
+  }
+  store.set_status("complete");
+  bar.update(finished, true);
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace sasmc

@@ -1,0 +1,406 @@
+// Sweep files (sweep.hpp): parsing with toml++, validation with located messages, the design
+// (random, Latin hypercube, Sobol, grid) and the mapping of design points to parameter values.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include <boost/math/distributions/normal.hpp>
+#include <boost/random/sobol.hpp>
+#include <toml++/toml.h>
+
+#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/errors.hpp"
+#include "sasmc/core/random.hpp"
+
+namespace sasmc {
+
+const std::vector<std::string>& sweep_parameter_names() {
+  static const std::vector<std::string> names = {"payload", "m_p_hat0", "h_f", "rho", "noise_std",
+                                                 "omega_f", "zeta_f", "friction_scale", "velocity_cutoff_hz"};
+  return names;
+}
+
+namespace {
+
+struct Located {
+  const std::string& path;
+  InputError error(int line, const std::string& key, const std::string& value, const std::string& expected) const {
+    return InputError(path + ":" + std::to_string(line) + ": " + key, value, expected);
+  }
+};
+
+int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+std::string show(const toml::node& n) {
+  std::ostringstream os;
+  if (auto s = n.as_string()) os << '"' << s->get() << '"';
+  else if (n.is_table()) os << "(a table)";
+  else if (n.is_array()) os << "(an array)";
+  else if (auto i = n.as_integer()) os << i->get();
+  else if (auto d = n.as_floating_point()) {
+    os.precision(17);
+    os << d->get();
+    if (d->get() == std::floor(d->get()) && std::abs(d->get()) < 1e15) os << ".0";
+  } else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
+  else os << "(a value)";
+  return os.str();
+}
+
+// A table whose keys are checked against the allowed set.
+void check_keys(const Located& L, const toml::table& t, const std::string& where, const std::set<std::string>& allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!allowed.count(key)) {
+      std::string all;
+      for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
+      throw L.error(line_of(v), where + key, "(unknown key)", "one of " + all);
+    }
+  }
+}
+
+double number(const Located& L, const toml::node& n, const std::string& key) {
+  if (auto d = n.as_floating_point()) return d->get();
+  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  throw L.error(line_of(n), key, show(n), "a number");
+}
+
+std::optional<double> opt_number(const Located& L, const toml::table& t, const std::string& where, const char* k) {
+  if (auto n = t.get(k)) return number(L, *n, where + k);
+  return std::nullopt;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "(file)", "a readable sweep file (cannot open)");
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+Distribution parse_distribution(const Located& L, const toml::node& n, const std::string& key) {
+  static const std::map<std::string, Distribution> m = {
+      {"fixed", Distribution::fixed},         {"uniform", Distribution::uniform},
+      {"normal", Distribution::normal},       {"truncated_normal", Distribution::truncated_normal},
+      {"log_uniform", Distribution::log_uniform}, {"choice", Distribution::choice}, {"grid", Distribution::grid}};
+  auto s = n.as_string();
+  if (!s || !m.count(s->get()))
+    throw L.error(line_of(n), key, show(n), "one of fixed, uniform, normal, truncated_normal, log_uniform, choice, grid");
+  return m.at(s->get());
+}
+
+SweepParameter parse_parameter(const Located& L, const toml::table& t, int index, int table_line) {
+  const std::string where = "parameter[" + std::to_string(index) + "].";
+  check_keys(L, t, where, {"name", "distribution", "value", "low", "high", "mean", "sd", "values"});
+  SweepParameter p;
+  p.line = table_line;
+  const auto* name = t.get("name");
+  if (!name) throw L.error(table_line, where + "name", "(missing)", "a parameter name");
+  const auto& names = sweep_parameter_names();
+  if (!name->as_string() || std::find(names.begin(), names.end(), name->as_string()->get()) == names.end()) {
+    std::string all;
+    for (const auto& a : names) all += (all.empty() ? "" : ", ") + a;
+    throw L.error(line_of(*name), where + "name", show(*name), "one of " + all);
+  }
+  p.name = name->as_string()->get();
+  const auto* dist = t.get("distribution");
+  if (!dist) throw L.error(table_line, where + "distribution", "(missing)", "a distribution");
+  p.distribution = parse_distribution(L, *dist, where + "distribution");
+  const int dl = line_of(*dist);
+  auto need = [&](const char* k) {
+    auto v = opt_number(L, t, where, k);
+    if (!v) throw L.error(table_line, where + k, "(missing)", std::string("a number (required by ") + show(*dist) + ")");
+    if (!std::isfinite(*v)) throw L.error(line_of(*t.get(k)), where + k, format_value(*v), "a finite number");
+    return *v;
+  };
+  auto forbid = [&](std::initializer_list<const char*> ks) {
+    for (const char* k : ks)
+      if (auto n = t.get(k)) throw L.error(line_of(*n), where + k, show(*n), std::string("no such key for ") + show(*dist));
+  };
+  switch (p.distribution) {
+    case Distribution::fixed: p.value = need("value"); forbid({"low", "high", "mean", "sd", "values"}); break;
+    case Distribution::uniform:
+    case Distribution::log_uniform:
+      p.low = need("low");
+      p.high = need("high");
+      forbid({"value", "mean", "sd", "values"});
+      if (!(p.high > p.low)) throw L.error(line_of(*t.get("high")), where + "high", format_value(p.high), "high > low = " + format_value(p.low));
+      if (p.distribution == Distribution::log_uniform && !(p.low > 0))
+        throw L.error(line_of(*t.get("low")), where + "low", format_value(p.low), "low > 0 for log_uniform");
+      break;
+    case Distribution::normal:
+      p.mean = need("mean");
+      p.sd = need("sd");
+      forbid({"value", "low", "high", "values"});
+      if (!(p.sd > 0)) throw L.error(line_of(*t.get("sd")), where + "sd", format_value(p.sd), "sd > 0");
+      break;
+    case Distribution::truncated_normal:
+      p.mean = need("mean");
+      p.sd = need("sd");
+      p.low = need("low");
+      p.high = need("high");
+      forbid({"value", "values"});
+      if (!(p.sd > 0)) throw L.error(line_of(*t.get("sd")), where + "sd", format_value(p.sd), "sd > 0");
+      if (!(p.high > p.low)) throw L.error(line_of(*t.get("high")), where + "high", format_value(p.high), "high > low = " + format_value(p.low));
+      break;
+    case Distribution::choice:
+    case Distribution::grid: {
+      forbid({"value", "low", "high", "mean", "sd"});
+      const auto* v = t.get("values");
+      if (!v) throw L.error(table_line, where + "values", "(missing)", "a non-empty array of numbers");
+      const auto* arr = v->as_array();
+      if (!arr || arr->empty()) throw L.error(line_of(*v), where + "values", show(*v), "a non-empty array of numbers");
+      for (const auto& e : *arr) {
+        const double x = number(L, e, where + "values");
+        if (!std::isfinite(x)) throw L.error(line_of(e), where + "values", format_value(x), "finite numbers");
+        p.values.push_back(x);
+      }
+      break;
+    }
+  }
+  (void)dl;
+  return p;
+}
+
+}  // namespace
+
+Sweep parse_sweep(const std::string& text, const std::string& path) {
+  const Located L{path};
+  check_toml_text(text, path);
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(text)",
+                     std::string(e.description()));
+  }
+  check_keys(L, root, "", {"sweep", "parameter"});
+  const auto* sw = root.get("sweep");
+  if (!sw || !sw->is_table()) throw L.error(1, "sweep", "(missing)", "a [sweep] table");
+  const auto& t = *sw->as_table();
+  const int tl = line_of(*sw);
+  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers"});
+  Sweep s;
+  s.path = path;
+  s.text = text;
+  auto str = [&](const char* k, bool required) -> std::string {
+    const auto* n = t.get(k);
+    if (!n) {
+      if (required) throw L.error(tl, std::string("sweep.") + k, "(missing)", "a string");
+      return {};
+    }
+    if (!n->as_string() || n->as_string()->get().empty()) throw L.error(line_of(*n), std::string("sweep.") + k, show(*n), "a non-empty string");
+    return n->as_string()->get();
+  };
+  s.name = str("name", true);
+  const std::string base = str("base", true);
+  s.base_path = (std::filesystem::path(path).parent_path() / base).lexically_normal().string();
+  try {
+    s.base = load_scenario(s.base_path);
+  } catch (const InputError& e) {
+    throw InputError(path + ":" + std::to_string(line_of(*t.get("base"))) + ": sweep.base", "\"" + base + "\"",
+                     std::string("a valid scenario file (") + e.what() + ")");
+  }
+  if (const auto* d = t.get("design")) {
+    static const std::map<std::string, Design> m = {{"random", Design::random}, {"lhs", Design::lhs},
+                                                    {"sobol", Design::sobol}, {"grid", Design::grid}};
+    if (!d->as_string() || !m.count(d->as_string()->get()))
+      throw L.error(line_of(*d), "sweep.design", show(*d), "one of random, lhs, sobol, grid");
+    s.design = m.at(d->as_string()->get());
+  }
+  if (const auto* n = t.get("seed")) {
+    auto i = n->as_integer();
+    if (!i || i->get() < 0) throw L.error(line_of(*n), "sweep.seed", show(*n), "an integer >= 0");
+    s.seed = static_cast<std::uint64_t>(i->get());
+  }
+  // Controllers: names of the base scenario (default: all).
+  if (const auto* c = t.get("controllers")) {
+    const auto* arr = c->as_array();
+    if (!arr || arr->empty()) throw L.error(line_of(*c), "sweep.controllers", show(*c), "a non-empty array of controller names");
+    for (const auto& e : *arr) {
+      const auto* es = e.as_string();
+      bool known = false;
+      std::string all;
+      for (const auto& bc : s.base.controllers) {
+        all += (all.empty() ? "" : ", ") + bc.name;
+        known = known || (es && es->get() == bc.name);
+      }
+      if (!known) throw L.error(line_of(e), "sweep.controllers", show(e), "a controller of the base scenario: " + all);
+      if (std::find(s.controllers.begin(), s.controllers.end(), es->get()) != s.controllers.end())
+        throw L.error(line_of(e), "sweep.controllers", show(e), "each controller once");
+      s.controllers.push_back(es->get());
+    }
+  } else {
+    for (const auto& bc : s.base.controllers) s.controllers.push_back(bc.name);
+  }
+  // Parameters.
+  if (const auto* ps = root.get("parameter")) {
+    const auto* arr = ps->as_array();
+    if (!arr) throw L.error(line_of(*ps), "parameter", show(*ps), "[[parameter]] tables");
+    int i = 0;
+    for (const auto& e : *arr) {
+      if (!e.is_table()) throw L.error(line_of(e), "parameter[" + std::to_string(i) + "]", show(e), "a table");
+      auto p = parse_parameter(L, *e.as_table(), i, line_of(e));
+      for (const auto& q : s.parameters)
+        if (q.name == p.name) throw L.error(p.line, "parameter[" + std::to_string(i) + "].name", "\"" + p.name + "\"", "each parameter once");
+      if (s.design == Design::grid && p.distribution != Distribution::grid && p.distribution != Distribution::fixed)
+        throw L.error(p.line, "parameter[" + std::to_string(i) + "].distribution", "(not grid)", "grid or fixed with design = \"grid\"");
+      if (s.design != Design::grid && p.distribution == Distribution::grid)
+        throw L.error(p.line, "parameter[" + std::to_string(i) + "].distribution", "\"grid\"", "design = \"grid\" in [sweep] for grid parameters");
+      s.parameters.push_back(std::move(p));
+      ++i;
+    }
+  }
+  // Samples: given, or the grid's size.
+  const auto* n = t.get("samples");
+  if (s.design == Design::grid) {
+    long size = 1;
+    for (const auto& p : s.parameters)
+      if (p.distribution == Distribution::grid) size *= static_cast<long>(p.values.size());
+    if (n) throw L.error(line_of(*n), "sweep.samples", show(*n), "no samples with design = \"grid\" (it has " + std::to_string(size) + " points)");
+    s.samples = size;
+  } else {
+    if (!n) throw L.error(tl, "sweep.samples", "(missing)", "an integer >= 1");
+    auto i = n->as_integer();
+    if (!i || i->get() < 1 || i->get() > 100000000) throw L.error(line_of(*n), "sweep.samples", show(*n), "an integer in [1, 1e8]");
+    s.samples = static_cast<long>(i->get());
+  }
+  // Every sample must be admissible at least at the nominal point: check sample 0 now.
+  (void)sample_setup(s, 0, sample_point(s, 0));
+  return s;
+}
+
+Sweep load_sweep(const std::string& path) { return parse_sweep(read_file(path), path); }
+
+namespace {
+
+// Inverse CDF of a parameter's distribution at u ∈ [0, 1).
+double map_unit(const SweepParameter& p, double u) {
+  switch (p.distribution) {
+    case Distribution::fixed: return p.value;
+    case Distribution::uniform: return p.low + u * (p.high - p.low);
+    case Distribution::log_uniform: return std::exp(std::log(p.low) + u * (std::log(p.high) - std::log(p.low)));
+    case Distribution::normal: {
+      const boost::math::normal_distribution<double> nd(p.mean, p.sd);
+      return boost::math::quantile(nd, std::clamp(u, 1e-16, 1.0 - 1e-16));
+    }
+    case Distribution::truncated_normal: {
+      const boost::math::normal_distribution<double> nd(p.mean, p.sd);
+      const double a = boost::math::cdf(nd, p.low), b = boost::math::cdf(nd, p.high);
+      return std::clamp(boost::math::quantile(nd, std::clamp(a + u * (b - a), 1e-16, 1.0 - 1e-16)), p.low, p.high);
+    }
+    case Distribution::choice:
+    case Distribution::grid: {
+      const auto k = std::min(p.values.size() - 1, static_cast<std::size_t>(u * static_cast<double>(p.values.size())));
+      return p.values[k];
+    }
+  }
+  return p.value;
+}
+
+}  // namespace
+
+std::vector<double> sample_point(const Sweep& s, long i) {
+  std::vector<double> out(s.parameters.size());
+  if (s.design == Design::grid) {
+    long r = i;  // mixed-radix index, the first parameter varying fastest
+    for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+      const auto& p = s.parameters[j];
+      if (p.distribution == Distribution::fixed) { out[j] = p.value; continue; }
+      const long m = static_cast<long>(p.values.size());
+      out[j] = p.values[static_cast<std::size_t>(r % m)];
+      r /= m;
+    }
+    return out;
+  }
+  const auto d = static_cast<unsigned>(std::max<std::size_t>(1, s.parameters.size()));
+  std::vector<double> u(s.parameters.size());
+  if (s.design == Design::sobol) {
+    // Point i of Sobol's sequence (skipping the origin), randomly shifted by the seed
+    // (Cranley–Patterson rotation), so that different seeds give different designs.
+    boost::random::sobol q(d);
+    q.seed(static_cast<boost::uintmax_t>(i + 1));
+    for (std::size_t j = 0; j < u.size(); ++j) {
+      const double x = static_cast<double>(q()) / 18446744073709551616.0;  // 2^64
+      const double shift = RandomStream(s.seed, 0, "sobol/" + s.parameters[j].name).uniform(0);
+      u[j] = std::fmod(x + shift, 1.0);
+    }
+  } else if (s.design == Design::lhs) {
+    // Latin hypercube: stratum π_j(i) of n for parameter j, π_j a seeded permutation computed
+    // from sorting per-stratum keys (independent of thread and order), jittered in the stratum.
+    for (std::size_t j = 0; j < u.size(); ++j) {
+      const RandomStream perm(s.seed, 0, "lhs/" + s.parameters[j].name);
+      // rank of key(i) among keys(0..n-1): O(n) per call
+      const std::uint64_t ki = perm.bits(static_cast<std::uint64_t>(i));
+      long rank = 0;
+      for (long m = 0; m < s.samples; ++m) {
+        const std::uint64_t km = perm.bits(static_cast<std::uint64_t>(m));
+        rank += (km < ki) || (km == ki && m < i);
+      }
+      const double jitter = RandomStream(s.seed, static_cast<std::uint64_t>(i), "design/" + s.parameters[j].name).uniform(0);
+      u[j] = (static_cast<double>(rank) + jitter) / static_cast<double>(s.samples);
+    }
+  } else {
+    for (std::size_t j = 0; j < u.size(); ++j)
+      u[j] = RandomStream(s.seed, static_cast<std::uint64_t>(i), "design/" + s.parameters[j].name).uniform(0);
+  }
+  for (std::size_t j = 0; j < u.size(); ++j) out[j] = map_unit(s.parameters[j], u[j]);
+  return out;
+}
+
+RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values) {
+  Scenario sc = s.base;
+  sc.effects.seed = s.seed;  // common random numbers: every controller of sample i sees one realisation
+  sc.effects.sample = static_cast<std::uint64_t>(i);
+  bool redo_controllers = false;
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+    const std::string& k = s.parameters[j].name;
+    const double v = values[j];
+    const std::string field = "sample " + std::to_string(i) + ": " + k;
+    if (k == "payload") { require_nonnegative(field, v); sc.payload = v; }
+    else if (k == "m_p_hat0") { sc.design.m_p_hat0 = v; redo_controllers = true; }
+    else if (k == "h_f") { require_nonnegative(field, v); sc.design.h_f = v; redo_controllers = true; }
+    else if (k == "rho") {
+      require_nonnegative(field, v);
+      auto it = std::find_if(sc.effects.disturbances.begin(), sc.effects.disturbances.end(),
+                             [](const auto& d) { return d.kind == DisturbanceKind::worst_case; });
+      if (it == sc.effects.disturbances.end()) {
+        Disturbance<2> w;
+        w.kind = DisturbanceKind::worst_case;
+        sc.effects.disturbances.push_back(w);
+        it = sc.effects.disturbances.end() - 1;
+      }
+      it->rho = v;
+    } else if (k == "noise_std") { require_nonnegative(field, v); sc.effects.sensor.noise_std.setConstant(v); }
+    else if (k == "omega_f") { require_positive(field, v); sc.effects.flexible_mode.enabled = true; sc.effects.flexible_mode.omega_f = v; }
+    else if (k == "zeta_f") { require_nonnegative(field, v); sc.effects.flexible_mode.enabled = true; sc.effects.flexible_mode.zeta_f = v; }
+    else if (k == "friction_scale") { require_nonnegative(field, v); sc.effects.friction.F_v *= v; sc.effects.friction.F_c *= v; }
+    else if (k == "velocity_cutoff_hz") { require_positive(field, v); sc.effects.sensor.velocity_cutoff_hz = v; }
+  }
+  RunSetup setup = make_setup(sc);
+  // Design changes reach the controllers: rebuild each from its preset with the sample's design,
+  // keeping the scenario's overrides of h_f and of the initial estimate only when not swept.
+  if (redo_controllers) {
+    for (std::size_t c = 0; c < sc.controllers.size(); ++c) {
+      auto& p = setup.cases[c].controller;
+      for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+        if (s.parameters[j].name == "h_f") p.robust.h_f = values[j];
+        if (s.parameters[j].name == "m_p_hat0") p.beta_nominal[Scara2::estimated[0]] = values[j];
+      }
+      p.validate();
+    }
+  }
+  // Keep only the sweep's controllers, in the sweep's order.
+  std::vector<RunCase> cases;
+  for (const auto& name : s.controllers)
+    for (const auto& c : setup.cases)
+      if (c.name == name) cases.push_back(c);
+  setup.cases = std::move(cases);
+  return setup;
+}
+
+}  // namespace sasmc

@@ -1,0 +1,163 @@
+// The sweep engine: located errors for bad sweep files, the designs, and bit-identical stores for
+// any thread count.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/errors.hpp"
+
+using namespace sasmc;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string src = SASMC_SOURCE_DIR;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sasmc_test_sweep_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+}  // namespace
+
+TEST(SweepFile, BadFilesRejectedWithLocatedMessages) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(src + "/tests/sweeps_bad")) {
+    std::ifstream f(e.path());
+    std::string first;
+    std::getline(f, first);
+    const std::string prefix = "# expect: ";
+    ASSERT_EQ(first.rfind(prefix, 0), 0u) << e.path();
+    const std::string expected = first.substr(prefix.size());
+    try {
+      load_sweep(e.path().string());
+      ADD_FAILURE() << e.path() << " accepted";
+    } catch (const InputError& x) {
+      EXPECT_NE(std::string(x.what()).find(expected), std::string::npos)
+          << e.path().filename() << "\n  got:      " << x.what() << "\n  expected: " << expected;
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+  EXPECT_THROW(load_sweep(src + "/tests/sweeps_bad/does_not_exist.toml"), InputError);
+}
+
+// Latin hypercube: for n samples, each of the n equal strata of every parameter holds one sample.
+TEST(SweepDesign, LatinHypercubeStratifies) {
+  Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  s.design = Design::lhs;
+  s.samples = 50;
+  s.parameters.resize(1);  // payload U[0, 6]
+  std::set<long> strata;
+  for (long i = 0; i < s.samples; ++i) {
+    const double v = sample_point(s, i)[0];
+    ASSERT_GE(v, 0.0);
+    ASSERT_LT(v, 6.0);
+    strata.insert(static_cast<long>(v / 6.0 * 50));
+  }
+  EXPECT_EQ(strata.size(), 50u);
+}
+
+TEST(SweepDesign, SobolAndRandomStayInRangeAndDependOnTheSeed) {
+  for (Design d : {Design::sobol, Design::random}) {
+    Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+    s.design = d;
+    std::set<double> seen;
+    for (long i = 0; i < 64; ++i) {
+      const auto p = sample_point(s, i);
+      ASSERT_GE(p[0], 0.0);
+      ASSERT_LT(p[0], 6.0);
+      seen.insert(p[0]);
+      const std::set<double> choices = {0.0, 0.5, 1.0, 2.0};
+      ASSERT_TRUE(choices.count(p[1])) << p[1];
+    }
+    EXPECT_EQ(seen.size(), 64u);
+    Sweep t = s;
+    t.seed += 1;
+    EXPECT_NE(sample_point(s, 3)[0], sample_point(t, 3)[0]);
+    EXPECT_EQ(sample_point(s, 3)[0], sample_point(s, 3)[0]);
+  }
+}
+
+TEST(SweepDesign, GridIsTheCartesianProduct) {
+  const Sweep s = load_sweep(src + "/tests/sweeps/grid.toml");
+  ASSERT_EQ(s.samples, 6);
+  std::set<std::pair<double, double>> pts;
+  for (long i = 0; i < s.samples; ++i) {
+    const auto p = sample_point(s, i);
+    pts.insert({p[0], p[1]});
+  }
+  EXPECT_EQ(pts.size(), 6u);
+  EXPECT_TRUE(pts.count({6.0, 0.0}));
+}
+
+// Bit-identical stores for 1, 2 and 4 threads (and another batch size).
+TEST(SweepEngine, BitIdenticalForAnyThreadCount) {
+  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  const fs::path d = temp_dir("threads");
+  std::vector<std::vector<ResultRow>> results;
+  std::vector<std::vector<SampleRow>> samples;
+  for (auto [threads, batch] : {std::pair<int, long>{1, 0}, {2, 0}, {4, 5}}) {
+    SweepOptions o;
+    o.db_path = (d / ("t" + std::to_string(threads) + ".db")).string();
+    o.threads = threads;
+    o.batch = batch;
+    o.quiet = true;
+    std::ostringstream progress;
+    const auto rep = run_sweep(s, o, progress);
+    EXPECT_EQ(rep.samples_run, s.samples);
+    const auto st = ResultStore::open(o.db_path);
+    results.push_back(st.results());
+    samples.push_back(st.samples());
+  }
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    ASSERT_EQ(results[k].size(), results[0].size());
+    ASSERT_EQ(samples[k].size(), samples[0].size());
+    for (std::size_t i = 0; i < samples[0].size(); ++i)
+      for (std::size_t j = 0; j < samples[0][i].params.size(); ++j)
+        EXPECT_TRUE(same_bits(samples[k][i].params[j], samples[0][i].params[j]));
+    for (std::size_t i = 0; i < results[0].size(); ++i) {
+      const auto &a = results[0][i], &b = results[k][i];
+      EXPECT_EQ(a.sample, b.sample);
+      EXPECT_EQ(a.controller, b.controller);
+      EXPECT_EQ(a.status, b.status);
+      EXPECT_TRUE(same_bits(a.t_end, b.t_end));
+      ASSERT_EQ(a.metrics.size(), b.metrics.size());
+      for (std::size_t m = 0; m < a.metrics.size(); ++m) {
+        EXPECT_EQ(a.metrics[m].first, b.metrics[m].first);
+        EXPECT_TRUE(same_bits(a.metrics[m].second, b.metrics[m].second) ||
+                    (std::isnan(a.metrics[m].second) && std::isnan(b.metrics[m].second)));
+      }
+    }
+  }
+  // ρ = 2 leaves assumption (3): some samples are recorded, whatever happens to them.
+  EXPECT_EQ(results[0].size(), static_cast<std::size_t>(2 * s.samples));
+  fs::remove_all(d);
+}
+
+TEST(SweepEngine, ResumeRefusesAnotherSweepAndCreateRefusesAnExistingStore) {
+  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  const fs::path d = temp_dir("resume_guard");
+  SweepOptions o;
+  o.db_path = (d / "a.db").string();
+  o.quiet = true;
+  std::ostringstream progress;
+  run_sweep(s, o, progress);
+  EXPECT_THROW(run_sweep(s, o, progress), InputError);  // exists, no --resume
+  Sweep other = s;
+  other.seed += 1;
+  o.resume = true;
+  EXPECT_THROW(run_sweep(other, o, progress), InputError);  // another seed
+  const auto rep = run_sweep(s, o, progress);                // the same: nothing left to do
+  EXPECT_EQ(rep.samples_run, 0);
+  EXPECT_EQ(rep.samples_skipped, s.samples);
+  fs::remove_all(d);
+}
