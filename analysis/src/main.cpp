@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   sw->add_option("--db", so.db_path, "Results store (SQLite) to create, or to continue with --resume")->required();
   sw->add_flag("--resume", so.resume, "Continue an interrupted sweep in --db (same sweep file and seed)");
   sw->add_option("--threads", so.threads, "Worker threads (0: all cores)")->capture_default_str();
-  sw->add_option("--batch", so.batch, "Samples per store transaction (0: 16 x threads)")->capture_default_str();
+  sw->add_option("--batch", so.batch, "Samples per store transaction (0: 64 x threads)")->capture_default_str();
   sw->add_flag("--quiet", so.quiet, "No progress on stderr");
 
   auto* sum = app.add_subcommand("summary", "Statistics of a sweep's results store");
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
                 << r.samples_skipped << " already in the store; results ok " << r.ok << ", diverged "
                 << r.diverged << ", failed " << r.failed << "; " << r.wall_seconds << " s, "
                 << (r.wall_seconds > 0 ? static_cast<double>(r.samples_run) / r.wall_seconds : 0.0)
-                << " samples/s\n";
+                << " samples/s; store " << r.store_seconds << " s\n";
       return 0;
     }
     if (sum->parsed()) return sasmc::summary_command(sum_db, sumo, std::cout);

@@ -1,7 +1,12 @@
 // The sweep engine (sweep.hpp): oneTBB-parallel over the samples of a block, then one store
 // transaction per block in sample order, so the store's rows do not depend on the thread count;
 // a resumed run skips the samples the store already holds.
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -139,34 +144,72 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   if (o.threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                                 static_cast<std::size_t>(o.threads));
   const long threads = static_cast<long>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  const long B = o.batch > 0 ? o.batch : 16 * std::max(1L, threads);
+  const long B = o.batch > 0 ? o.batch : 64 * std::max(1L, threads);  // fewer block barriers
 
   SweepReport rep;
   rep.samples_skipped = skipped;
   Progress bar(progress, s.samples, o.quiet);
-  long finished = skipped;
-  for (std::size_t start = 0; start < todo.size(); start += static_cast<std::size_t>(B)) {
-    const std::size_t end = std::min(todo.size(), start + static_cast<std::size_t>(B));
-    std::vector<SampleOutcome> out(end - start);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(start, end, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t j = r.begin(); j < r.end(); ++j) out[j - start] = run_sample(s, todo[j]);
-    });
-    std::vector<SampleRow> samples;
-    std::vector<ResultRow> results;
-    for (auto& so : out) {
-      samples.push_back(std::move(so.sample));
-      for (auto& r : so.results) {
-        rep.ok += r.status == "ok";
-        rep.diverged += r.status == "diverged";
-        rep.failed += r.status == "failed";
-        results.push_back(std::move(r));
+  // Workers (oneTBB, one task per sample: sample costs vary widely) fill `out`; a writer thread
+  // commits each run of B consecutive samples (in `todo` order) as soon as all are done, so no
+  // worker waits at a block boundary and the store's rows do not depend on the thread count.
+  std::vector<SampleOutcome> out(todo.size());
+  std::vector<std::atomic<bool>> ready(todo.size());
+  for (auto& r : ready) r.store(false, std::memory_order_relaxed);
+  std::atomic<bool> abort{false};
+  std::mutex m;
+  std::condition_variable cv;
+  std::exception_ptr writer_error;
+  std::thread writer([&] {
+    try {
+      std::size_t next = 0;
+      while (next < todo.size()) {
+        const std::size_t end = std::min(todo.size(), next + static_cast<std::size_t>(B));
+        {
+          std::unique_lock<std::mutex> lk(m);
+          cv.wait(lk, [&] {
+            if (abort.load()) return true;
+            for (std::size_t j = next; j < end; ++j)
+              if (!ready[j].load(std::memory_order_acquire)) return false;
+            return true;
+          });
+        }
+        if (abort.load()) return;
+        std::vector<SampleRow> samples;
+        std::vector<ResultRow> results;
+        for (std::size_t j = next; j < end; ++j) {
+          samples.push_back(std::move(out[j].sample));
+          for (auto& r : out[j].results) {
+            rep.ok += r.status == "ok";
+            rep.diverged += r.status == "diverged";
+            rep.failed += r.status == "failed";
+            results.push_back(std::move(r));
+          }
+          out[j] = SampleOutcome{};
+        }
+        const auto ts = std::chrono::steady_clock::now();
+        store.write_batch(samples, results);
+        rep.store_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+        rep.samples_run += static_cast<long>(end - next);
+        bar.update(skipped + rep.samples_run);
+        next = end;
       }
+    } catch (...) {
+      writer_error = std::current_exception();
+      abort.store(true);
     }
-    store.write_batch(samples, results);
-    finished += static_cast<long>(end - start);
-    rep.samples_run += static_cast<long>(end - start);
-    bar.update(finished);
-  }
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t j = r.begin(); j < r.end(); ++j) {
+      if (abort.load(std::memory_order_relaxed)) return;
+      out[j] = run_sample(s, todo[j]);
+      ready[j].store(true, std::memory_order_release);
+      { std::lock_guard<std::mutex> lk(m); }
+      cv.notify_one();
+    }
+  }, tbb::simple_partitioner());
+  writer.join();
+  if (writer_error) std::rethrow_exception(writer_error);
+  const long finished = skipped + rep.samples_run;
   store.set_status("complete");
   bar.update(finished, true);
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

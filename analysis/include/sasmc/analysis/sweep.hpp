@@ -69,7 +69,7 @@ struct SweepOptions {
   std::string db_path;
   bool resume = false;
   int threads = 0;               // 0: oneTBB's default
-  long batch = 0;                // samples per transaction; 0: 16 × threads
+  long batch = 0;                // samples per transaction; 0: 64 × threads
   bool quiet = false;
   long shard_index = 0, shard_count = 1;  // reserved for the cluster issue
 };
@@ -77,6 +77,7 @@ struct SweepOptions {
 struct SweepReport {
   long samples_run = 0, samples_skipped = 0;
   double wall_seconds = 0;
+  double store_seconds = 0;  // time spent in the store's transactions
   long ok = 0, diverged = 0, failed = 0;  // results (sample × controller)
 };
 
