@@ -161,3 +161,32 @@ TEST(SweepEngine, ResumeRefusesAnotherSweepAndCreateRefusesAnExistingStore) {
   EXPECT_EQ(rep.samples_skipped, s.samples);
   fs::remove_all(d);
 }
+
+// The synchronisation of our own: one oneTBB worker hands finished samples to the writer thread.
+// This is the test CI runs under ThreadSanitizer (.ci/run): Debian's libtbb is not built with TSan,
+// so hand-offs between TBB workers are invisible to it and would be reported as races; with one
+// worker only our own atomics, mutex and condition variable order the accesses.
+TEST(SweepEngine, OneWorkerAndTheWriterThread) {
+  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  const fs::path d = temp_dir("writer");
+  std::vector<std::vector<ResultRow>> rows;
+  for (long batch : {3L, 7L}) {
+    SweepOptions o;
+    o.db_path = (d / ("b" + std::to_string(batch) + ".db")).string();
+    o.threads = 1;
+    o.batch = batch;
+    o.quiet = true;
+    std::ostringstream progress;
+    EXPECT_EQ(run_sweep(s, o, progress).samples_run, s.samples);
+    rows.push_back(ResultStore::open(o.db_path).results());
+  }
+  ASSERT_EQ(rows[0].size(), rows[1].size());
+  for (std::size_t i = 0; i < rows[0].size(); ++i) {
+    EXPECT_EQ(rows[0][i].sample, rows[1][i].sample);
+    EXPECT_EQ(rows[0][i].controller, rows[1][i].controller);
+    for (std::size_t m = 0; m < rows[0][i].metrics.size(); ++m)
+      EXPECT_TRUE(same_bits(rows[0][i].metrics[m].second, rows[1][i].metrics[m].second) ||
+                  (std::isnan(rows[0][i].metrics[m].second) && std::isnan(rows[1][i].metrics[m].second)));
+  }
+  fs::remove_all(d);
+}

@@ -198,7 +198,13 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
       abort.store(true);
     }
   });
+  // Publication of everything above to the workers through an atomic of our own: oneTBB's hand-off
+  // already orders it, but Debian's libtbb is not built with ThreadSanitizer, which would not see
+  // that ordering (the CI runs these tests under TSan).
+  std::atomic<int> published{0};
+  published.store(1, std::memory_order_release);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    (void)published.load(std::memory_order_acquire);
     for (std::size_t j = r.begin(); j < r.end(); ++j) {
       if (abort.load(std::memory_order_relaxed)) return;
       out[j] = run_sample(s, todo[j]);
