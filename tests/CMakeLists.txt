@@ -67,3 +67,6 @@ add_test(NAME sweep.resume_after_kill
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/resume.toml)
 set_tests_properties(sweep.resume_after_kill PROPERTIES LABELS cli TIMEOUT 300)
 sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_key.toml|--db|/tmp/sasmc_never.db")
+add_test(NAME sweep.cli_summary_compare
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
+set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
