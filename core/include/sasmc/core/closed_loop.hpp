@@ -107,6 +107,24 @@ void apply_jitter(X& x, double delta, long k) noexcept {
     x[i] += (probe.bits(static_cast<std::uint64_t>(k * n + i)) & 1u) ? delta : -delta;
 }
 
+// One sample interval [t, t1], split at a payload step inside it (the plant changes there).
+template <typename Integ, typename Sys, typename X>
+bool step_sample_interval(Integ& integ, Sys& sys, X& x, double t, double t1, double t_step, long& steps) {
+  if (t_step > t && t_step < t1)
+    return integ.step_interval(sys, x, t, t_step, steps) && integ.step_interval(sys, x, t_step, t1, steps);
+  return integ.step_interval(sys, x, t, t1, steps);
+}
+
+// A run that stops early: its status, time and reason; its indices are NaN.
+template <int n, int Nc, int kE>
+RunResult<n, Nc, kE> stopped(RunResult<n, Nc, kE>& res, RunStatus st, double t, std::string why) {
+  res.status = st;
+  res.t_end = t;
+  res.reason = std::move(why);
+  res.indices = Indices<n, kE>::nan();
+  return std::move(res);
+}
+
 template <RobotModel Model, int Nc, typename Trajectory, bool Flexible>
 RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const Controller<Model, Nc>& ctrl,
                                                const Trajectory& traj, const Vec<Model::n>& q0,
@@ -123,13 +141,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   RunResult<n, Nc, kE> res;
   IndexAccumulator<n, kE> acc(N, dt, std::min(3.0, opt.T_f));  // 6-2: the last 3 s
   if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
-  auto fail = [&](RunStatus st, double t, std::string why) {
-    res.status = st;
-    res.t_end = t;
-    res.reason = std::move(why);
-    res.indices = Indices<n, kE>::nan();
-    return res;
-  };
+  auto fail = [&](RunStatus st, double t, std::string why) { return stopped(res, st, t, std::move(why)); };
 
   std::array<RandomStream, n> noise = [&]<std::size_t... I>(std::index_sequence<I...>) {
     return std::array<RandomStream, n>{RandomStream(plant.effects.seed, plant.effects.sample,
@@ -189,15 +201,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       res.series.push_back(r);
     }
     if (k == N) break;
-    const double t1 = t + dt;
-    bool ok = true;
-    if (rp.t_step > t && rp.t_step < t1) {  // split the interval at the payload step
-      ok = integ.step_interval(sys, x, t, rp.t_step, res.integrator_steps) &&
-           integ.step_interval(sys, x, rp.t_step, t1, res.integrator_steps);
-    } else {
-      ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
-    }
-    if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    if (!step_sample_interval(integ, sys, x, t, t + dt, rp.t_step, res.integrator_steps)) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
     if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
     ctrl.advance_euler(cs, out, dt);
   }
@@ -223,13 +227,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
   RunResult<n, Nc, kE> res;
   IndexAccumulator<n, kE> acc(N, dt, std::min(3.0, opt.T_f));  // 6-2: the last 3 s
   if (opt.record) res.series.reserve(static_cast<std::size_t>(N + 1));
-  auto fail = [&](RunStatus st, double t, std::string why) {
-    res.status = st;
-    res.t_end = t;
-    res.reason = std::move(why);
-    res.indices = Indices<n, kE>::nan();
-    return res;
-  };
+  auto fail = [&](RunStatus st, double t, std::string why) { return stopped(res, st, t, std::move(why)); };
   X x;
   x.template head<SP>() = rp.initial(q0, q0_dot);
   {
@@ -270,15 +268,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
       res.series.push_back(r);
     }
     if (k == N) break;
-    const double t1 = t + dt;
-    bool ok = true;
-    if (rp.t_step > t && rp.t_step < t1) {
-      ok = integ.step_interval(sys, x, t, rp.t_step, res.integrator_steps) &&
-           integ.step_interval(sys, x, rp.t_step, t1, res.integrator_steps);
-    } else {
-      ok = integ.step_interval(sys, x, t, t1, res.integrator_steps);
-    }
-    if (!ok) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
+    if (!step_sample_interval(integ, sys, x, t, t + dt, rp.t_step, res.integrator_steps)) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
     if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
     typename Ctrl::State s = unpack(x);
     ctrl.project(s);  // projection (36): the closed box, also against integration error
