@@ -469,12 +469,15 @@ TEST(StatsSobol, BadInput) {
 
 TEST(StatsWinRate, Counts) {
   // x < y at pairs 0, 3, 5 (wins 3), equal at 1, 4 (ties 2), x > y at 2 (loss 1):
-  // rate = (3 + 2/2)/6 = 2/3; CI = Clopper–Pearson(3 of 4) = [0.19412, 0.99369] (binom.test(3, 4)).
+  // rate = 3 wins of 4 decided pairs (2 ties set aside) = 3/4; CI = Clopper–Pearson(3 of 4) =
+  // [0.19412, 0.99369] (binom.test(3, 4)), so the rate lies inside its interval.
   const WinRate w = win_rate({1, 2, 3, 4, 5, 6}, {2, 2, 1, 5, 5, 7});
   EXPECT_EQ(w.n, 6u);
   EXPECT_EQ(w.wins, 3u);
   EXPECT_EQ(w.ties, 2u);
-  EXPECT_NEAR(w.rate, 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(w.rate, 3.0 / 4.0, 1e-15);
+  EXPECT_GE(w.rate, w.ci.lo);
+  EXPECT_LE(w.rate, w.ci.hi);
   EXPECT_NEAR(w.ci.lo, 0.19412, 1e-5);
   EXPECT_NEAR(w.ci.hi, 0.99369, 1e-5);
   // All ties: rate 1/2, no information on wins vs losses.

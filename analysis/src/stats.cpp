@@ -236,7 +236,9 @@ WinRate win_rate(const std::vector<double>& x, const std::vector<double>& y, dou
     if (x[i] < y[i]) ++w.wins;
     else if (x[i] == y[i]) ++w.ties;
   }
-  w.rate = (to_d(w.wins) + 0.5 * to_d(w.ties)) / to_d(w.n);
+  // Ties carry no information on which is better: the rate and its interval both use the decided pairs.
+  const std::size_t decided = w.n - w.ties;
+  w.rate = decided > 0 ? to_d(w.wins) / to_d(decided) : 0.5;
   w.ci = clopper_pearson(w.wins, w.n - w.ties, level);
   return w;
 }

@@ -134,8 +134,9 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
         if (x.size() < 2) continue;
         const auto w = stats::win_rate(x, y, o.level);
         const auto wt = stats::wilcoxon_signed_rank(x, y);
-        std::snprintf(line, sizeof line, "%-12s vs %-12s %-8s n=%-6zu win %.3f [%.3f, %.3f]  median ratio %.4g  p=%.3g\n",
-                      cs[a].c_str(), cs[b].c_str(), m.c_str(), x.size(), w.rate, w.ci.lo, w.ci.hi,
+        std::snprintf(line, sizeof line,
+                      "%-12s vs %-12s %-8s n=%-6zu ties %-5zu win %.3f [%.3f, %.3f]  median ratio %.4g  p=%.3g\n",
+                      cs[a].c_str(), cs[b].c_str(), m.c_str(), x.size(), w.ties, w.rate, w.ci.lo, w.ci.hi,
                       stats::median_paired_ratio(x, y), wt.p_value);
         out << line;
       }

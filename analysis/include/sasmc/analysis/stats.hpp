@@ -47,8 +47,9 @@ struct WilcoxonResult {
 };
 WilcoxonResult wilcoxon_signed_rank(const std::vector<double>& x, const std::vector<double>& y);
 
-// Paired win rate of x over y: a win is x < y (smaller is better), ties count half; CI by
-// Clopper–Pearson on the number of strict wins and losses (ties excluded from the interval).
+// Paired win rate of x over y: a win is x < y (smaller is better). Ties carry no information on
+// which is better and are set aside: rate = wins / (wins + losses), with its Clopper–Pearson
+// interval on the same decided pairs (so the rate lies inside it); 0.5 when every pair ties.
 struct WinRate {
   std::size_t n = 0, wins = 0, ties = 0;
   double rate = 0;
