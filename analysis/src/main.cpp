@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
@@ -101,6 +102,19 @@ int main(int argc, char** argv) {
   exp->add_option("--csv", exp_csv, "CSV file to write");
   exp->add_option("--json", exp_json, "JSON file to write");
 
+  auto* chk = app.add_subcommand("check", "Run every theorem check on a scenario; exit 1 when one that applies is violated");
+  std::string chk_file;
+  sasmc::CheckCommandOptions cko;
+  double chk_kp = 0.0, chk_kpp = 0.0;
+  chk->add_option("scenario", chk_file, "Scenario file (TOML)")->required();
+  chk->add_option("--mode", cko.mode, "Loops to check: both, continuous (the theorems as stated) or sampled")
+      ->capture_default_str();
+  chk->add_option("--controller", cko.controllers, "Only these controllers (by name; repeatable)");
+  chk->add_option("--json", cko.json_path, "Write every verdict and margin to this JSON file");
+  chk->add_flag("--all", cko.show_all, "Also list the checks that do not fit a controller's law");
+  auto* kp_opt = chk->add_option("--k-prime", chk_kp, "State k' instead of computing it (tests the monitors)");
+  auto* kpp_opt = chk->add_option("--k-double-prime", chk_kpp, "State k'' instead of computing it");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -108,6 +122,11 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (chk->parsed()) {
+      if (kp_opt->count() > 0) cko.k_prime = chk_kp;
+      if (kpp_opt->count() > 0) cko.k_double_prime = chk_kpp;
+      return sasmc::check_command(chk_file, cko, std::cout);
+    }
     if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
     if (sw->parsed()) {
       const auto r = sasmc::run_sweep(sasmc::load_sweep(sweep_file), so, std::cerr);

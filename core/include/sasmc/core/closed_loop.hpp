@@ -77,6 +77,8 @@ struct SampleRecord {
   Vec<N> q_meas, q_dot_meas;    // what the controller saw
   Vec<N> u;                     // torque applied on [t_k, t_{k+1})
   Vec<N> tau_cmd;               // torque computed from the sample at t_k
+  Vec<N> xi_true;               // ξ from the true link state and the controller's z_k (5)
+  Vec<N> f_tilde;               // f̃ of (1) relative to u at t_k (RealPlant::lumped_f_tilde)
   Vec<KE> beta_hat_E;
   Vec<Nc> z;
 };
@@ -198,6 +200,9 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       SampleRecord<n, Nc, kE> r;
       r.t = t; r.q = q; r.q_dot = P::q_dot_of(x); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
       r.q_meas = q_meas; r.q_dot_meas = v_meas; r.u = u; r.tau_cmd = out.tau; r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      r.xi_true = ctrl.compensator().eval(cs.z, q, r.q_dot, d).xi;
+      const Vec<n> tau_a = analytic_mode ? mode.tau_a(t) : rp.actuator_torque(x, u);
+      r.f_tilde = rp.lumped_f_tilde(t, x, u, tau_a, out.xi);
       res.series.push_back(r);
     }
     if (k == N) break;
@@ -265,6 +270,8 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
       r.t = t; r.q = P::q_of(xp); r.q_dot = P::q_dot_of(xp); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
       r.q_meas = rp.sensed_q(xp); r.q_dot_meas = rp.sensed_q_dot(xp); r.u = u; r.tau_cmd = out.tau;
       r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      r.xi_true = ctrl.compensator().eval(cs.z, r.q, r.q_dot, d).xi;
+      r.f_tilde = rp.lumped_f_tilde(t, xp, u, rp.actuator_torque(xp, u), out.xi);
       res.series.push_back(r);
     }
     if (k == N) break;

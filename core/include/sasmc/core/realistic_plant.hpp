@@ -82,27 +82,50 @@ struct RealPlant {
     return f;
   }
 
+  // τ_a: the torque out of the actuator path (the mode's output under (a), else u).
+  Vec<n> actuator_torque(const X& x, const Vec<n>& u) const noexcept {
+    if constexpr (Flexible) if (flex.enabled) return x.template segment<n>(2 * n);
+    return u;
+  }
+  // τ_link: the torque on the link side of the joint ((b): spring and damper, else τ_a).
+  Vec<n> link_torque(const X& x, const Vec<n>& tau_a) const noexcept {
+    if constexpr (Flexible) {
+      if (elastic.enabled) {
+        const Vec<n> th = x.template segment<n>(4 * n), th_dot = x.template segment<n>(5 * n);
+        return elastic.stiffness.cwiseProduct(th - q_of(x)) + elastic.damping.cwiseProduct(th_dot - q_dot_of(x));  // (b)
+      }
+    }
+    return tau_a;
+  }
+
+  // f̃ as eq. (1) and (8) see it, relative to the applied torque u: everything that acts on the link
+  // beyond the model's M q̈ + C q̇ + G + F_f. Friction and disturbances add to it, and so does the
+  // part of u that the flexible path does not pass on (u − τ_link). tau_a is the actuator output.
+  Vec<n> lumped_f_tilde(double t, const X& x, const Vec<n>& u, const Vec<n>& tau_a, const Vec<n>& xi) const noexcept {
+    const Vec<n> q_dot = q_dot_of(x);
+    Vec<n> f = u - link_torque(x, tau_a);
+    if (has_friction) f += friction(q_dot);
+    if (!disturbances.empty()) f += f_tilde(t, q_dot, xi);
+    return f;
+  }
+
   // ẋ for the held input u; xi is the controller's ξ (used only by a worst-case term).
   X rhs(double t, const X& x, const Vec<n>& u, const Vec<n>& xi) const noexcept {
     const Vec<n> q = q_of(x), q_dot = q_dot_of(x);
     X dx;
-    Vec<n> tau_link = u;
+    const Vec<n> tau_a = actuator_torque(x, u);
+    const Vec<n> tau_link = link_torque(x, tau_a);
     if constexpr (Flexible) {
       dx.template tail<4 * n>().setZero();
-      Vec<n> tau_a = u;
       if (flex.enabled) {
-        tau_a = x.template segment<n>(2 * n);
         const Vec<n> tau_a_dot = x.template segment<n>(3 * n);
         const double w = flex.omega_f;
         dx.template segment<n>(2 * n) = tau_a_dot;
         dx.template segment<n>(3 * n) = w * w * (u - tau_a) - 2.0 * flex.zeta_f * w * tau_a_dot;  // (a)
       }
-      tau_link = tau_a;
       if (elastic.enabled) {
-        const Vec<n> th = x.template segment<n>(4 * n), th_dot = x.template segment<n>(5 * n);
-        tau_link = elastic.stiffness.cwiseProduct(th - q) + elastic.damping.cwiseProduct(th_dot - q_dot);  // (b)
-        dx.template segment<n>(4 * n) = th_dot;
-        dx.template segment<n>(5 * n) = (tau_a - tau_link).cwiseQuotient(elastic.motor_inertia);
+        dx.template segment<n>(4 * n) = x.template segment<n>(5 * n);
+        dx.template segment<n>(5 * n) = (tau_a - tau_link).cwiseQuotient(elastic.motor_inertia);  // (b)
       }
     }
     Vec<n> lhs_extra = Vec<n>::Zero();

@@ -1,0 +1,539 @@
+// The monitors of checks.hpp. One pass builds the per-sample Observation from the recorded run and
+// the true plant; then each check tracks its margin over the observations.
+#pragma once
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace sasmc::checks {
+
+namespace detail {
+
+inline std::string fmt(double v, int prec = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+inline std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : "; ") + x;
+  return s;
+}
+
+template <RobotModel Model>
+bool beta_E_in_Omega(const AdaptationParams<Model::kE>& a, const Vec<Model::k>& beta) {
+  Vec<Model::kE> bE;
+  for (int j = 0; j < Model::kE; ++j) bE[j] = beta[Model::estimated[static_cast<std::size_t>(j)]];
+  if (a.kind == AdaptationKind::projection)
+    return ((bE.array() > a.beta_min.array()) && (bE.array() < a.beta_max.array())).all();
+  if (a.kind == AdaptationKind::continuous_modification) return (a.Gamma_w * (bE - a.beta_a)).norm() < a.delta_beta;
+  return true;
+}
+
+}  // namespace detail
+
+template <RobotModel Model, int Nc>
+std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
+                                         const RunResult<Model::n, Nc, Model::kE>& run, const MonitorOptions& mo) {
+  constexpr int n = Model::n, kE = Model::kE, k = Model::k;
+  using detail::fmt;
+  using Obs = Observation<n, Nc, kE>;
+  if (ctx.controller == nullptr) throw InputError("CheckContext.controller", "null", "a controller");
+  if (run.series.empty()) throw InputError("run", "no recorded samples", "a run with SimOptions::record = true");
+  const auto& ctrl = *ctx.controller;
+  const auto& P = ctrl.params();
+  const TheoremConstants& K = ctx.constants;
+  const double kp = ctx.stated.k_prime, kpp = ctx.stated.k_double_prime;
+  const bool continuous = ctx.options.mode == LoopMode::continuous;
+  const RobustKind rk = P.robust.kind;
+  const AdaptationKind ak = P.adaptation.kind;
+  const bool adaptive = ak != AdaptationKind::none;
+
+  // The true plant before and after a payload step.
+  const Model m0 = ctx.plant.model;
+  Model m1 = m0;
+  double t_step = std::numeric_limits<double>::infinity();
+  if (ctx.plant.effects.payload_step) {
+    if constexpr (requires(const Model& m) { m.with_payload_mass(1.0); }) {
+      m1 = m0.with_payload_mass(ctx.plant.effects.payload_step->payload);
+      t_step = ctx.plant.effects.payload_step->time;
+    }
+  }
+  auto beta_E_of = [](const Vec<k>& b) {
+    Vec<kE> bE;
+    for (int j = 0; j < kE; ++j) bE[j] = b[Model::estimated[static_cast<std::size_t>(j)]];
+    return bE;
+  };
+  const Mat<kE, kE> Gamma_inv = P.adaptation.Gamma.inverse();
+
+  // ---- observations
+  std::vector<Obs> obs;
+  obs.reserve(run.series.size());
+  for (std::size_t i = 0; i < run.series.size(); ++i) {
+    const auto& r = run.series[i];
+    Obs o;
+    o.t = r.t;
+    o.q = r.q;
+    o.q_dot = r.q_dot;
+    const Desired<n> d = ctx.trajectory(r.t);
+    typename Controller<Model, Nc>::State s{r.z, r.beta_hat_E};
+    const auto out = ctrl.evaluate(r.t, s, r.q, r.q_dot, d);  // the law at the true state
+    const auto sig = ctrl.compensator().eval(r.z, r.q, r.q_dot, d);
+    const Model& m = r.t < t_step ? m0 : m1;
+    const Mat<n, n> M = m.M(r.q);
+    const Mat<n, n> C = m.C(r.q, r.q_dot);
+    o.xi = out.xi;
+    o.e = out.e;
+    o.V_s = 0.5 * o.xi.dot(M * o.xi);
+    Eigen::SelfAdjointEigenSolver<Mat<n, n>> es(M, Eigen::EigenvaluesOnly);
+    o.lam_min_M = es.eigenvalues()[0];
+    o.lam_max_M = es.eigenvalues()[n - 1];
+    o.f = r.f_tilde + (out.tau - r.u);  // f̃ relative to the law: Mξ̇ + Cξ + Yβ + f = τ_law (8)
+    o.tau_law = out.tau;
+    const Mat<n, k> Y = Model::Y(r.q, r.q_dot, sig.q_r_dot, sig.q_r_ddot);
+    const Vec<k> beta = m.beta();
+    Vec<k> beta_hat = P.beta_nominal;
+    for (int j = 0; j < kE; ++j) beta_hat[Model::estimated[static_cast<std::size_t>(j)]] = r.beta_hat_E[j];
+    o.Y_beta_tilde = (Y * (beta_hat - beta)).norm();
+    const Mat<n, kE> Y_E = select_Y_E<Model>(Y);
+    {
+      Eigen::JacobiSVD<Mat<n, kE>> svd(Y_E);
+      o.h_beta = svd.singularValues()[0] * P.robust.beta_max;  // (10)
+    }
+    o.h = out.h;
+    o.tau_robust = out.tau - (Y * beta_hat - P.K_xi * o.xi);
+    const Vec<n> rhs8 = out.tau - Y * beta - o.f;  // M ξ̇ + C ξ (8)
+    o.V_s_dot = o.xi.dot(rhs8);
+    o.xi_dot_norm = (M.inverse() * (rhs8 - C * o.xi)).norm();
+    o.beta_hat_E = r.beta_hat_E;
+    o.beta_tilde_E = r.beta_hat_E - beta_E_of(beta);
+    o.beta_hat_E_dot = out.beta_hat_E_dot;
+    o.Y_E_t_xi = Y_E.transpose() * o.xi;
+    // Property 2 by central difference of M along q̇ (O(δ²) error; δ scaled to ‖q̇‖).
+    const double qd = r.q_dot.norm();
+    if (qd > 0.0) {
+      const double delta = 1e-5 / qd;
+      const Mat<n, n> Mdot = (m.M(r.q + delta * r.q_dot) - m.M(r.q - delta * r.q_dot)) / (2.0 * delta);
+      const Mat<n, n> Nm = Mdot - 2.0 * C;
+      o.prop2_residual = (Nm + Nm.transpose()).cwiseAbs().maxCoeff();
+    } else {
+      o.prop2_residual = 0.0;
+    }
+    o.prop2_scale = (1.0 + M.norm()) * (1.0 + qd);
+    const Vec<n> rhs2 = M * sig.q_r_ddot + C * sig.q_r_dot + m.G(r.q) + m.F_f(r.q_dot);
+    o.prop3_residual = (Y * beta - rhs2).norm();
+    o.prop3_scale = 1.0 + (M * sig.q_r_ddot).norm() + (C * sig.q_r_dot).norm() + m.G(r.q).norm() + m.F_f(r.q_dot).norm();
+    obs.push_back(o);
+  }
+  const std::size_t Ns = obs.size();
+  const double t_end = obs.back().t;
+  double max_xi = 0.0, max_f = 0.0, max_tau = 0.0, max_e = 0.0;
+  for (const auto& o : obs) {
+    max_xi = std::max(max_xi, o.xi.norm());
+    max_f = std::max(max_f, o.f.norm());
+    max_tau = std::max(max_tau, o.tau_law.norm());
+    max_e = std::max(max_e, o.e.norm());
+  }
+
+  // ---- assumptions (facts of this run)
+  std::string sampled_why, elastic_why, f_exceeds, f_nonzero, ybeta_exceeds, xi0_nonzero, beta_outside, status_why;
+  if (!continuous)
+    sampled_why = "sampled data (ΔT = " + fmt(ctx.options.dt * 1e3) + " ms, delay " + std::to_string(ctx.options.delay) +
+                  " samples)";
+  if (ctx.plant.effects.elasticity.enabled) elastic_why = "joint elasticity (the controller senses the motor side)";
+  const double h_f = P.robust.h_f;
+  for (const auto& o : obs) {
+    const double nf = o.f.norm();
+    if (f_exceeds.empty() && rk != RobustKind::none && nf > h_f * (1.0 + 1e-9) + 1e-12)
+      f_exceeds = "‖f̃‖ > h_f at t = " + fmt(o.t) + " s (‖f̃‖ = " + fmt(nf) + ", h_f = " + fmt(h_f) + ")";
+    if (f_nonzero.empty() && nf > 1e-9 * (1.0 + max_tau))
+      f_nonzero = "f̃ ≠ 0 at t = " + fmt(o.t) + " s (‖f̃‖ = " + fmt(nf) + ")";
+    if (ybeta_exceeds.empty() && rk != RobustKind::none && o.Y_beta_tilde > o.h_beta * (1.0 + 1e-9) + 1e-12)
+      ybeta_exceeds = "‖Yβ̃‖ > h_β at t = " + fmt(o.t) + " s (" + fmt(o.Y_beta_tilde, 6) + " > " + fmt(o.h_beta, 6) + ")";
+  }
+  {
+    const auto& o = obs.front();
+    const Desired<n> d0 = ctx.trajectory(o.t);
+    const double scale = 1.0 + (o.q_dot - d0.q_d_dot).norm() + (P.compensator.D_z * o.e).norm();
+    if (o.xi.norm() > 1e-9 * scale) xi0_nonzero = "ξ(0) ≠ 0 (‖ξ(0)‖ = " + fmt(o.xi.norm()) + ")";
+  }
+  if (adaptive && (!detail::beta_E_in_Omega<Model>(P.adaptation, m0.beta()) ||
+                   !detail::beta_E_in_Omega<Model>(P.adaptation, m1.beta())))
+    beta_outside = "the true β_E is outside Ω_βE";
+  if (run.status != RunStatus::ok)
+    status_why = std::string("run ended ") + sasmc::to_string(run.status) + " at t = " + fmt(run.t_end) + " s";
+
+  // ---- the checks
+  std::vector<CheckResult> results;
+  auto start = [&](const char* name) {
+    const CheckInfo* ci = find_check(name);
+    CheckResult c;
+    c.name = ci->name;
+    c.source = ci->source;
+    c.statement = ci->statement;
+    return c;
+  };
+  auto structural = [&](const char* name, const std::string& why) {
+    CheckResult c = start(name);
+    c.verdict = Verdict::not_applicable;
+    c.structural = true;
+    c.reason = why;
+    results.push_back(std::move(c));
+  };
+  // Finish a check from its track and the assumptions it needs (empty strings hold).
+  auto finish = [&](CheckResult c, const detail::Track& tr, const std::vector<std::string>& needs,
+                    const std::string& units) {
+    std::vector<std::string> failed;
+    for (const auto& s : needs)
+      if (!s.empty()) failed.push_back(s);
+    c.units = units;
+    c.tolerance = tr.tol;
+    if (tr.any) {
+      c.min_margin = tr.min_m;
+      c.t_min = tr.t_min;
+      c.t_first_violation = tr.t_viol;
+      if (std::isfinite(tr.tight)) c.max_tightness = tr.tight;
+      c.margin = tr.series;
+    }
+    if (!status_why.empty()) c.note = status_why;
+    if (!failed.empty()) {
+      c.verdict = Verdict::not_applicable;
+      c.reason = detail::join(failed);
+    } else if (!tr.any) {
+      c.verdict = Verdict::holds;
+      if (c.note.empty()) c.note = "vacuous: no sample where the condition is tested";
+    } else {
+      c.verdict = c.bound_failed() ? Verdict::violated : Verdict::holds;
+    }
+    results.push_back(std::move(c));
+  };
+  auto track = [&](double tol) {
+    detail::Track t;
+    t.tol = tol;
+    t.keep = mo.keep_series;
+    return t;
+  };
+  const std::string law_name = std::string(sasmc::to_string(rk)) + " with " + sasmc::to_string(ak);
+
+  // Property 1: k' I <= M(q) <= k'' I.
+  {
+    auto tr = track(1e-9 * kpp);
+    for (const auto& o : obs) tr.add(o.t, std::min(o.lam_min_M - kp, kpp - o.lam_max_M));
+    finish(start("property1"), tr, {}, "kg·m²");
+  }
+  // Property 2: Ṁ − 2C skew-symmetric.
+  {
+    auto tr = track(1e-7);
+    for (const auto& o : obs) tr.add(o.t, -o.prop2_residual / o.prop2_scale);
+    finish(start("property2"), tr, {}, "relative");
+  }
+  // Property 3: Y β = M q̈_r + C q̇_r + G + F_f (2).
+  {
+    auto tr = track(1e-12);
+    for (const auto& o : obs) tr.add(o.t, -o.prop3_residual / o.prop3_scale);
+    finish(start("property3"), tr, {}, "relative");
+  }
+  // Corollary 1 (17): ξ(0) = 0 in the controller's own coordinates.
+  if (P.z0) {
+    structural("corollary1_17", "z(0) is given explicitly, not by (17)");
+  } else {
+    const auto& r0 = run.series.front();
+    const double scale = 1.0 + r0.q_dot_meas.norm() + (P.compensator.D_z * r0.e).norm();
+    auto tr = track(1e-12 * scale);
+    tr.add(r0.t, -r0.xi.norm());
+    finish(start("corollary1_17"), tr, {}, "rad/s");
+  }
+  // Theorem 1: reaching time (13) and envelope (15) under the ideal law (11).
+  if (rk != RobustKind::ideal) {
+    structural("theorem1_13", "the law is " + law_name + ", not the ideal law (11)");
+    structural("theorem1_15", "the law is " + law_name + ", not the ideal law (11)");
+  } else {
+    const double h_s = ctx.options.integrator.stepper == StepperKind::rk4
+                           ? ctx.options.dt / ctx.options.integrator.substeps : ctx.options.dt;
+    double max_xid = 0.0;
+    for (const auto& o : obs) max_xid = std::max(max_xid, o.xi_dot_norm);
+    const double delta_num = 2.0 * h_s * max_xid;  // width of the discrete-time sliding band
+    const double V_s0 = obs.front().V_s;
+    const double t_r = K.reaching_time_bound(V_s0);
+    const std::vector<std::string> needs = {sampled_why, elastic_why, f_exceeds, ybeta_exceeds};
+    {
+      auto tr = track(ctx.options.dt);
+      double t_obs = std::numeric_limits<double>::quiet_NaN();
+      for (const auto& o : obs)
+        if (o.xi.norm() <= delta_num) { t_obs = o.t; break; }
+      if (std::isnan(t_obs)) tr.add(t_end, t_r - t_end, t_end, t_r);
+      else tr.add(t_obs, t_r - t_obs, t_obs, t_r);
+      CheckResult c = start("theorem1_13");
+      finish(std::move(c), tr, needs, "s");
+      results.back().note += (results.back().note.empty() ? "" : "; ") + std::string("t_r bound ") + fmt(t_r) +
+                             " s, sliding band ‖ξ‖ <= " + fmt(delta_num);
+    }
+    {
+      auto tr = track(1e-6 * max_xi + 1e-12);
+      for (const auto& o : obs) {
+        const double b = std::max(K.envelope_15(V_s0, o.t), 0.0) + delta_num;
+        tr.add(o.t, b - o.xi.norm(), o.xi.norm(), b);
+      }
+      finish(start("theorem1_15"), tr, needs, "rad/s");
+    }
+  }
+  // ξ-ball bounds (19), (23), (25), (43), Remark 9: ‖ξ‖² <= a_V e^{−λ_V t} V_s0 + a_φ I(t).
+  auto xi_ball = [&](const char* name, double a_V, double a_phi, std::vector<std::string> needs) {
+    auto tr = track(1e-6 * max_xi + 1e-12);
+    const double V_s0 = obs.front().V_s;
+    for (const auto& o : obs) {
+      const double b2 = a_V * std::exp(-K.lambda_V * o.t) * V_s0 + a_phi * phi_integral(K.lambda_V, K.phi, o.t);
+      const double b = std::sqrt(std::max(b2, 0.0));
+      tr.add(o.t, b - o.xi.norm(), o.xi.norm(), b);
+    }
+    needs.push_back(sampled_why);
+    needs.push_back(elastic_why);
+    needs.push_back(f_exceeds);
+    needs.push_back(ybeta_exceeds);
+    finish(start(name), tr, needs, "rad/s");
+  };
+  // Pointwise Lyapunov inequality V̇_s <= −λ_V V_s + c φ(t) ((20) for (18), its analogue for (22)).
+  auto lyapunov = [&](const char* name, double c_phi) {
+    double scale = 0.0;
+    for (const auto& o : obs)
+      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm() + o.h) + c_phi * K.phi(o.t));
+    auto tr = track(1e-9 * scale + 1e-15);
+    if (continuous)
+      for (const auto& o : obs) {
+        const double b = -K.lambda_V * o.V_s + c_phi * K.phi(o.t);
+        tr.add(o.t, b - o.V_s_dot);
+      }
+    finish(start(name), tr, {sampled_why.empty() ? "" : sampled_why + ": V̇_s of (8) needs the continuous law",
+                             elastic_why, f_exceeds, ybeta_exceeds}, "W");
+  };
+  const bool sm1 = rk == RobustKind::smoothing1, sm2 = rk == RobustKind::smoothing2;
+  const std::string not_adaptive = ak == AdaptationKind::none ? "" : "adaptive (" + std::string(sasmc::to_string(ak)) + "): see Theorem 5 / Remark 9";
+  // Theorem 2 (19), (20).
+  if (!sm1) {
+    structural("theorem2_19", "the law is " + law_name + ", not smoothing 1 (18)");
+    structural("lyapunov_20", "the law is " + law_name + ", not smoothing 1 (18)");
+  } else {
+    if (adaptive) structural("theorem2_19", not_adaptive);
+    else xi_ball("theorem2_19", 2.0 / kp, K.a_phi_smoothing1(), {});
+    lyapunov("lyapunov_20", 1.0 / (4.0 * K.alpha1));
+  }
+  // Theorem 3 (23), (24).
+  if (!sm2) {
+    structural("theorem3_23", "the law is " + law_name + ", not smoothing 2 (22)");
+    structural("pointwise_24", "the law is " + law_name + ", not smoothing 2 (22)");
+    structural("lyapunov_23", "the law is " + law_name + ", not smoothing 2 (22)");
+  } else {
+    if (adaptive) structural("theorem3_23", not_adaptive);
+    else xi_ball("theorem3_23", 2.0 / kp, K.a_phi_smoothing2(), {});
+    {
+      double scale = 0.0;
+      for (const auto& o : obs) scale = std::max(scale, o.h * o.xi.norm() + K.phi(o.t));
+      auto tr = track(1e-12 * scale);
+      for (const auto& o : obs) {
+        const double lhs = o.h * o.xi.norm() + o.xi.dot(o.tau_robust);
+        const double b = (1.0 + K.epsilon2) * K.phi(o.t);
+        tr.add(o.t, b - lhs, lhs, b);
+      }
+      finish(start("pointwise_24"), tr, {}, "W");
+    }
+    lyapunov("lyapunov_23", 1.0 + K.epsilon2);
+  }
+  // Remark 2 (25): φ → 0 exponentially.
+  if (!(sm1 || sm2)) structural("remark2_25", "the law is " + law_name + ", not a smoothed law (18)/(22)");
+  else if (K.phi.lambda_phi <= 0.0) structural("remark2_25", "φ is constant (λ_φ = 0): Remark 2 needs φ(t) → 0");
+  else xi_ball("remark2_25", 2.0 / kp, sm1 ? K.a_phi_smoothing1() : K.a_phi_smoothing2(), {});
+
+  // Remark 3: zero steady-state e under a constant disturbance, G_ξ^{-1}(s) = s/(s² + k_p s + k_i).
+  {
+    const auto& cz = P.compensator;
+    bool pi_form = Nc == n;
+    if constexpr (Nc == n) {
+      pi_form = cz.A_z.isZero(0.0) && Eigen::FullPivLU<Mat<Nc, n>>(cz.B_z).rank() == n;
+    }
+    if (!pi_form) {
+      structural("remark3", "the compensator has no integrator (A_z = 0 and B_z invertible): G_ξ^{-1}(0) ≠ 0");
+    } else {
+      std::string ref_why, f_why, xi_why;
+      for (const auto& o : obs) {
+        const Desired<n> d = ctx.trajectory(o.t);
+        if (d.q_d_dot.norm() > 0.0 || d.q_d_ddot.norm() > 0.0) { ref_why = "q_d is not constant"; break; }
+      }
+      const Vec<n> f_end = obs.back().f;
+      for (const auto& o : obs)
+        if ((o.f - f_end).norm() > 1e-6 * (1.0 + f_end.norm())) { f_why = "f̃ is not constant (changes at t = " + fmt(o.t) + " s)"; break; }
+      const double t_tail = t_end - 1.0;
+      const Vec<n> xi_end = obs.back().xi;
+      for (const auto& o : obs)
+        if (o.t >= t_tail && (o.xi - xi_end).norm() > 1e-3 * (xi_end.norm() + 1e-9)) {
+          xi_why = "ξ is not settled over the last 1 s";
+          break;
+        }
+      auto tr = track(0.0);
+      const double e_end = obs.back().e.norm();
+      tr.add(t_end, mo.remark3_tolerance - e_end, e_end, mo.remark3_tolerance);
+      finish(start("remark3"), tr, {sampled_why, elastic_why, ref_why, f_why, xi_why}, "rad");
+    }
+  }
+  // Theorem 4 (31): V̇_a = −ξᵀ K_ξ ξ for (26) + (27) with f̃ = 0, and V_a non-increasing.
+  auto V_a_of = [&](const Obs& o) { return o.V_s + 0.5 * o.beta_tilde_E.dot(Gamma_inv * o.beta_tilde_E); };
+  auto V_a_dot_of = [&](const Obs& o) { return o.V_s_dot + o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot); };
+  const bool ac = rk == RobustKind::none && ak == AdaptationKind::gradient;
+  if (!ac) {
+    structural("theorem4_31", "the law is " + law_name + ", not (26) with (27)");
+    structural("theorem4_Va", "the law is " + law_name + ", not (26) with (27)");
+  } else {
+    double scale = 0.0;
+    for (const auto& o : obs)
+      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm()) +
+                                  std::abs(o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot)));
+    auto tr = track(1e-9 * scale + 1e-15);
+    if (continuous)
+      for (const auto& o : obs) tr.add(o.t, -std::abs(V_a_dot_of(o) + o.xi.dot(P.K_xi * o.xi)));
+    const std::string need_cont = sampled_why.empty() ? "" : sampled_why + ": V̇_a of (31) needs the continuous law";
+    finish(start("theorem4_31"), tr, {need_cont, elastic_why, f_nonzero}, "W");
+    const double Va0 = V_a_of(obs.front());
+    auto tv = track(1e-6 * Va0 + 1e-12);
+    for (const auto& o : obs) tv.add(o.t, Va0 - V_a_of(o), V_a_of(o), Va0);
+    finish(start("theorem4_Va"), tv, {sampled_why, elastic_why, f_nonzero}, "J");
+  }
+  // PE (28) of the desired trajectory: λmin of ∫_t^{t+T} Y_Eᵀ Y_E(q_d, q̇_d, q̇_d, q̈_d) dν over windows.
+  double pe_min = std::numeric_limits<double>::quiet_NaN();
+  if (!adaptive) {
+    structural("pe_28", "no adaptation");
+  } else {
+    const double dt = ctx.options.dt;
+    const long W = std::max<long>(1, std::lround(mo.pe_window / dt));
+    std::vector<Mat<kE, kE>> G(Ns);
+    for (std::size_t i = 0; i < Ns; ++i) {
+      const Desired<n> d = ctx.trajectory(obs[i].t);
+      const Mat<n, kE> YE = select_Y_E<Model>(Model::Y(d.q_d, d.q_d_dot, d.q_d_dot, d.q_d_ddot));
+      G[i] = YE.transpose() * YE * dt;
+    }
+    auto tr = track(0.0);
+    Mat<kE, kE> S = Mat<kE, kE>::Zero();
+    double scale = 0.0;
+    for (std::size_t i = 0; i < Ns; ++i) {
+      S += G[i];
+      if (static_cast<long>(i) >= W) S -= G[i - static_cast<std::size_t>(W)];
+      if (static_cast<long>(i) + 1 >= W) {
+        const double lm = lambda_min<kE>(S);
+        scale = std::max(scale, lambda_max<kE>(S));
+        tr.add(obs[i].t - mo.pe_window, lm - 1e-9 * (1.0 + scale));
+        pe_min = std::isnan(pe_min) ? lm : std::min(pe_min, lm);
+      }
+    }
+    finish(start("pe_28"), tr, {}, "ε_d");
+    results.back().note = "T = " + fmt(mo.pe_window) + " s, min λ = " + fmt(pe_min);
+  }
+  // Theorem 4 b, c / Theorem 5 B: finite-horizon surrogate of ξ, e → 0 and (with PE) β̃ → 0.
+  if (!adaptive) {
+    structural("theorem4_convergence", "no adaptation");
+  } else {
+    const double t_tail = t_end * (1.0 - mo.tail_fraction);
+    double e_tail = 0.0;
+    for (const auto& o : obs)
+      if (o.t >= t_tail) e_tail = std::max(e_tail, o.e.norm());
+    double ratio = max_e > 0.0 ? e_tail / max_e : 0.0;
+    const double b0 = obs.front().beta_tilde_E.norm();
+    if (b0 > 0.0 && pe_min > 0.0) ratio = std::max(ratio, obs.back().beta_tilde_E.norm() / b0);
+    auto tr = track(0.0);
+    tr.add(t_end, mo.convergence_ratio - ratio, ratio, mo.convergence_ratio);
+    finish(start("theorem4_convergence"), tr, {sampled_why, elastic_why, f_nonzero}, "ratio");
+  }
+  // Ω_β invariance under (35)/(36): β̂_E in the closed box.
+  if (ak != AdaptationKind::projection) {
+    structural("omega_beta_36", "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not the projection (36)");
+  } else {
+    auto tr = track(0.0);
+    for (const auto& o : obs) {
+      double m = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < kE; ++j)
+        m = std::min({m, o.beta_hat_E[j] - P.adaptation.beta_min[j], P.adaptation.beta_max[j] - o.beta_hat_E[j]});
+      tr.add(o.t, m);
+    }
+    finish(start("omega_beta_36"), tr, {}, "β units");
+  }
+  // Conditions i, ii of l_β, iv (37) and bound (41) for (42).
+  const bool modified = ak == AdaptationKind::projection || ak == AdaptationKind::continuous_modification;
+  if (!modified) {
+    for (const char* nm : {"condition_i", "condition_ii"})
+      structural(nm, "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not (34) with (35)/(36) or (42)");
+  } else {
+    auto in_Omega = [&](const Vec<kE>& b) {
+      if (ak == AdaptationKind::projection)
+        return ((b.array() > P.adaptation.beta_min.array()) && (b.array() < P.adaptation.beta_max.array())).all();
+      return (P.adaptation.Gamma_w * (b - P.adaptation.beta_a)).norm() < P.adaptation.delta_beta;
+    };
+    // l_β as the law applies it: β̂̇_E = −Γ (Y_Eᵀ ξ + l_β) (34).
+    auto l_of = [&](const Obs& o) -> Vec<kE> { return -(Gamma_inv * o.beta_hat_E_dot) - o.Y_E_t_xi; };
+    double scale = 0.0;
+    for (const auto& o : obs) scale = std::max(scale, o.Y_E_t_xi.norm() * (1.0 + o.beta_tilde_E.norm()));
+    auto ti = track(1e-12 * (1.0 + scale));
+    auto tii = track(1e-12 * (1.0 + scale));
+    for (const auto& o : obs) {
+      const Vec<kE> l = l_of(o);
+      if (in_Omega(o.beta_hat_E)) ti.add(o.t, -l.norm());
+      else tii.add(o.t, o.beta_tilde_E.dot(l));
+    }
+    finish(start("condition_i"), ti, {}, "l_β units");
+    finish(start("condition_ii"), tii, {beta_outside}, "β·l_β");
+  }
+  if (ak != AdaptationKind::continuous_modification) {
+    structural("condition_iv_37", "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not (42)");
+    structural("bound_41", "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not (42)");
+  } else {
+    double scale = 0.0;
+    for (const auto& o : obs) scale = std::max(scale, K.k_beta_p * o.beta_tilde_E.squaredNorm() + K.k_beta_pp);
+    auto tr = track(1e-12 * (1.0 + scale));
+    for (const auto& o : obs) {
+      const Vec<kE> l = l_beta(P.adaptation, o.beta_hat_E);
+      tr.add(o.t, o.beta_tilde_E.dot(l) - (K.k_beta_p * o.beta_tilde_E.squaredNorm() - K.k_beta_pp));
+    }
+    finish(start("condition_iv_37"), tr, {beta_outside}, "β·l_β");
+    if (rk != RobustKind::smoothing1 && rk != RobustKind::smoothing2) {
+      structural("bound_41", "the law is " + law_name + ", not (32)/(22) with (42)");
+    } else {
+      const double Va0 = 0.5 * obs.front().beta_tilde_E.dot(Gamma_inv * obs.front().beta_tilde_E);
+      const double b41 = K.beta_tilde_bound_41(Va0);
+      auto tb = track(1e-6 * b41);
+      for (const auto& o : obs) tb.add(o.t, b41 - o.beta_tilde_E.norm(), o.beta_tilde_E.norm(), b41);
+      finish(start("bound_41"), tb, {sampled_why, elastic_why, f_exceeds, xi0_nonzero, beta_outside}, "β units");
+    }
+  }
+  // Theorem 5 (43), (44) and Remark 9.
+  if (!(sm1 && modified)) {
+    structural("theorem5_43", "the law is " + law_name + ", not (32) with (34)");
+  } else {
+    xi_ball("theorem5_43", 0.0, K.a_phi_smoothing1(), {xi0_nonzero});
+  }
+  if (!((sm1 || sm2) && modified)) {
+    structural("theorem5_44", "the law is " + law_name + ", not (32)/(22) with (34)");
+  } else {
+    double scale = 0.0;
+    for (const auto& o : obs)
+      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm()) +
+                                  std::abs(o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot)));
+    auto tr = track(1e-9 * scale + 1e-15);
+    if (continuous)
+      for (const auto& o : obs) tr.add(o.t, -o.xi.dot(P.K_xi * o.xi) - V_a_dot_of(o));
+    const std::string need_cont = sampled_why.empty() ? "" : sampled_why + ": V̇_a of (44) needs the continuous law";
+    finish(start("theorem5_44"), tr, {need_cont, elastic_why, f_nonzero, beta_outside}, "W");
+  }
+  if (!(sm2 && modified)) {
+    structural("remark9_consistent", "the law is " + law_name + ", not (22) with (34)");
+    structural("remark9_literal", "the law is " + law_name + ", not (22) with (34)");
+  } else {
+    xi_ball("remark9_consistent", 0.0, K.a_phi_smoothing2(), {xi0_nonzero});
+    xi_ball("remark9_literal", 0.0, K.a_phi_remark9_literal(), {xi0_nonzero});
+  }
+  // Catalogue order.
+  std::vector<CheckResult> ordered;
+  for (const auto& ci : check_catalogue())
+    for (auto& r : results)
+      if (r.name == ci.name) ordered.push_back(std::move(r));
+  return ordered;
+}
+
+}  // namespace sasmc::checks
