@@ -7,6 +7,8 @@ const std::vector<CheckInfo>& check_catalogue() {
       {"property1", "Property 1", "k' I <= M(q(t)) <= k'' I along the run, k', k'' of the true plant over all q"},
       {"property2", "Property 2", "Ṁ − 2C skew-symmetric: max |(N + Nᵀ)_ij| / scale <= 1e-7 (Ṁ by central difference)"},
       {"property3", "Property 3, (2)", "Y β = M q̈_r + C q̇_r + G + F_f at the run's q, q̇, q̇_r, q̈_r"},
+      {"assumption_3", "(3)", "‖f̃(t)‖ <= h_f: the disturbance bound the robust term is designed for"},
+      {"assumption_9", "(9), (10)", "‖Y β̃‖ <= h_β = ‖Y_E‖ β_max along the run"},
       {"corollary1_17", "Corollary 1, (17)", "z(0) from (17) gives ξ(0) = 0"},
       {"theorem1_13", "Theorem 1, (13)", "reaching time t_r <= (1/c1) ln(1 + sqrt(2 V_s0/k')/c2) (ideal law (11))"},
       {"theorem1_15", "Theorem 1, (15)", "‖ξ(t)‖ <= (sqrt(2 V_s0/k') + c2) e^{−c1 t} − c2 (+ the discrete sliding band)"},

@@ -32,6 +32,13 @@ CaseCheck check_case(const RunSetup& s, const RunCase& c, LoopMode mode, const C
   out.t_end = run.t_end;
   out.run_reason = run.reason;
   CheckContext<Scara2, 2> ctx;
+  if (mode == LoopMode::continuous) {
+    SimOptions fine = opt;
+    fine.integrator = opt.integrator.refined();
+    const auto est = integration_check(run, simulate(s.plant, ctrl, s.trajectory, s.q0, s.q0_dot, fine));
+    ctx.integration_error = est.max_dxi;
+    ctx.integration_why = est.why;
+  }
   ctx.plant = s.plant;
   ctx.controller = &ctrl;
   const PaperTrajectory traj = s.trajectory;

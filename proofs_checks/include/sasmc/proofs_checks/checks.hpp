@@ -12,12 +12,14 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "sasmc/core/closed_loop.hpp"
+#include "sasmc/proofs_checks/conditions.hpp"
 #include "sasmc/proofs_checks/constants.hpp"
 
 namespace sasmc::checks {
@@ -78,7 +80,44 @@ struct CheckContext {
   SimOptions options;
   TheoremConstants constants;
   InertiaBounds stated;  // the k', k'' the bounds use (normally the computed ones)
+  // The integration error of a continuous-time run (integration_check()): bounds on ξ allow for it,
+  // and when it is gross the checks that follow the dynamics are not applicable, with this reason.
+  double integration_error = 0.0;
+  std::string integration_why;
 };
+
+struct IntegrationEstimate {
+  double max_dxi = 0.0;  // max over samples of ‖ξ − ξ_refined‖: the error estimate of the run
+  double max_xi = 0.0;
+  std::string why;       // non-empty when the error exceeds `gross` · max‖ξ‖: not resolved
+};
+
+// Compare a continuous-time run with the same run at the refined integrator (half the rk4 step or
+// tenfold tighter tolerance).
+template <int N, int Nc, int KE>
+IntegrationEstimate integration_check(const RunResult<N, Nc, KE>& run, const RunResult<N, Nc, KE>& refined,
+                                      double gross = 0.05) {
+  IntegrationEstimate est;
+  if (run.status != refined.status || run.series.size() != refined.series.size()) {
+    est.max_dxi = std::numeric_limits<double>::infinity();
+    est.why = std::string("continuous-time integration not resolved (run ") + to_string(run.status) +
+              ", refined run " + to_string(refined.status) + ")";
+    return est;
+  }
+  double t_worst = 0.0;
+  for (const auto& r : run.series) est.max_xi = std::max(est.max_xi, r.xi_true.norm());
+  for (std::size_t i = 0; i < run.series.size(); ++i) {
+    const double d = (run.series[i].xi_true - refined.series[i].xi_true).norm();
+    if (!(d <= est.max_dxi)) { est.max_dxi = d; t_worst = run.series[i].t; }
+  }
+  if (!(est.max_dxi <= gross * est.max_xi + 1e-9)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "continuous-time integration not resolved (ξ moves by %.3g at t = %.4g s at the refined step)",
+                  est.max_dxi, t_worst);
+    est.why = b;
+  }
+  return est;
+}
 
 namespace detail {
 
@@ -93,6 +132,8 @@ struct Track {
   bool keep = false;
   void add(double t, double margin, double observed = std::numeric_limits<double>::quiet_NaN(),
            double bound = std::numeric_limits<double>::quiet_NaN()) {
+    // A bound of 0 met by an observation of exactly 0 (ξ(0) = 0 at t = 0) says nothing: skip it.
+    if (bound == 0.0 && observed == 0.0 && margin == 0.0) return;
     // A bound of 0 met by an observation of exactly 0 (ξ(0) = 0 at t = 0) says nothing: skip it.
     if (bound == 0.0 && observed == 0.0 && margin == 0.0) return;
     any = true;

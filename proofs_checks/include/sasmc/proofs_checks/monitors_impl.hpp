@@ -143,6 +143,9 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     sampled_why = "sampled data (ΔT = " + fmt(ctx.options.dt * 1e3) + " ms, delay " + std::to_string(ctx.options.delay) +
                   " samples)";
   if (ctx.plant.effects.elasticity.enabled) elastic_why = "joint elasticity (the controller senses the motor side)";
+  // Checks that follow the dynamics need a resolved integration: fold it into the sampled reason slot.
+  if (continuous && !ctx.integration_why.empty()) sampled_why = ctx.integration_why;
+  const double int_err = continuous && std::isfinite(ctx.integration_error) ? ctx.integration_error : 0.0;
   const double h_f = P.robust.h_f;
   for (const auto& o : obs) {
     const double nf = o.f.norm();
@@ -236,14 +239,27 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     finish(start("property3"), tr, {}, "relative");
   }
   // Corollary 1 (17): ξ(0) = 0 in the controller's own coordinates.
-  if (P.z0) {
-    structural("corollary1_17", "z(0) is given explicitly, not by (17)");
-  } else {
+  {
     const auto& r0 = run.series.front();
     const double scale = 1.0 + r0.q_dot_meas.norm() + (P.compensator.D_z * r0.e).norm();
     auto tr = track(1e-12 * scale);
     tr.add(r0.t, -r0.xi.norm());
-    finish(start("corollary1_17"), tr, {}, "rad/s");
+    finish(start("corollary1_17"), tr, {P.z0 ? "z(0) is given explicitly, not by (17)" : ""}, "rad/s");
+  }
+  // The assumptions (3) and (9) themselves, for the robust laws.
+  if (rk == RobustKind::none) {
+    structural("assumption_3", "the law " + law_name + " has no robust term (no h_f)");
+    structural("assumption_9", "the law " + law_name + " has no robust term (no h_β)");
+  } else {
+    const std::string eff = sampled_why.empty() ? "" : sampled_why + ": f̃ includes the sampling error";
+    auto t3 = track(1e-9 * (1.0 + h_f));
+    for (const auto& o : obs) t3.add(o.t, h_f - o.f.norm(), o.f.norm(), h_f);
+    finish(start("assumption_3"), t3, {eff, elastic_why}, "N·m");
+    double hb = 0.0;
+    for (const auto& o : obs) hb = std::max(hb, o.h_beta);
+    auto t9 = track(1e-9 * (1.0 + hb));
+    for (const auto& o : obs) t9.add(o.t, o.h_beta - o.Y_beta_tilde, o.Y_beta_tilde, o.h_beta);
+    finish(start("assumption_9"), t9, {}, "N·m");
   }
   // Theorem 1: reaching time (13) and envelope (15) under the ideal law (11).
   if (rk != RobustKind::ideal) {
@@ -271,7 +287,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
                              " s, sliding band ‖ξ‖ <= " + fmt(delta_num);
     }
     {
-      auto tr = track(1e-6 * max_xi + 1e-12);
+      auto tr = track(1e-6 * max_xi + 1e-12 + 2.0 * int_err);
       for (const auto& o : obs) {
         const double b = std::max(K.envelope_15(V_s0, o.t), 0.0) + delta_num;
         tr.add(o.t, b - o.xi.norm(), o.xi.norm(), b);
@@ -281,7 +297,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   }
   // ξ-ball bounds (19), (23), (25), (43), Remark 9: ‖ξ‖² <= a_V e^{−λ_V t} V_s0 + a_φ I(t).
   auto xi_ball = [&](const char* name, double a_V, double a_phi, std::vector<std::string> needs) {
-    auto tr = track(1e-6 * max_xi + 1e-12);
+    auto tr = track(1e-6 * max_xi + 1e-12 + 2.0 * int_err);
     const double V_s0 = obs.front().V_s;
     for (const auto& o : obs) {
       const double b2 = a_V * std::exp(-K.lambda_V * o.t) * V_s0 + a_phi * phi_integral(K.lambda_V, K.phi, o.t);
@@ -352,29 +368,29 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     if constexpr (Nc == n) {
       pi_form = cz.A_z.isZero(0.0) && Eigen::FullPivLU<Mat<Nc, n>>(cz.B_z).rank() == n;
     }
-    if (!pi_form) {
-      structural("remark3", "the compensator has no integrator (A_z = 0 and B_z invertible): G_ξ^{-1}(0) ≠ 0");
-    } else {
-      std::string ref_why, f_why, xi_why;
-      for (const auto& o : obs) {
-        const Desired<n> d = ctx.trajectory(o.t);
-        if (d.q_d_dot.norm() > 0.0 || d.q_d_ddot.norm() > 0.0) { ref_why = "q_d is not constant"; break; }
+    std::string ref_why, f_why, xi_why;
+    if (!pi_form) ref_why = "the compensator has no integrator (A_z = 0, B_z invertible): G_ξ^{-1}(0) ≠ 0";
+    for (const auto& o : obs) {
+      const Desired<n> d = ctx.trajectory(o.t);
+      if (d.q_d_dot.norm() > 0.0 || d.q_d_ddot.norm() > 0.0) {
+        ref_why += (ref_why.empty() ? "" : "; ") + std::string("q_d is not constant");
+        break;
       }
-      const Vec<n> f_end = obs.back().f;
-      for (const auto& o : obs)
-        if ((o.f - f_end).norm() > 1e-6 * (1.0 + f_end.norm())) { f_why = "f̃ is not constant (changes at t = " + fmt(o.t) + " s)"; break; }
-      const double t_tail = t_end - 1.0;
-      const Vec<n> xi_end = obs.back().xi;
-      for (const auto& o : obs)
-        if (o.t >= t_tail && (o.xi - xi_end).norm() > 1e-3 * (xi_end.norm() + 1e-9)) {
-          xi_why = "ξ is not settled over the last 1 s";
-          break;
-        }
-      auto tr = track(0.0);
-      const double e_end = obs.back().e.norm();
-      tr.add(t_end, mo.remark3_tolerance - e_end, e_end, mo.remark3_tolerance);
-      finish(start("remark3"), tr, {sampled_why, elastic_why, ref_why, f_why, xi_why}, "rad");
     }
+    const Vec<n> f_end = obs.back().f;
+    for (const auto& o : obs)
+      if ((o.f - f_end).norm() > 1e-6 * (1.0 + f_end.norm())) { f_why = "f̃ is not constant (changes at t = " + fmt(o.t) + " s)"; break; }
+    const double t_tail = t_end - 1.0;
+    const Vec<n> xi_end = obs.back().xi;
+    for (const auto& o : obs)
+      if (o.t >= t_tail && (o.xi - xi_end).norm() > 1e-3 * (xi_end.norm() + 1e-9)) {
+        xi_why = "ξ is not settled over the last 1 s";
+        break;
+      }
+    auto tr = track(0.0);
+    const double e_end = obs.back().e.norm();
+    tr.add(t_end, mo.remark3_tolerance - e_end, e_end, mo.remark3_tolerance);
+    finish(start("remark3"), tr, {sampled_why, elastic_why, ref_why, f_why, xi_why}, "rad");
   }
   // Theorem 4 (31): V̇_a = −ξᵀ K_ξ ξ for (26) + (27) with f̃ = 0, and V_a non-increasing.
   auto V_a_of = [&](const Obs& o) { return o.V_s + 0.5 * o.beta_tilde_E.dot(Gamma_inv * o.beta_tilde_E); };
@@ -461,21 +477,15 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     for (const char* nm : {"condition_i", "condition_ii"})
       structural(nm, "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not (34) with (35)/(36) or (42)");
   } else {
-    auto in_Omega = [&](const Vec<kE>& b) {
-      if (ak == AdaptationKind::projection)
-        return ((b.array() > P.adaptation.beta_min.array()) && (b.array() < P.adaptation.beta_max.array())).all();
-      return (P.adaptation.Gamma_w * (b - P.adaptation.beta_a)).norm() < P.adaptation.delta_beta;
-    };
-    // l_β as the law applies it: β̂̇_E = −Γ (Y_Eᵀ ξ + l_β) (34).
-    auto l_of = [&](const Obs& o) -> Vec<kE> { return -(Gamma_inv * o.beta_hat_E_dot) - o.Y_E_t_xi; };
     double scale = 0.0;
     for (const auto& o : obs) scale = std::max(scale, o.Y_E_t_xi.norm() * (1.0 + o.beta_tilde_E.norm()));
     auto ti = track(1e-12 * (1.0 + scale));
     auto tii = track(1e-12 * (1.0 + scale));
     for (const auto& o : obs) {
-      const Vec<kE> l = l_of(o);
-      if (in_Omega(o.beta_hat_E)) ti.add(o.t, -l.norm());
-      else tii.add(o.t, o.beta_tilde_E.dot(l));
+      const Vec<kE> l = implied_l_beta(P.adaptation, o.beta_hat_E_dot, o.Y_E_t_xi);
+      const double mi = condition_i_margin(P.adaptation, o.beta_hat_E, l);
+      if (!std::isnan(mi)) ti.add(o.t, mi);
+      else tii.add(o.t, condition_ii_margin(P.adaptation, o.beta_hat_E, o.beta_tilde_E, l));
     }
     finish(start("condition_i"), ti, {}, "l_β units");
     finish(start("condition_ii"), tii, {beta_outside}, "β·l_β");
@@ -489,7 +499,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     auto tr = track(1e-12 * (1.0 + scale));
     for (const auto& o : obs) {
       const Vec<kE> l = l_beta(P.adaptation, o.beta_hat_E);
-      tr.add(o.t, o.beta_tilde_E.dot(l) - (K.k_beta_p * o.beta_tilde_E.squaredNorm() - K.k_beta_pp));
+      tr.add(o.t, condition_iv_margin(K.k_beta_p, K.k_beta_pp, o.beta_tilde_E.squaredNorm(), o.beta_tilde_E.dot(l)));
     }
     finish(start("condition_iv_37"), tr, {beta_outside}, "β·l_β");
     if (rk != RobustKind::smoothing1 && rk != RobustKind::smoothing2) {
