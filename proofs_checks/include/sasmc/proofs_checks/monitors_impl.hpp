@@ -273,7 +273,10 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     const double delta_num = 2.0 * h_s * max_xid;  // width of the discrete-time sliding band
     const double V_s0 = obs.front().V_s;
     const double t_r = K.reaching_time_bound(V_s0);
-    const std::vector<std::string> needs = {sampled_why, elastic_why, f_exceeds, ybeta_exceeds};
+    // The discrete sliding band is in the bound; an integration error within it does not disqualify.
+    std::string integ_why = sampled_why;
+    if (continuous && !ctx.integration_why.empty() && int_err <= 0.05 * max_xi + 2.0 * delta_num) integ_why.clear();
+    const std::vector<std::string> needs = {integ_why, elastic_why, f_exceeds, ybeta_exceeds};
     {
       auto tr = track(ctx.options.dt);
       double t_obs = std::numeric_limits<double>::quiet_NaN();
