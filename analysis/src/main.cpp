@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "sasmc/analysis/check_cmd.hpp"
+#include "sasmc/analysis/falsify_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
@@ -115,6 +116,30 @@ int main(int argc, char** argv) {
   auto* kp_opt = chk->add_option("--k-prime", chk_kp, "State k' instead of computing it (tests the monitors)");
   auto* kpp_opt = chk->add_option("--k-double-prime", chk_kpp, "State k'' instead of computing it");
 
+  auto* fal = app.add_subcommand("falsify", "Search for the smallest margin of one check (NLopt vs random sampling)");
+  std::string fal_file;
+  sasmc::FalsifyCommandOptions fo;
+  std::vector<double> payload_range;
+  fal->add_option("scenario", fal_file, "Scenario file (TOML)")->required();
+  fal->add_option("--check", fo.search.check, "The check to falsify (see sasmc check --all)")->required();
+  fal->add_option("--controller", fo.search.controller, "The controller (required when the scenario has several)");
+  fal->add_option("--mode", fo.mode, "Loop: continuous (the theorems as stated) or sampled")->capture_default_str();
+  fal->add_option("--evals", fo.search.evaluations, "Simulations for the optimizer, and again for random sampling")
+      ->capture_default_str();
+  fal->add_option("--seed", fo.search.seed, "Seed of the optimizer and of the random sampling")->capture_default_str();
+  fal->add_option("--algorithm", fo.search.algorithm, "crs2 (NLopt GN_CRS2_LM), direct (GN_DIRECT_L) or sbplx (LN_SBPLX)")
+      ->capture_default_str();
+  fal->add_option("--payload-range", payload_range, "True payload range lo,hi [kg] (default 0,6)")->delimiter(',')->expected(2);
+  fal->add_option("--e0-max", fo.search.e0_max, "Largest |e_i(0)| [rad]")->capture_default_str();
+  fal->add_option("--e0-dot-max", fo.search.e0_dot_max, "Largest |e_dot_i(0)| [rad/s]")->capture_default_str();
+  fal->add_option("--disturbance-scale", fo.search.disturbance_scale, "rho: |f~| <= rho h_f (1 keeps assumption (3))")
+      ->capture_default_str();
+  fal->add_flag("--no-random", [&](std::int64_t) { fo.search.random_baseline = false; }, "Skip the random-sampling baseline");
+  fal->add_flag("--count-outside", fo.count_outside,
+                "Count every simulation, also where the check does not apply (default in the sampled loop)");
+  fal->add_option("--out", fo.out_path, "Worst-case scenario file to write (default falsify-CHECK.toml)");
+  fal->add_option("--json", fo.json_path, "Write the search results to this JSON file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,6 +147,13 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (fal->parsed()) {
+      if (payload_range.size() == 2) {
+        fo.search.payload_lo = payload_range[0];
+        fo.search.payload_hi = payload_range[1];
+      }
+      return sasmc::falsify_command(fal_file, fo, std::cout);
+    }
     if (chk->parsed()) {
       if (kp_opt->count() > 0) cko.k_prime = chk_kp;
       if (kpp_opt->count() > 0) cko.k_double_prime = chk_kpp;

@@ -132,10 +132,12 @@ struct Track {
   bool keep = false;
   void add(double t, double margin, double observed = std::numeric_limits<double>::quiet_NaN(),
            double bound = std::numeric_limits<double>::quiet_NaN()) {
-    // A bound of 0 met by an observation of exactly 0 (ξ(0) = 0 at t = 0) says nothing: skip it.
-    if (bound == 0.0 && observed == 0.0 && margin == 0.0) return;
-    // A bound of 0 met by an observation of exactly 0 (ξ(0) = 0 at t = 0) says nothing: skip it.
-    if (bound == 0.0 && observed == 0.0 && margin == 0.0) return;
+    // A bound and an observation both within the tolerance of 0 (ξ(0) = 0 against a bound that starts
+    // at 0) say nothing: skip the sample, or the minimum margin would always be that rounding.
+    if (bound >= 0.0 && bound <= tol && observed >= 0.0 && observed <= tol) return;
+    // A bound and an observation both within the tolerance of 0 (ξ(0) = 0 against a bound that starts
+    // at 0) say nothing: skip the sample, or the minimum margin would always be that rounding.
+    if (bound >= 0.0 && bound <= tol && observed >= 0.0 && observed <= tol) return;
     any = true;
     if (std::isnan(margin)) margin = -std::numeric_limits<double>::infinity();  // non-finite observation
     if (margin < min_m) { min_m = margin; t_min = t; }
