@@ -72,3 +72,31 @@ sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMA
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
+
+# Theorem checks and falsification (proofs_checks/).
+sasmc_cli_test(check_paper_sim_continuous 0 "SASMC I — continuous loop.*theorem5_43 +holds.*0 violated"
+               "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|continuous")
+# The sampled loop of 6-4: m̂_p rises above β_max = 6 inside Ω = (−0.00001, 6.00001), so (9) is violated
+# by a relative 1.7e-6 (a finding; Checks.Assumption9PaperBoxExceedsBetaMax): exit 1.
+sasmc_cli_test(check_paper_sim_sampled 1 "SASMC I — sampled loop.*assumption_9 +violated"
+               "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|sampled|--controller|SASMC I")
+sasmc_cli_test(check_bad_mode 2 "--mode = \"hybrid\": expected both, continuous or sampled"
+               "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|hybrid")
+sasmc_cli_test(check_unknown_controller 2 "--controller = \"SASMC III\""
+               "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC III")
+sasmc_cli_test(falsify_unknown_check 2 "--check = \"theorem9\": expected one of property1"
+               "falsify|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--check|theorem9|--controller|SASMC I")
+sasmc_cli_test(falsify_needs_controller 2 "--controller = \\(none\\): expected one of the scenario's controllers"
+               "falsify|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--check|theorem5_43")
+sasmc_cli_test(falsify_wrong_law 2 "a check that fits the law of SASMC I"
+               "falsify|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--check|theorem1_13|--controller|SASMC I|--evals|4")
+# Theorem 5 (43) holds under the search (exit 0), and the worst case re-runs from its file.
+sasmc_cli_test(falsify_theorem5 0 "optimizer crs2.*random sampling.*reproduced bit for bit"
+               "falsify|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--check|theorem5_43|--controller|SASMC I|--evals|16|--out|${CMAKE_CURRENT_BINARY_DIR}/falsify-theorem5.toml")
+# Remark 9 as printed is violated inside every assumption (a finding): exit 1 with the counterexample.
+sasmc_cli_test(falsify_remark9_literal 1 "optimizer crs2.*verdict violated.*reproduced bit for bit"
+               "falsify|${CMAKE_CURRENT_SOURCE_DIR}/falsify/sasmc2.toml|--check|remark9_literal|--evals|200|--out|${CMAKE_CURRENT_BINARY_DIR}/falsify-remark9.toml")
+sasmc_cli_test(sweep_bad_check 2 "sweep.checks = \"theorem9\": expected a check name"
+               "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_check.toml|--db|/tmp/sasmc_never.db")
+add_test(NAME sweep.checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_checks.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
+set_tests_properties(sweep.checks PROPERTIES LABELS cli TIMEOUT 300)

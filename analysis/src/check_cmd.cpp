@@ -58,7 +58,7 @@ void print_case_checks(const checks::CaseCheck& cc, bool show_all, std::ostream&
 
 int check_command(const std::string& scenario_path, const CheckCommandOptions& o, std::ostream& out) {
   if (o.mode != "both" && o.mode != "continuous" && o.mode != "sampled")
-    throw InputError("--mode", o.mode, "both, continuous or sampled");
+    throw InputError("--mode", "\"" + o.mode + "\"", "both, continuous or sampled");
   const Scenario sc = load_scenario(scenario_path);
   const RunSetup setup = make_setup(sc);
   checks::CheckRunOptions ro;
@@ -104,7 +104,7 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
       j["results"].push_back(c);
     }
     std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", o.json_path, "a writable file");
+    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file");
     f << j.dump(2) << "\n";
   }
   return t.violated > 0 ? 1 : 0;

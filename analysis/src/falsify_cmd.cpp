@@ -52,7 +52,7 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
   if (o.out_path.empty()) o.out_path = "falsify-" + o.search.check + ".toml";
   {
     std::ofstream probe(o.out_path, std::ios::app);
-    if (!probe) throw InputError("--out", o.out_path, "a writable file");
+    if (!probe) throw InputError("--out", "\"" + o.out_path + "\"", "a writable file");
   }
   const auto r = checks::falsify(base, o.search);
   out << "sasmc falsify --check " << r.check << " " << scenario_path << " (controller " << r.controller << ", "
@@ -76,7 +76,7 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
       r.optimizer_skipped);
   if (o.search.random_baseline) row("random sampling", r.random, r.random_evals, r.random_skipped);
   if (!std::isfinite(r.optimizer.margin) && !std::isfinite(r.random.margin))
-    throw InputError("--check", o.search.check, "a check that applies in at least one simulation of the search");
+    throw InputError("--check", "\"" + o.search.check + "\"", "a check that applies in at least one simulation of the search");
   const bool opt_better = !(r.random.margin < r.optimizer.margin);
   const checks::FalsifyEval& worst = opt_better ? r.optimizer : r.random;
   if (o.search.random_baseline) {
@@ -100,7 +100,7 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
   {
     std::ofstream f(o.out_path);
     f << checks::worst_case_toml(scenario_path, worst.point, r.controller, o.search.mode, note);
-    if (!f) throw InputError("--out", o.out_path, "a writable file");
+    if (!f) throw InputError("--out", "\"" + o.out_path + "\"", "a writable file");
   }
   // Reproduce from the file.
   const Scenario again = load_scenario(o.out_path);
@@ -131,7 +131,7 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
     j["worst_case_file"] = o.out_path;
     j["reproduced"] = same;
     std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", o.json_path, "a writable file");
+    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file");
     f << j.dump(2) << "\n";
   }
   if (!same) return 3;

@@ -10,6 +10,7 @@
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/proofs_checks/checks.hpp"
 
 namespace sasmc {
 namespace {
@@ -21,6 +22,13 @@ struct Table {
   std::map<std::string, std::map<std::string, std::map<long, double>>> values;
   std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
   std::map<std::string, long> runs;
+  // Theorem checks (sweep.checks), from every run whatever its status:
+  // controller → check → per sample (verdict code, tightness, margin).
+  struct CheckObs {
+    int verdict;
+    double tightness, margin;
+  };
+  std::map<std::string, std::map<std::string, std::vector<CheckObs>>> checks;
 };
 
 Table load(const std::string& db) {
@@ -31,6 +39,17 @@ Table load(const std::string& db) {
   for (const auto& r : st.results()) {
     ++t.runs[r.controller];
     ++t.status[r.controller][r.status];
+    std::map<std::string, Table::CheckObs> ck;
+    for (const auto& [k, v] : r.metrics) {
+      if (k.rfind("check.", 0) != 0) continue;
+      const auto dot = k.rfind('.');
+      const std::string name = k.substr(6, dot - 6), field = k.substr(dot + 1);
+      auto& c = ck.try_emplace(name, Table::CheckObs{-1, std::nan(""), std::nan("")}).first->second;
+      if (field == "verdict") c.verdict = std::isfinite(v) ? static_cast<int>(v) : -1;
+      else if (field == "tightness") c.tightness = v;
+      else if (field == "margin") c.margin = v;
+    }
+    for (const auto& [name, c] : ck) t.checks[r.controller][name].push_back(c);
     if (r.status != "ok") continue;
     for (const auto& [k, v] : r.metrics)
       if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
@@ -116,6 +135,49 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
       std::snprintf(line, sizeof line, "%-12s %-9s %6ld/%-6ld = %7.4f  [%.4f, %.4f]\n", c.c_str(), label, k, n,
                     static_cast<double>(k) / static_cast<double>(n), ci.lo, ci.hi);
       out << line;
+    }
+  }
+
+  if (!t.checks.empty()) {
+    out << "\nTheorem checks (every run; Clopper-Pearson " << g(100 * o.level)
+        << "% intervals). violated: the check applies and fails; fails outside: not applicable (sampled data,\n"
+           "an assumption broken) and the bound fails anyway; tightness = observed / bound:\n";
+    std::snprintf(line, sizeof line, "%-12s %-20s %6s %6s %-24s %-24s %9s %9s %9s\n", "controller", "check", "n",
+                  "apply", "violated", "fails outside", "tight p50", "p95", "max");
+    out << line;
+    for (const auto& c : t.info.controllers) {
+      if (!t.checks.count(c)) continue;
+      for (const auto& ci : checks::check_catalogue()) {
+        auto it = t.checks.at(c).find(ci.name);
+        if (it == t.checks.at(c).end()) continue;
+        const auto& v = it->second;
+        std::size_t applies = 0, viol = 0, outside_fail = 0, outside = 0;
+        std::vector<double> tight;
+        for (const auto& x : v) {
+          if (x.verdict == 0 || x.verdict == 1) ++applies;
+          if (x.verdict == 1) ++viol;
+          if (x.verdict == 2 || x.verdict == 3) ++outside;
+          if (x.verdict == 3) ++outside_fail;
+          if (std::isfinite(x.tightness)) tight.push_back(x.tightness);
+        }
+        auto rate = [&](std::size_t k, std::size_t n) {
+          if (n == 0) return std::string("—");
+          const auto ci2 = stats::clopper_pearson(k, n, o.level);
+          char b[64];
+          std::snprintf(b, sizeof b, "%zu/%zu [%.3f, %.3f]", k, n, ci2.lo, ci2.hi);
+          return std::string(b);
+        };
+        std::string q50 = "—", q95 = "—", qmax = "—";
+        if (!tight.empty()) {
+          q50 = g(stats::quantile(tight, 0.5));
+          q95 = g(stats::quantile(tight, 0.95));
+          qmax = g(*std::max_element(tight.begin(), tight.end()));
+        }
+        std::snprintf(line, sizeof line, "%-12s %-20s %6zu %6zu %-24s %-24s %9s %9s %9s\n", c.c_str(), ci.name, v.size(),
+                      applies, rate(viol, applies).c_str(), rate(outside_fail, outside).c_str(), q50.c_str(), q95.c_str(),
+                      qmax.c_str());
+        out << line;
+      }
     }
   }
 

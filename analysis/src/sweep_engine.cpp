@@ -7,7 +7,9 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <ostream>
 
@@ -19,6 +21,7 @@
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/proofs_checks/run_checks.hpp"
 
 #ifndef SASMC_VERSION
 #define SASMC_VERSION "unknown"
@@ -31,6 +34,20 @@ struct SampleOutcome {
   SampleRow sample;
   std::vector<ResultRow> results;
 };
+
+// check.<name>.{margin,tightness,verdict} for the selected checks that fit the law (sweep.hpp).
+void add_check_metrics(const checks::CaseCheck& cc, const std::vector<std::string>& names,
+                       std::vector<std::pair<std::string, double>>& m) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& r : cc.checks) {
+    if (r.structural || std::find(names.begin(), names.end(), r.name) == names.end()) continue;
+    const double code = r.verdict == checks::Verdict::holds ? 0.0 : r.verdict == checks::Verdict::violated ? 1.0
+                        : r.bound_failed()                   ? 3.0 : 2.0;
+    m.emplace_back("check." + r.name + ".margin", r.evaluated() && std::isfinite(r.min_margin) ? r.min_margin : nan);
+    m.emplace_back("check." + r.name + ".tightness", r.max_tightness);
+    m.emplace_back("check." + r.name + ".verdict", code);
+  }
+}
 
 SampleOutcome run_sample(const Sweep& s, long i) {
   SampleOutcome out;
@@ -55,11 +72,23 @@ SampleOutcome run_sample(const Sweep& s, long i) {
     failed_all(std::string("inadmissible sample: ") + e.what());
     return out;
   }
+  InertiaBounds kb{};
+  if (!s.checks.empty()) kb = checks::true_inertia_bounds(setup);
   for (const auto& c : setup.cases) {
     ResultRow r;
     r.sample = i;
     r.controller = c.name;
     try {
+      if (!s.checks.empty()) {
+        const auto cc = checks::check_case(setup, c, setup.options.mode, {}, kb);
+        r.status = cc.status == RunStatus::ok ? "ok" : cc.status == RunStatus::diverged ? "diverged" : "failed";
+        r.t_end = cc.t_end;
+        r.reason = cc.run_reason;
+        for (const auto& [k, v] : flatten(cc.indices)) r.metrics.emplace_back(k, v);
+        add_check_metrics(cc, s.checks, r.metrics);
+        out.results.push_back(std::move(r));
+        continue;
+      }
       const auto run = run_case(setup, c, setup.options);
       r.status = run.status == RunStatus::ok ? "ok" : run.status == RunStatus::diverged ? "diverged" : "failed";
       r.t_end = run.t_end;

@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "sasmc/analysis/sweep.hpp"
+#include "sasmc/proofs_checks/checks.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
 
@@ -183,7 +184,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   if (!sw || !sw->is_table()) throw L.error(1, "sweep", "(missing)", "a [sweep] table");
   const auto& t = *sw->as_table();
   const int tl = line_of(*sw);
-  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers"});
+  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers", "checks"});
   Sweep s;
   s.path = path;
   s.text = text;
@@ -236,6 +237,25 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     }
   } else {
     for (const auto& bc : s.base.controllers) s.controllers.push_back(bc.name);
+  }
+  // Theorem checks (proofs_checks/): "all" or an array of names.
+  if (const auto* c = t.get("checks")) {
+    std::string all;
+    for (const auto& ci : checks::check_catalogue()) all += (all.empty() ? "" : ", ") + std::string(ci.name);
+    if (const auto* all_str = c->as_string()) {
+      if (all_str->get() != "all") throw L.error(line_of(*c), "sweep.checks", show(*c), "\"all\" or an array of check names");
+      for (const auto& ci : checks::check_catalogue()) s.checks.push_back(ci.name);
+    } else if (const auto* arr = c->as_array(); arr && !arr->empty()) {
+      for (const auto& e : *arr) {
+        const auto* es = e.as_string();
+        if (!es || !checks::find_check(es->get())) throw L.error(line_of(e), "sweep.checks", show(e), "a check name: " + all);
+        if (std::find(s.checks.begin(), s.checks.end(), es->get()) != s.checks.end())
+          throw L.error(line_of(e), "sweep.checks", show(e), "each check once");
+        s.checks.push_back(es->get());
+      }
+    } else {
+      throw L.error(line_of(*c), "sweep.checks", show(*c), "\"all\" or a non-empty array of check names");
+    }
   }
   // Parameters.
   if (const auto* ps = root.get("parameter")) {

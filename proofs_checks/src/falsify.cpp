@@ -28,7 +28,7 @@ const ControllerSpec& pick_controller(const Scenario& s, const std::string& name
     if (c.name == name) return c;
   std::string names;
   for (const auto& c : s.controllers) names += (names.empty() ? "" : ", ") + c.name;
-  throw InputError("--controller", name, "one of the scenario's controllers (" + names + ")");
+  throw InputError("--controller", "\"" + name + "\"", "one of the scenario's controllers (" + names + ")");
 }
 
 FalsifyEval evaluate_point(const Scenario& sc, const std::string& check, FalsifyPoint p, const CheckRunOptions& ro) {
@@ -86,7 +86,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
   if (info == nullptr) {
     std::string names;
     for (const auto& c : check_catalogue()) names += (names.empty() ? "" : ", ") + std::string(c.name);
-    throw InputError("--check", o.check, "one of " + names);
+    throw InputError("--check", "\"" + o.check + "\"", "one of " + names);
   }
   if (o.evaluations < 2) throw InputError("--evals", std::to_string(o.evaluations), "an integer >= 2");
   if (!(o.payload_lo >= 0.0) || !(o.payload_hi >= o.payload_lo) || !std::isfinite(o.payload_hi))
@@ -109,7 +109,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
     res.nominal = evaluate_point(s, o.check, FalsifyPoint{}, ro);
     if (res.nominal.verdict == Verdict::not_applicable && res.nominal.reason.rfind("the ", 0) == 0 &&
         std::isinf(res.nominal.margin))
-      throw InputError("--check", o.check, "a check that fits the law of " + spec.name + " (" + res.nominal.reason + ")");
+      throw InputError("--check", "\"" + o.check + "\"", "a check that fits the law of " + spec.name + " (" + res.nominal.reason + ")");
   }
   for (const auto& r : check_catalogue())
     if (o.check == r.name) res.units = "";
@@ -122,7 +122,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
   nlopt::algorithm alg = nlopt::GN_CRS2_LM;
   if (o.algorithm == "direct") alg = nlopt::GN_DIRECT_L;
   else if (o.algorithm == "sbplx") alg = nlopt::LN_SBPLX;
-  else if (o.algorithm != "crs2") throw InputError("--algorithm", o.algorithm, "crs2, direct or sbplx");
+  else if (o.algorithm != "crs2") throw InputError("--algorithm", "\"" + o.algorithm + "\"", "crs2, direct or sbplx");
   nlopt::srand(o.seed);
   nlopt::opt opt(alg, falsify_dims);
   opt.set_lower_bounds(std::vector<double>(falsify_dims, 0.0));

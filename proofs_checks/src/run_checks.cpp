@@ -31,6 +31,7 @@ CaseCheck check_case(const RunSetup& s, const RunCase& c, LoopMode mode, const C
   out.status = run.status;
   out.t_end = run.t_end;
   out.run_reason = run.reason;
+  out.indices = run.indices;
   CheckContext<Scara2, 2> ctx;
   if (mode == LoopMode::continuous) {
     SimOptions fine = opt;
@@ -57,7 +58,7 @@ std::vector<CaseCheck> run_checks(const RunSetup& s, const CheckRunOptions& o) {
     if (!found) {
       std::string names;
       for (const auto& c : s.cases) names += (names.empty() ? "" : ", ") + c.name;
-      throw InputError("--controller", name, "a controller of " + s.name + " (" + names + ")");
+      throw InputError("--controller", "\"" + name + "\"", "a controller of " + s.name + " (" + names + ")");
     }
   }
   const InertiaBounds kb = true_inertia_bounds(s);

@@ -41,6 +41,10 @@ struct Sweep {
   std::uint64_t seed = 0;
   std::vector<std::string> controllers;  // names from the base scenario
   std::vector<SweepParameter> parameters;
+  // Theorem checks to run on every sample (sweep.checks: "all" or names; empty: none). Each stores
+  // the metrics check.<name>.margin, check.<name>.tightness and check.<name>.verdict (0 holds,
+  // 1 violated, 2 not applicable with the bound holding, 3 not applicable with it failing).
+  std::vector<std::string> checks;
 };
 
 // The parameters a sweep may vary, with what each sets:

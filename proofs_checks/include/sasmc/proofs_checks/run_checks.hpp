@@ -26,6 +26,7 @@ struct CaseCheck {
   RunStatus status = RunStatus::ok;
   double t_end = 0.0;
   std::string run_reason;
+  Indices<2, 1> indices;  // the run's indices (6-2)
   InertiaBounds computed{}, stated{};
   TheoremConstants constants;
   std::vector<CheckResult> checks;
