@@ -10,6 +10,10 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
 #include <ostream>
 
 #include "check_helpers.hpp"
@@ -31,6 +35,7 @@ struct LoopCase {
   DisturbanceKind dist = DisturbanceKind::constant;
   bool disturbed = false;
   double scale = 0.0, angle = 0.0, freq = 1.0, phase = 0.0;
+  double gamma_beta = 0.0;  // > 0: the continuous modification (42) instead of (36)
 };
 
 std::ostream& operator<<(std::ostream& os, const LoopCase& c) {
@@ -119,6 +124,7 @@ std::vector<checks::CheckResult> run_case(const LoopCase& c, double T_f = 2.0, d
     p.robust.epsilon2 = c.epsilon2;
     p.robust.K_tau_s = c.K_tau_s.asDiagonal();
   }
+  if (c.gamma_beta > 0.0) use_continuous_modification(p, design, c.gamma_beta);
   if (c.disturbed) plant.effects.disturbances = {disturbance_of(c, p.robust.h_f)};
   const PaperTrajectory traj;
   const auto d0 = traj(0.0);
@@ -134,10 +140,40 @@ std::vector<checks::CheckResult> run_case(const LoopCase& c, double T_f = 2.0, d
   return testing::run_and_check(plant, p, traj, q0, q0_dot, opt, inertia_bounds(plant.model));
 }
 
+// Worst margin and tightness per check over the cases where it applied, printed when the binary ends
+// (the numbers the issue note quotes for the property suite).
+struct Worst {
+  double margin = std::numeric_limits<double>::infinity(), tightness = 0.0;
+  long cases = 0, violated = 0;
+};
+std::map<std::string, Worst>& worst_seen() {
+  static std::map<std::string, Worst> w;
+  return w;
+}
+class WorstReport : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (worst_seen().empty()) return;
+    std::cout << std::defaultfloat << std::setprecision(4)
+              << "property suite: worst margin and tightness per check where it applied\n";
+    for (const auto& [name, w] : worst_seen())
+      std::cout << "  " << name << ": " << w.cases << " cases, min margin " << w.margin << ", max tightness "
+                << w.tightness << ", violated " << w.violated << "\n";
+  }
+};
+[[maybe_unused]] const auto* const worst_report = ::testing::AddGlobalTestEnvironment(new WorstReport);
+
 // remark9_literal is the reading of Remark 9 as printed; it is reported, not required (see
 // Remark9.LiteralReadingFailsInsideItsAssumptions).
 void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const std::vector<std::string>& tag) {
   for (const auto& x : r) {
+    if (x.verdict != checks::Verdict::not_applicable && x.evaluated()) {
+      auto& w = worst_seen()[x.name];
+      ++w.cases;
+      w.violated += x.verdict == checks::Verdict::violated;
+      w.margin = std::min(w.margin, x.min_margin);
+      if (std::isfinite(x.max_tightness)) w.tightness = std::max(w.tightness, x.max_tightness);
+    }
     if (x.verdict == checks::Verdict::violated && x.name != "remark9_literal")
       RC_FAIL(x.name + " violated: min margin " + std::to_string(x.min_margin) + " at t = " + std::to_string(x.t_min) +
               " (tolerance " + std::to_string(x.tolerance) + ")");
@@ -170,6 +206,21 @@ RC_GTEST_PROP(Theorem3, XiBall23AndPointwise24, ()) {
 // Theorem 5 (43), (20) with Ω_β invariance (36) and conditions i, ii for SASMC I.
 RC_GTEST_PROP(Theorem5, XiBall43WithProjection, ()) {
   assert_nothing_violated(run_case(*loop_case({"SASMC I"})), {"theorem5_43", "omega_beta_36", "condition_ii"});
+}
+
+// Theorem 4 (31) for AC (26) + (27) with f̃ = 0: V̇_a = −ξᵀK_ξξ and V_a non-increasing.
+RC_GTEST_PROP(Theorem4, LyapunovEquality31, ()) {
+  LoopCase c = *loop_case({"AC(i)"});
+  c.disturbed = false;
+  assert_nothing_violated(run_case(c), {"theorem4_31", "theorem4_Va"});
+}
+
+// (42) in the closed loop: conditions i, ii, iv (37) and the bound (41) with the constants of
+// proofs_checks/README.md, and Theorem 5 (43).
+RC_GTEST_PROP(Modification42, ConditionsAndBound41InClosedLoop, ()) {
+  LoopCase c = *loop_case({"SASMC I"});
+  c.gamma_beta = *real_in(0.1, 100.0, 10.0);
+  assert_nothing_violated(run_case(c), {"condition_iv_37", "bound_41", "theorem5_43"});
 }
 
 // Remark 9, consistent reading (2/k')(1 + ε2), for SASMC II.
