@@ -6,6 +6,9 @@
 //   BM_ClosedLoop10s/<case>               one 10-s sampled-data run of a 6-4 case (default SimOptions)
 //   BM_ReproducePaperSim                  the seven 6-4 cases, as `sasmc reproduce paper-sim` runs them
 //   BM_ExperimentClosedLoop10s/<case>     one 10-s run of scenarios/paper-experiment.toml (6-5 gains)
+//   BM_CheckCase/<case>/<loop>            sasmc check for one 6-4 case: the recorded run (and, in
+//                                         continuous time, the refined run) plus every monitor
+//   BM_Monitors/<case>                    the monitors alone on a recorded sampled-data run
 // The kernel benchmarks cycle through kInputs inputs recorded from a closed-loop run of the same
 // preset (the paper's trajectory and plant), so neither constant folding nor a perfectly trained
 // branch predictor makes the number meaningless. Consecutive kernel calls are independent, so the
@@ -24,6 +27,7 @@
 #include "sasmc/core/presets.hpp"
 #include "sasmc/core/scara.hpp"
 #include "sasmc/core/trajectory.hpp"
+#include "sasmc/proofs_checks/run_checks.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 
 namespace {
@@ -151,6 +155,31 @@ void BM_ReproducePaperSim(benchmark::State& state) {
   }
 }
 
+void BM_CheckCase(benchmark::State& state, const PaperSim* sim, const PaperSimCase* c, LoopMode mode,
+                  const InertiaBounds* kb) {
+  for (auto _ : state) {
+    auto cc = checks::check_case(*sim, *c, mode, {}, *kb);
+    benchmark::DoNotOptimize(cc.checks);
+  }
+}
+
+void BM_Monitors(benchmark::State& state, const PaperSim* sim, const Ctrl* ctrl, const InertiaBounds* kb) {
+  SimOptions opt = sim->options;
+  opt.record = true;
+  const auto run = simulate(sim->plant, *ctrl, sim->trajectory, sim->q0, sim->q0_dot, opt);
+  checks::CheckContext<Scara2, 2> ctx;
+  ctx.plant = sim->plant;
+  ctx.controller = ctrl;
+  ctx.trajectory = [traj = sim->trajectory](double t) { return traj(t); };
+  ctx.options = opt;
+  ctx.stated = *kb;
+  ctx.constants = checks::theorem_constants(ctrl->params(), *kb);
+  for (auto _ : state) {
+    auto r = checks::evaluate_checks(ctx, run);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -216,6 +245,16 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_ExperimentClosedLoop10s/" + exp.cases[c].name).c_str(), BM_ClosedLoop10s, &exp,
                                  &exp_controllers[c])
         ->Unit(benchmark::kMillisecond);
+
+  const InertiaBounds kb = checks::true_inertia_bounds(sim);
+  for (std::size_t c = 0; c < sim.cases.size(); ++c) {
+    for (const LoopMode mode : {LoopMode::continuous, LoopMode::sampled})
+      benchmark::RegisterBenchmark(("BM_CheckCase/" + sim.cases[c].name + "/" + to_string(mode)).c_str(), BM_CheckCase,
+                                   &sim, &sim.cases[c], mode, &kb)
+          ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_Monitors/" + sim.cases[c].name).c_str(), BM_Monitors, &sim, &case_controllers[c], &kb)
+        ->Unit(benchmark::kMillisecond);
+  }
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -143,6 +143,17 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     sampled_why = "sampled data (ΔT = " + fmt(ctx.options.dt * 1e3) + " ms, delay " + std::to_string(ctx.options.delay) +
                   " samples)";
   if (ctx.plant.effects.elasticity.enabled) elastic_why = "joint elasticity (the controller senses the motor side)";
+  // Effects outside the model (1) the theorems are proved for: a torque-path mode, and saturation
+  // (τ applied ≠ τ of the law). Their share of f̃ makes (3) not applicable rather than violated.
+  std::string unmodelled_why;
+  if (ctx.plant.effects.flexible_mode.enabled) unmodelled_why = "torque-path mode (a) (outside the model (1))";
+  if (continuous)
+    for (const auto& r : run.series)
+      if ((r.tau_cmd - r.u).cwiseAbs().maxCoeff() > 0.0) {
+        unmodelled_why += (unmodelled_why.empty() ? "" : "; ") + std::string("torque saturation from t = ") + fmt(r.t) + " s";
+        break;
+      }
+  if (!unmodelled_why.empty()) elastic_why += (elastic_why.empty() ? "" : "; ") + unmodelled_why;
   // Checks that follow the dynamics need a resolved integration: fold it into the sampled reason slot.
   if (continuous && !ctx.integration_why.empty()) sampled_why = ctx.integration_why;
   const double int_err = continuous && std::isfinite(ctx.integration_error) ? ctx.integration_error : 0.0;
