@@ -29,6 +29,7 @@ nlohmann::json point_json(const checks::FalsifyEval& e) {
   nlohmann::json j;
   j["margin"] = std::isfinite(e.margin) ? nlohmann::json(e.margin) : nlohmann::json(nullptr);
   j["t_min"] = std::isfinite(e.t_min) ? nlohmann::json(e.t_min) : nlohmann::json(nullptr);
+  j["max_tightness"] = std::isfinite(e.tightness) ? nlohmann::json(e.tightness) : nlohmann::json(nullptr);
   j["verdict"] = checks::to_string(e.verdict);
   j["reason"] = e.reason;
   const auto& p = e.point;
@@ -64,7 +65,8 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
   out << (o.search.require_applicable ? "counting only simulations where the check applies\n"
                                       : "counting every simulation (also outside the check's assumptions)\n");
   auto row = [&](const char* who, const checks::FalsifyEval& e, int n, int skipped) {
-    out << "  " << who << ": min margin " << num(e.margin) << " at t = " << num(e.t_min) << " s (" << n
+    out << "  " << who << ": min margin " << num(e.margin) << " at t = " << num(e.t_min) << " s, max tightness "
+        << num(e.tightness) << " (" << n
         << " simulations";
     if (skipped > 0) out << ", " << skipped << " where it did not apply";
     out << "), verdict " << checks::to_string(e.verdict);
@@ -75,21 +77,24 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
   row(("optimizer " + o.search.algorithm + " (NLopt, " + r.nlopt_status + ")").c_str(), r.optimizer, r.optimizer_evals,
       r.optimizer_skipped);
   if (o.search.random_baseline) row("random sampling", r.random, r.random_evals, r.random_skipped);
-  if (!std::isfinite(r.optimizer.margin) && !std::isfinite(r.random.margin))
+  if (!std::isfinite(r.optimizer.objective) && !std::isfinite(r.random.objective))
     throw InputError("--check", "\"" + o.search.check + "\"", "a check that applies in at least one simulation of the search");
-  const bool opt_better = !(r.random.margin < r.optimizer.margin);
+  const bool opt_better = !(r.random.objective < r.optimizer.objective);
   const checks::FalsifyEval& worst = opt_better ? r.optimizer : r.random;
   if (o.search.random_baseline) {
-    out << "  worst: " << (opt_better ? "optimizer" : "random sampling") << "; optimizer − random = "
-        << num(r.optimizer.margin - r.random.margin) << "\n";
+    out << "  worst (by " << o.search.objective << "): " << (opt_better ? "optimizer" : "random sampling")
+        << "; optimizer − random = "
+        << (o.search.objective == "margin" ? num(r.optimizer.margin - r.random.margin)
+                                           : num(r.optimizer.tightness - r.random.tightness) + " in tightness")
+        << "\n";
     // Simulations each method needed to reach the final margin of the other.
     auto first_below = [](const std::vector<double>& trace, double level) {
       for (std::size_t i = 0; i < trace.size(); ++i)
         if (trace[i] <= level) return static_cast<long>(i) + 1;
       return -1L;
     };
-    const long n_opt = first_below(r.optimizer_trace, r.random.margin);
-    const long n_rnd = first_below(r.random_trace, r.optimizer.margin);
+    const long n_opt = first_below(r.optimizer_trace, r.random.objective);
+    const long n_rnd = first_below(r.random_trace, r.optimizer.objective);
     out << "  simulations to reach the other's best: optimizer " << (n_opt < 0 ? std::string("never") : std::to_string(n_opt))
         << ", random " << (n_rnd < 0 ? std::string("never") : std::to_string(n_rnd)) << "\n";
   }

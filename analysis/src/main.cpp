@@ -135,6 +135,8 @@ int main(int argc, char** argv) {
   fal->add_option("--disturbance-scale", fo.search.disturbance_scale, "rho: |f~| <= rho h_f (1 keeps assumption (3))")
       ->capture_default_str();
   fal->add_flag("--no-random", [&](std::int64_t) { fo.search.random_baseline = false; }, "Skip the random-sampling baseline");
+  fal->add_option("--objective", fo.search.objective, "What to minimise: margin, or tightness (maximise observed/bound)")
+      ->capture_default_str();
   fal->add_flag("--count-outside", fo.count_outside,
                 "Count every simulation, also where the check does not apply (default in the sampled loop)");
   fal->add_option("--out", fo.out_path, "Worst-case scenario file to write (default falsify-CHECK.toml)");

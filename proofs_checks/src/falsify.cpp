@@ -31,7 +31,8 @@ const ControllerSpec& pick_controller(const Scenario& s, const std::string& name
   throw InputError("--controller", "\"" + name + "\"", "one of the scenario's controllers (" + names + ")");
 }
 
-FalsifyEval evaluate_point(const Scenario& sc, const std::string& check, FalsifyPoint p, const CheckRunOptions& ro) {
+FalsifyEval evaluate_point(const Scenario& sc, const std::string& check, FalsifyPoint p, const CheckRunOptions& ro,
+                           bool by_tightness) {
   const RunSetup setup = make_setup(sc);
   const CaseCheck cc = check_case(setup, setup.cases.front(), sc.sim.mode, ro, true_inertia_bounds(setup));
   FalsifyEval e;
@@ -40,9 +41,12 @@ FalsifyEval evaluate_point(const Scenario& sc, const std::string& check, Falsify
     if (r.name == check) {
       e.margin = r.evaluated() ? r.min_margin : std::numeric_limits<double>::infinity();
       e.t_min = r.t_min;
+      e.tightness = r.max_tightness;
       e.verdict = r.verdict;
       e.reason = r.reason;
     }
+  e.objective = by_tightness ? (std::isfinite(e.tightness) ? -e.tightness : std::numeric_limits<double>::infinity())
+                             : e.margin;
   return e;
 }
 
@@ -95,6 +99,9 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
   require_nonnegative("--e0-max", o.e0_max);
   require_nonnegative("--e0-dot-max", o.e0_dot_max);
   require_nonnegative("--disturbance-scale", o.disturbance_scale);
+  if (o.objective != "margin" && o.objective != "tightness")
+    throw InputError("--objective", "\"" + o.objective + "\"", "margin or tightness");
+  const bool by_tightness = o.objective == "tightness";
   const ControllerSpec& spec = pick_controller(base, o.controller);
   const double h_f = spec.params.robust.h_f > 0.0 ? spec.params.robust.h_f : base.design.h_f;
   CheckRunOptions ro;
@@ -106,7 +113,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
     Scenario s = base;
     s.sim.mode = o.mode;
     s.controllers = {spec};
-    res.nominal = evaluate_point(s, o.check, FalsifyPoint{}, ro);
+    res.nominal = evaluate_point(s, o.check, FalsifyPoint{}, ro, by_tightness);
     if (res.nominal.verdict == Verdict::not_applicable && res.nominal.reason.rfind("the ", 0) == 0 &&
         std::isinf(res.nominal.margin))
       throw InputError("--check", "\"" + o.check + "\"", "a check that fits the law of " + spec.name + " (" + res.nominal.reason + ")");
@@ -115,7 +122,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
     if (o.check == r.name) res.units = "";
   auto eval_x = [&](const std::array<double, falsify_dims>& x) {
     const FalsifyPoint p = decode(x, o, h_f);
-    return evaluate_point(apply_point(base, p, spec.name, o.mode), o.check, p, ro);
+    return evaluate_point(apply_point(base, p, spec.name, o.mode), o.check, p, ro, by_tightness);
   };
 
   // The optimizer.
@@ -132,7 +139,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
   // set alone: keep a quarter of the budget for it (at least n + 2).
   if (alg == nlopt::GN_CRS2_LM)
     opt.set_population(static_cast<unsigned>(std::max(falsify_dims + 2, std::min(10 * (falsify_dims + 1), o.evaluations / 4))));
-  res.optimizer.margin = std::numeric_limits<double>::infinity();
+  res.optimizer.margin = res.optimizer.objective = std::numeric_limits<double>::infinity();
   struct Ctx {
     decltype(eval_x)* f;
     FalsifyResult* r;
@@ -147,12 +154,12 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
         ++c->r->optimizer_evals;
         const bool counts = !c->require_applicable || e.verdict != Verdict::not_applicable;
         if (!counts) ++c->r->optimizer_skipped;
-        if (counts && e.margin < c->r->optimizer.margin) c->r->optimizer = e;
-        c->r->optimizer_trace.push_back(c->r->optimizer.margin);
+        if (counts && e.objective < c->r->optimizer.objective) c->r->optimizer = e;
+        c->r->optimizer_trace.push_back(c->r->optimizer.objective);
         // NLopt needs a finite objective: a check without a margin, or one that does not apply,
         // counts as a large one.
-        if (!counts) return 1e3 + (std::isfinite(e.margin) ? std::abs(e.margin) : 1e3);
-        return std::isfinite(e.margin) ? e.margin : 1e300;
+        if (!counts) return 1e3 + (std::isfinite(e.objective) ? std::abs(e.objective) : 1e3);
+        return std::isfinite(e.objective) ? e.objective : 1e300;
       },
       &ctx);
   std::vector<double> x0(falsify_dims, 0.5);
@@ -172,7 +179,7 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
 
   // Random sampling at the same number of simulations, from (seed, sample, "falsify/random/<dim>").
   if (o.random_baseline) {
-    res.random.margin = std::numeric_limits<double>::infinity();
+    res.random.margin = res.random.objective = std::numeric_limits<double>::infinity();
     std::array<RandomStream, falsify_dims> streams = [&]<std::size_t... I>(std::index_sequence<I...>) {
       return std::array<RandomStream, falsify_dims>{RandomStream(o.seed, 0, "falsify/random/" + std::to_string(I))...};
     }(std::make_index_sequence<falsify_dims>{});
@@ -184,8 +191,8 @@ FalsifyResult falsify(const Scenario& base, const FalsifyOptions& o) {
       ++res.random_evals;
       const bool counts = !o.require_applicable || e.verdict != Verdict::not_applicable;
       if (!counts) ++res.random_skipped;
-      if (counts && e.margin < res.random.margin) res.random = e;
-      res.random_trace.push_back(res.random.margin);
+      if (counts && e.objective < res.random.objective) res.random = e;
+      res.random_trace.push_back(res.random.objective);
     }
   }
   return res;

@@ -35,6 +35,9 @@ struct FalsifyOptions {
   // Count only simulations where the check applies (continuous loop: inside every assumption, the
   // integration resolved). Off, every margin counts (the sampled loop's robustness search).
   bool require_applicable = true;
+  // What is minimised: the check's min margin, or −(max tightness), observed/bound (a bound that is
+  // smallest at t -> 0, like the ξ-balls with ξ(0) = 0, makes the margin an early-time measure).
+  std::string objective = "margin";
 };
 
 // One point of the search space in physical units.
@@ -49,6 +52,8 @@ struct FalsifyEval {
   FalsifyPoint point;
   double margin = 0.0;       // the check's min margin (+inf when it has none)
   double t_min = 0.0;
+  double tightness = 0.0;    // max observed/bound (NaN when the check has none)
+  double objective = 0.0;    // what the search minimised
   Verdict verdict = Verdict::not_applicable;
   std::string reason;
 };
