@@ -50,6 +50,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(proofs_checks)
+add_subdirectory(hw_replay)
 add_subdirectory(analysis)
 
 if(SASMC_BUILD_TESTS)

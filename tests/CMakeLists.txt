@@ -18,8 +18,9 @@ add_executable(sasmc_tests
   test_stats.cpp
   test_store.cpp
   test_checks.cpp
-  test_properties_theorems.cpp)
-target_link_libraries(sasmc_tests PRIVATE sasmc::analysis nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
+  test_properties_theorems.cpp
+  test_dfki_arm.cpp)
+target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
