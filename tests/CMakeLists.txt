@@ -19,7 +19,8 @@ add_executable(sasmc_tests
   test_store.cpp
   test_checks.cpp
   test_properties_theorems.cpp
-  test_dfki_arm.cpp)
+  test_dfki_arm.cpp
+  test_log_csv.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,150 @@
+// Robot logs (hw_replay/log_csv.hpp): the DFKI recordings parse through the column map, with their
+// timestamp jitter; every file of the malformed corpus tests/data/bad_logs/ is rejected with its
+// expected message; skip_bad_rows counts and lists what it skips; written logs read back bit for bit.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/log_csv.hpp"
+
+namespace sasmc {
+namespace {
+
+const std::string src = SASMC_SOURCE_DIR;
+const std::string dfki = src + "/../shared/data/dfki_double_pendulum_sysid/";
+const std::vector<std::string> dfki_columns = {"q1", "q2", "q_dot1", "q_dot2", "tau1", "tau2", "tau_meas1", "tau_meas2"};
+
+// SOURCE.md: 4993 and 4979 rows; median step 2.000 ms, max 5.0 and 5.5 ms, 9 and 16 steps > 2.5 ms.
+TEST(LogReader, DfkiFilesWithJitter) {
+  struct Expect {
+    const char* file;
+    long rows;
+    double max_ms;
+    long long_steps;
+  };
+  for (const Expect& e : {Expect{"design_C.0_sysid_trajectory_00.csv", 4993, 5.0, 9},
+                          Expect{"design_C.0_sysid_trajectory_02.csv", 4979, 5.5, 16}}) {
+    LogReader r(dfki + e.file, dfki_columns, ColumnMap::dfki());
+    double t = 0, t_prev = -1;
+    std::vector<double> v;
+    double tau_peak = 0;
+    while (r.next(t, v)) {
+      ASSERT_GT(t, t_prev);
+      t_prev = t;
+      tau_peak = std::max(tau_peak, std::abs(v[5]));
+    }
+    EXPECT_EQ(r.rows(), e.rows) << e.file;
+    EXPECT_TRUE(r.skipped().empty());
+    const auto j = r.jitter();
+    EXPECT_EQ(j.steps, e.rows - 1);
+    EXPECT_NEAR(j.median_step, 2.0e-3, 2.0e-6) << e.file;  // the histogram's 0.1% bins
+    EXPECT_NEAR(j.max_step, e.max_ms * 1e-3, 0.06e-3) << e.file;
+    EXPECT_EQ(j.long_steps, e.long_steps) << e.file;
+    EXPECT_GT(tau_peak, 0.5);  // tau_con2 = 0.8 cos(10 t) or 0.6 cos(5 t)
+  }
+}
+
+TEST(LogReader, MalformedCorpusRejectedMessageByMessage) {
+  std::ifstream list(src + "/tests/data/bad_logs/expected.txt");
+  ASSERT_TRUE(list) << "tests/data/bad_logs/expected.txt";
+  std::string line;
+  int n = 0;
+  while (std::getline(list, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string file = src + "/tests/data/bad_logs/" + line.substr(0, tab), expect = line.substr(tab + 1);
+    ++n;
+    try {
+      LogReader r(file, {"q1", "q2"});
+      double t;
+      std::vector<double> v;
+      while (r.next(t, v)) {
+      }
+      ADD_FAILURE() << file << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), file + expect) << "file " << line.substr(0, tab);
+    }
+  }
+  EXPECT_GE(n, 19);
+}
+
+TEST(LogReader, SkipBadRowsCountsAndListsThem) {
+  const std::string f = ::testing::TempDir() + "skip.csv";
+  std::ofstream(f) << "time,q1,q2\n0,1,2\n0.001,x,2\n0.002,1,2\n0.002,1,2\n0.003,1\n0.004,1,2\n";
+  LogReader r(f, {"q1", "q2"}, {}, true);
+  double t;
+  std::vector<double> v;
+  std::vector<double> times;
+  while (r.next(t, v)) times.push_back(t);
+  EXPECT_EQ(times, (std::vector<double>{0, 0.002, 0.004}));
+  ASSERT_EQ(r.skipped().size(), 3u);
+  EXPECT_EQ(r.skipped()[0].line, 3);
+  EXPECT_EQ(r.skipped()[0].problem, "column q1: not a number: \"x\"");
+  EXPECT_EQ(r.skipped()[1].line, 5);
+  EXPECT_EQ(r.skipped()[2].line, 6);
+  // The structural problems stay errors even when skipping.
+  EXPECT_THROW(LogReader(src + "/tests/data/bad_logs/unknown_column.csv", {"q1", "q2"}, {}, true), InputError);
+}
+
+TEST(LogReader, ColumnMapNamesTheSource) {
+  try {
+    LogReader r(dfki + "design_C.0_sysid_trajectory_00.csv", {"q1", "q3"}, ColumnMap::dfki());
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":1: column q3: missing column"), std::string::npos) << e.what();
+  }
+}
+
+// Round trip: every double LogWriter writes reads back with the same bits.
+RC_GTEST_PROP(LogWriter, RoundTripIsBitExact, ()) {
+  const auto n = *rc::gen::inRange<std::size_t>(1, 200);
+  const auto raw = *rc::gen::container<std::vector<std::uint64_t>>(n * 3, rc::gen::arbitrary<std::uint64_t>());
+  const std::string f = ::testing::TempDir() + "roundtrip.csv";
+  std::vector<std::vector<double>> rows;
+  {
+    LogWriter w(f, {"a", "b"});
+    double t = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<double> row(2);
+      for (int j = 0; j < 2; ++j) {
+        double d;
+        std::uint64_t bits = raw[3 * i + j];
+        std::memcpy(&d, &bits, sizeof d);
+        if (!std::isfinite(d)) d = static_cast<double>(bits >> 11) * 1e-300;
+        row[static_cast<std::size_t>(j)] = d;
+      }
+      t += 1e-3 + static_cast<double>(raw[3 * i + 2] % 1000) * 1e-9;
+      w.row(t, row);
+      rows.push_back({t, row[0], row[1]});
+    }
+    w.close();
+  }
+  LogReader r(f, {"a", "b"});
+  double t;
+  std::vector<double> v;
+  std::size_t i = 0;
+  while (r.next(t, v)) {
+    RC_ASSERT(i < rows.size());
+    RC_ASSERT(std::memcmp(&t, &rows[i][0], sizeof t) == 0);
+    RC_ASSERT(std::memcmp(&v[0], &rows[i][1], sizeof t) == 0);
+    RC_ASSERT(std::memcmp(&v[1], &rows[i][2], sizeof t) == 0);
+    ++i;
+  }
+  RC_ASSERT(i == rows.size());
+}
+
+TEST(LogWriter, RejectsNonFiniteValuesAndBadNames) {
+  const std::string f = ::testing::TempDir() + "w.csv";
+  LogWriter w(f, {"a"});
+  EXPECT_THROW(w.row(0.0, {std::nan("")}), InputError);
+  EXPECT_THROW(w.row(0.0, {1.0, 2.0}), InputError);
+  EXPECT_THROW(LogWriter(f, {"a,b"}), InputError);
+}
+
+}  // namespace
+}  // namespace sasmc
