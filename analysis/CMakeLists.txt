@@ -1,10 +1,10 @@
 add_library(sasmc_analysis src/claims.cpp src/reproduce.cpp src/output.cpp src/sweep_file.cpp src/sweep_engine.cpp
-            src/summary.cpp src/stats.cpp src/store.cpp src/check_cmd.cpp src/falsify_cmd.cpp)
+            src/summary.cpp src/stats.cpp src/store.cpp src/check_cmd.cpp src/falsify_cmd.cpp src/replay_cmd.cpp)
 add_library(sasmc::analysis ALIAS sasmc_analysis)
 target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_checks
+target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_checks sasmc::hw_replay
                       PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb tomlplusplus::tomlplusplus sasmc::warnings)
 target_compile_definitions(sasmc_analysis PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 

@@ -20,7 +20,8 @@ add_executable(sasmc_tests
   test_checks.cpp
   test_properties_theorems.cpp
   test_dfki_arm.cpp
-  test_log_csv.cpp)
+  test_log_csv.cpp
+  test_replay.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -102,3 +103,10 @@ sasmc_cli_test(sweep_bad_check 2 "sweep.checks = \"theorem9\": expected a check 
                "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_check.toml|--db|/tmp/sasmc_never.db")
 add_test(NAME sweep.checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_checks.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.checks PROPERTIES LABELS cli TIMEOUT 300)
+
+# Logs and replay (hw_replay/): run --log, then replay through the same controller, bit for bit.
+add_test(NAME cli.run_log_replay
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_log_replay.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml)
+set_tests_properties(cli.run_log_replay PROPERTIES LABELS cli)
+sasmc_cli_test(replay_bad_log 2 "non_numeric.csv:1: column q_dot1: missing column"
+               "replay|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_logs/non_numeric.csv|--scenario|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC I")

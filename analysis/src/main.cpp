@@ -8,6 +8,7 @@
 
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
+#include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
@@ -68,6 +69,9 @@ int main(int argc, char** argv) {
   sasmc::OutputOptions ro;
   run->add_option("scenario", scenario_file, "Scenario file (TOML), see scenarios/README.md")->required();
   add_output_options(run, ro);
+  run->add_option("--log", ro.log_path,
+                  "Write each controller's run log (CSV: time, q, q_dot, tau, u, q_d, xi, beta_hat_E, z, dt_ctrl); "
+                  "several controllers: FILE.<name>.csv");
 
   auto* sw = app.add_subcommand("sweep", "Run a Monte Carlo sweep into a SQLite results store");
   std::string sweep_file;
@@ -142,6 +146,16 @@ int main(int argc, char** argv) {
   fal->add_option("--out", fo.out_path, "Worst-case scenario file to write (default falsify-CHECK.toml)");
   fal->add_option("--json", fo.json_path, "Write the search results to this JSON file");
 
+  auto* rpl = app.add_subcommand("replay", "Replay a robot log through a scenario's controller (controller replay)");
+  std::string rpl_log;
+  sasmc::ReplayCommandOptions rpo;
+  rpl->add_option("log", rpl_log, "Log file (CSV with a header row and a time column)")->required();
+  rpl->add_option("--scenario", rpo.scenario, "Scenario whose controller replays the log")->required();
+  rpl->add_option("--controller", rpo.controller, "The controller (required when the scenario has several)");
+  rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log) or dfki")->capture_default_str();
+  rpl->add_flag("--skip-bad-rows", rpo.skip_bad_rows, "Skip malformed data rows, and list every one skipped");
+  rpl->add_option("--out", rpo.out_path, "Write the replayed time, tau, xi, beta_hat_E, z per row to this CSV");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -149,6 +163,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (rpl->parsed()) return sasmc::replay_command(rpl_log, rpo, std::cout);
     if (fal->parsed()) {
       if (payload_range.size() == 2) {
         fo.search.payload_lo = payload_range[0];

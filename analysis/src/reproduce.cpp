@@ -1,5 +1,10 @@
 #include "sasmc/analysis/reproduce.hpp"
 
+#include <cctype>
+
+#include "sasmc/hw_replay/run_log.hpp"
+
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -198,12 +203,33 @@ int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
   return code;
 }
 
+namespace {
+
+// One log per controller: FILE as given for one controller, FILE with ".<controller>" before its
+// extension for several (characters other than letters, digits, '-' and '_' become '_').
+std::string run_log_path(const std::string& path, const std::string& controller, bool several) {
+  if (!several) return path;
+  std::string name;
+  for (char c : controller) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "." + name;
+  return path.substr(0, dot) + "." + name + path.substr(dot);
+}
+
+void write_run_logs(const std::string& path, const std::vector<NamedRun>& runs, double dt) {
+  for (const auto& [name, run] : runs) write_run_log(run_log_path(path, name, runs.size() > 1), run, dt);
+}
+
+}  // namespace
+
 int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out) {
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup s = make_setup(load_scenario(path));
   SimOptions opt = s.options;
-  opt.record = !o.csv_dir.empty();
+  opt.record = !o.csv_dir.empty() || !o.log_path.empty();
   const auto runs = run_all(s, opt);
+  if (!o.log_path.empty()) write_run_logs(o.log_path, runs, opt.dt);
   print_header(out, "sasmc run " + path + ": " + s.name, s, opt);
   print_index_table(out, runs);
   print_statuses(out, runs);  // a diverged controller is a result of the scenario, not an error

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/replay.hpp"
 
 namespace sasmc {
 
@@ -239,6 +240,25 @@ JitterStats LogReader::jitter() const {
   j.median_step = std::clamp(bin_centre(med), min_step_, max_step_);
   for (int b = bin_of(1.25 * j.median_step) + 1; b < kBins; ++b) j.long_steps += hist_[static_cast<std::size_t>(b)];
   return j;
+}
+
+std::vector<std::string> log_header(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
+  std::string line;
+  int c = 0;
+  while ((c = std::fgetc(f)) != EOF && c != '\n') line += static_cast<char>(c);
+  std::fclose(f);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<std::string> h;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', pos);
+    h.push_back(line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return h;
 }
 
 LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& columns) : path_(path), n_(columns.size()) {
