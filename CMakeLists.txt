@@ -37,6 +37,11 @@ target_compile_options(sasmc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
                        -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
 add_library(sasmc::warnings ALIAS sasmc_warnings)
 
+# Sanitizer builds are RelWithDebInfo: GCC's variable tracking on the large monitor template costs
+# minutes per translation unit and adds nothing to the sanitizers' reports (file and line stay).
+if(SASMC_SANITIZE OR SASMC_TSAN)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-var-tracking-assignments>)
+endif()
 if(SASMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -1,7 +1,8 @@
 # Theorem-bound verification (PAPER_NOTES, theorem map): bound calculators, monitors, verdicts,
 # and falsification with NLopt.
 find_package(NLopt REQUIRED)
-add_library(sasmc_proofs_checks src/catalogue.cpp src/run_checks.cpp src/falsify.cpp)
+add_library(sasmc_proofs_checks src/catalogue.cpp src/run_checks.cpp src/falsify.cpp src/monitors_scara2.cpp
+            src/monitors_dfki.cpp)
 add_library(sasmc::proofs_checks ALIAS sasmc_proofs_checks)
 target_include_directories(sasmc_proofs_checks PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
