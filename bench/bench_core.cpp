@@ -9,6 +9,9 @@
 //   BM_CheckCase/<case>/<loop>            sasmc check for one 6-4 case: the recorded run (and, in
 //                                         continuous time, the refined run) plus every monitor
 //   BM_Monitors/<case>                    the monitors alone on a recorded sampled-data run
+//   BM_ReadLog, BM_ReplayLog              a 1,000,000-row, 15-column log in the DFKI files' format:
+//                                         parsing alone, and controller replay (parsing included)
+//                                         through a DFKI SASMC I; rows/s counters
 // The kernel benchmarks cycle through kInputs inputs recorded from a closed-loop run of the same
 // preset (the paper's trajectory and plant), so neither constant folding nor a perfectly trained
 // branch predictor makes the number meaningless. Consecutive kernel calls are independent, so the
@@ -27,6 +30,9 @@
 #include "sasmc/core/presets.hpp"
 #include "sasmc/core/scara.hpp"
 #include "sasmc/core/trajectory.hpp"
+#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 
@@ -180,6 +186,77 @@ void BM_Monitors(benchmark::State& state, const PaperSim* sim, const Ctrl* ctrl,
   }
 }
 
+// A synthetic log in the DFKI files' columns: 1 M rows at a 2 ms step with ±0.1 ms jitter.
+std::string make_big_log(long rows) {
+  const std::string path = "/tmp/sasmc_bench_log.csv";
+  LogWriter w(path, {"pos_meas1", "pos_meas2", "vel_meas1", "vel_meas2", "pos_filt1", "pos_filt2", "vel_filt1",
+                     "vel_filt2", "tau_con1", "tau_con2", "tau_fric1", "tau_fric2", "tau_meas1", "tau_meas2"});
+  const RandomStream jitter(1, 0, "bench/log/jitter");
+  std::vector<double> v(14);
+  for (long i = 0; i < rows; ++i) {
+    const double t = 0.002 * static_cast<double>(i) + 1e-4 * (jitter.uniform(static_cast<std::uint64_t>(i)) - 0.5);
+    const double q1 = 0.5 * std::sin(2.0 * t), q2 = 0.8 * std::sin(2.0 * t + 0.5);
+    const double v1 = std::cos(2.0 * t), v2 = 1.6 * std::cos(2.0 * t + 0.5);
+    v = {q1, q2, v1, v2, q1, q2, v1, v2, 0.4 * std::sin(10 * t), 0.8 * std::cos(10 * t), 0.0, 0.0, 0.1, 0.2};
+    w.row(t, v);
+  }
+  w.close();
+  return path;
+}
+
+// Written on first use (about 300 MB), so other benchmark selections do not pay for it.
+const std::string& big_log() {
+  static const std::string path = make_big_log(1000000);
+  return path;
+}
+
+void BM_ReadLog(benchmark::State& state) {
+  const std::string* path = &big_log();
+  long rows = 0;
+  for (auto _ : state) {
+    LogReader r(*path, {"q1", "q2", "q_dot1", "q_dot2", "tau1", "tau2", "tau_meas1", "tau_meas2"}, ColumnMap::dfki());
+    double t;
+    std::vector<double> v;
+    while (r.next(t, v)) benchmark::DoNotOptimize(v.data());
+    rows += r.rows();
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
+}
+
+struct Hanging {
+  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
+};
+
+void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
+  const std::string* path = &big_log();
+  long rows = 0;
+  for (auto _ : state) {
+    const auto r = replay_controller(*path, ColumnMap::dfki(), *ctrl, Hanging{}, false);
+    benchmark::DoNotOptimize(r.max_tau);
+    rows += r.rows;
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
+}
+
+ControllerParams<DfkiArm> dfki_controller(const DfkiArm& truth) {
+  ControllerParams<DfkiArm> p;
+  p.compensator = CompensatorParams<2, 2>::pi_form(100.0, 20.0);
+  p.K_xi = Vec<2>(2.0, 1.0).asDiagonal();
+  p.robust.kind = RobustKind::smoothing1;
+  p.robust.h_f = 0.5;
+  p.robust.alpha1 = 0.01;
+  p.robust.phi = {2.0, 0.0};
+  p.beta_nominal = truth.beta();
+  Vec<6> bE;
+  for (int j = 0; j < 6; ++j) bE[j] = truth.beta()[j];
+  p.adaptation.kind = AdaptationKind::projection;
+  p.adaptation.Gamma = Vec<6>::Constant(0.05).asDiagonal();
+  p.adaptation.beta_min = 0.5 * bE;
+  p.adaptation.beta_max = 1.5 * bE;
+  p.robust.beta_max = bE.norm();
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -255,6 +332,12 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_Monitors/" + sim.cases[c].name).c_str(), BM_Monitors, &sim, &case_controllers[c], &kb)
         ->Unit(benchmark::kMillisecond);
   }
+
+  // Logs (hw_replay).
+  const Controller<DfkiArm> dfki_ctrl(dfki_controller(
+      load_dfki_arm(std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml")));
+  benchmark::RegisterBenchmark("BM_ReadLog", BM_ReadLog)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ReplayLog", BM_ReplayLog, &dfki_ctrl)->Unit(benchmark::kMillisecond);
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -6,6 +6,7 @@
 #include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/hw_replay/log_indices.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/hw_replay/run_log.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
@@ -78,6 +79,41 @@ TEST(Replay, DfkiLogsThroughTheUnchangedController) {
     EXPECT_TRUE(a.has_logged_tau);                 // tau_con: a feed-forward, not this controller
     EXPECT_GT(a.max_tau_diff, 0.0);
     EXPECT_GT(a.jitter.long_steps, 0);             // the long steps are flagged
+  }
+}
+
+}  // namespace
+}  // namespace sasmc
+
+namespace sasmc {
+namespace {
+
+// Mode b: the indices from a log sasmc wrote are the simulation's, to the rounding of Δt.
+TEST(Replay, IndicesFromALogAreTheSimulations) {
+  const RunSetup s = paper_sim();
+  const auto p = scara_preset("SASMC II", GainSet::simulation);
+  const Controller<Scara2> ctrl(p);
+  SimOptions opt = s.options;
+  opt.record = true;
+  const auto run = simulate(s.plant, ctrl, s.trajectory, s.q0, s.q0_dot, opt);
+  const std::string f = ::testing::TempDir() + "indices.csv";
+  write_run_log(f, run, opt.dt);
+  // The log's measured q equal the true q here (exact sensors); u is the applied torque.
+  ColumnMap m;
+  for (const auto& c : run_log_columns<2, 2, 1>())
+    if (c != "q1" && c != "q2" && c != "u1" && c != "u2") m.ignored.push_back(c);
+  const auto r = log_indices<2>(f, m, s.trajectory);
+  EXPECT_EQ(r.rows, 10001);
+  const auto& a = r.indices;
+  const auto& b = run.indices;
+  auto rel = [](double x, double y) { return std::abs(x - y) / std::max(std::abs(y), 1e-300); };
+  EXPECT_LT(rel(a.L2_e, b.L2_e), 1e-9);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(a.eM[i], b.eM[i]);
+    EXPECT_EQ(a.eF[i], b.eF[i]);
+    EXPECT_LT(rel(a.Lef[i], b.Lef[i]), 1e-9);
+    EXPECT_LT(rel(a.Lu[i], b.Lu[i]), 1e-9);
+    EXPECT_LT(rel(a.Ldu[i], b.Ldu[i]), 1e-12);
   }
 }
 

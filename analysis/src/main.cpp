@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
   rpl->add_option("--controller", rpo.controller, "The controller (required when the scenario has several)");
   rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log) or dfki")->capture_default_str();
   rpl->add_flag("--skip-bad-rows", rpo.skip_bad_rows, "Skip malformed data rows, and list every one skipped");
+  rpl->add_flag("--indices", rpo.indices, "Also the paper's indices (6-2) from the log, with the scenario's q_d");
   rpl->add_option("--out", rpo.out_path, "Write the replayed time, tau, xi, beta_hat_E, z per row to this CSV");
 
   try {

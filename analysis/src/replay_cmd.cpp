@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/log_indices.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/hw_replay/run_log.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
@@ -31,7 +32,7 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
     w = std::make_unique<LogWriter>(o.out_path, std::vector<std::string>{"tau1", "tau2", "xi1", "xi2", "beta_hat_E1", "z1", "z2"});
   const auto r = replay_controller(log, map, ctrl, s.trajectory, o.skip_bad_rows, w.get());
   if (w) w->close();
-  char b[256];
+  char b[512];
   out << "sasmc replay " << log << " through " << c->name << " of " << o.scenario << "\n";
   std::snprintf(b, sizeof b, "  rows %ld; time steps: median %.6g s, max %.6g s (at t = %.6g s), %ld steps > 1.25 x median\n",
                 r.rows, r.jitter.median_step, r.jitter.max_step, r.jitter.max_step_time, r.jitter.long_steps);
@@ -52,6 +53,26 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
     out << b;
   } else {
     out << "  the log has no commanded torques to compare with\n";
+  }
+  if (o.indices) {
+    // q and the applied torque: u1, u2 in a sasmc log; tau_con1, tau_con2 in the DFKI files.
+    ColumnMap im;
+    const auto header = log_header(log);
+    if (o.map == "dfki") im.source = {{"q1", "pos_meas1"}, {"q2", "pos_meas2"}, {"u1", "tau_con1"}, {"u2", "tau_con2"}};
+    for (const auto& h : header) {
+      const bool used = o.map == "dfki" ? (h == "pos_meas1" || h == "pos_meas2" || h == "tau_con1" || h == "tau_con2")
+                                        : (h == "q1" || h == "q2" || h == "u1" || h == "u2");
+      if (!used && h != "time") im.ignored.push_back(h);
+    }
+    const auto li = log_indices<2>(log, im, s.trajectory, 3.0, o.skip_bad_rows);
+    const auto& x = li.indices;
+    std::snprintf(b, sizeof b,
+                  "  indices (6-2) from the log, q_d of the scenario, over [%.6g, %.6g] s:\n"
+                  "    L2[e] %.4e  eM [%.4e, %.4e]  eF [%.4e, %.4e]  Lef [%.4e, %.4e]\n"
+                  "    Lu [%.4e, %.4e]  Ldu [%.4e, %.4e]\n",
+                  li.t0, li.t_end, x.L2_e, x.eM[0], x.eM[1], x.eF[0], x.eF[1], x.Lef[0], x.Lef[1], x.Lu[0], x.Lu[1],
+                  x.Ldu[0], x.Ldu[1]);
+    out << b;
   }
   return (!r.finite || (!std::isnan(r.omega_margin) && r.omega_margin < 0.0)) ? 1 : 0;
 }

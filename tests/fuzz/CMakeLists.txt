@@ -40,3 +40,9 @@ add_executable(fuzz_scenario fuzz_scenario.cpp)
 target_link_libraries(fuzz_scenario PRIVATE sasmc::scenarios sasmc::warnings)
 target_compile_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# fuzz_log: the robot-log reader (tests/fuzz/fuzz_log.cpp), seeds in tests/fuzz/log_corpus/.
+add_executable(fuzz_log fuzz_log.cpp)
+target_link_libraries(fuzz_log PRIVATE sasmc::hw_replay sasmc::warnings)
+target_compile_options(fuzz_log PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+target_link_options(fuzz_log PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -14,6 +14,7 @@ struct ReplayCommandOptions {
   std::string map = "sasmc";  // sasmc (logs of `sasmc run --log`) or dfki
   bool skip_bad_rows = false;
   std::string out_path;    // per row: time, tau, xi, beta_hat_E, z
+  bool indices = false;    // also mode b: the paper's indices from the log (q_d of the scenario)
 };
 
 // 0 ok; 1 when Ω_β invariance fails or the replayed torques are not finite.
