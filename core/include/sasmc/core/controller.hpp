@@ -120,6 +120,11 @@ class Controller {
   static double induced_norm(const Mat<n, kE>& Y_E) noexcept {
     if constexpr (kE == 1) {
       return Y_E.norm();
+    } else if constexpr (n < kE && n <= 3) {
+      // σ_max² is the largest eigenvalue of the smaller Gram matrix Y_E Y_Eᵀ (closed form for n <= 3).
+      Eigen::SelfAdjointEigenSolver<Mat<n, n>> es;
+      es.computeDirect(Y_E * Y_E.transpose(), Eigen::EigenvaluesOnly);
+      return std::sqrt(std::max(0.0, es.eigenvalues()[n - 1]));
     } else {
       Eigen::SelfAdjointEigenSolver<Mat<kE, kE>> es(Y_E.transpose() * Y_E, Eigen::EigenvaluesOnly);
       return std::sqrt(std::max(0.0, es.eigenvalues()[kE - 1]));
