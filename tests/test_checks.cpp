@@ -214,7 +214,8 @@ TEST(Checks, Remark2DecayingBoundaryLayer) {
   // integration guard says so instead of reporting the bound violated.
   auto fast = p;
   fast.robust.phi.lambda_phi = 2.0;
-  const auto& rf = get(b.run(fast), "remark2_25");
+  const auto rfast = b.run(fast);
+  const auto& rf = get(rfast, "remark2_25");
   EXPECT_EQ(rf.verdict, Verdict::not_applicable);
   EXPECT_NE(rf.reason.find("integration not resolved"), std::string::npos) << rf.reason;
   EXPECT_EQ(get(b.run(preset("SSMC I(i)")), "remark2_25").verdict, Verdict::not_applicable);
