@@ -306,6 +306,46 @@ TEST(Checks, Theorem5) {
   expect_fails_outside(get(b.run(preset("SASMC I")), "theorem5_44"), "f̃ ≠ 0");
 }
 
+// Outside their assumptions the remaining checks fail too (the bound, not only the verdict).
+TEST(Checks, RemainingChecksFailOutsideTheirAssumptions) {
+  // (13) has no failing case here: a worst-case 2 h_f in continuous time, and one or two samples of
+  // delay, still reach the band in time (margins 0.67 s, 0.66 s, 0.72 s; h_β leaves slack, and in the
+  // sampled loop the band 2 h_step max‖ξ̇‖ widens with the chattering).
+  // (23) and Remark 9 (consistent): two samples of delay make SSMC II and SASMC II diverge.
+  {
+    Base s;
+    s.opt.mode = LoopMode::sampled;
+    s.opt.delay = 2;
+    expect_fails_outside(get(s.run(preset("SSMC II")), "theorem3_23"), "sampled data");
+    expect_fails_outside(get(s.run(preset("SASMC II")), "remark9_consistent"), "sampled data");
+  }
+  // The pointwise inequality of (22)'s proof, stated with a coefficient below what the law gives.
+  {
+    Base b;
+    const auto r = b.run(preset("SSMC II"), [](checks::TheoremConstants& c) { c.epsilon2 = -0.999; });
+    expect_violated(get(r, "lyapunov_23"));
+  }
+  // Theorem 4's convergence needs f̃ = 0: a 1 Hz disturbance keeps e from converging.
+  {
+    Base b;
+    Disturbance<2> d;
+    d.kind = DisturbanceKind::sinusoids;
+    Sinusoid<2> w;
+    w.amplitude << 5.0, 2.0;
+    w.frequency_hz = 1.0;
+    d.sinusoids = {w};
+    b.plant.effects.disturbances = {d};
+    expect_fails_outside(get(b.run(preset("AC(i)")), "theorem4_convergence"), "f̃ ≠ 0");
+  }
+  // Condition i on a modification that is not zero inside Ω_βE (σ-modification l = β̂): caught.
+  {
+    const auto a = preset("SASMC I").adaptation;
+    const Vec<1> beta_hat(3.0);
+    EXPECT_LT(checks::condition_i_margin(a, beta_hat, Vec<1>(beta_hat)), -1.0);
+    EXPECT_EQ(checks::condition_i_margin(a, beta_hat, Vec<1>(0.0)), 0.0);
+  }
+}
+
 // The catalogue covers the theorem map and every result carries its catalogue entry.
 TEST(Checks, CatalogueCoversTheoremMap) {
   for (const char* name : {"property1", "property2", "property3", "theorem1_13", "theorem1_15", "corollary1_17",
