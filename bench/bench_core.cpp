@@ -30,7 +30,7 @@
 #include "sasmc/core/presets.hpp"
 #include "sasmc/core/scara.hpp"
 #include "sasmc/core/trajectory.hpp"
-#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
@@ -223,38 +223,16 @@ void BM_ReadLog(benchmark::State& state) {
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
 }
 
-struct Hanging {
-  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
-};
 
 void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
   const std::string* path = &big_log();
   long rows = 0;
   for (auto _ : state) {
-    const auto r = replay_controller(*path, ColumnMap::dfki(), *ctrl, Hanging{}, false);
+    const auto r = replay_controller(*path, ColumnMap::dfki(), *ctrl, DfkiHanging{}, false);
     benchmark::DoNotOptimize(r.max_tau);
     rows += r.rows;
   }
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
-}
-
-ControllerParams<DfkiArm> dfki_controller(const DfkiArm& truth) {
-  ControllerParams<DfkiArm> p;
-  p.compensator = CompensatorParams<2, 2>::pi_form(100.0, 20.0);
-  p.K_xi = Vec<2>(2.0, 1.0).asDiagonal();
-  p.robust.kind = RobustKind::smoothing1;
-  p.robust.h_f = 0.5;
-  p.robust.alpha1 = 0.01;
-  p.robust.phi = {2.0, 0.0};
-  p.beta_nominal = truth.beta();
-  Vec<6> bE;
-  for (int j = 0; j < 6; ++j) bE[j] = truth.beta()[j];
-  p.adaptation.kind = AdaptationKind::projection;
-  p.adaptation.Gamma = Vec<6>::Constant(0.05).asDiagonal();
-  p.adaptation.beta_min = 0.5 * bE;
-  p.adaptation.beta_max = 1.5 * bE;
-  p.robust.beta_max = bE.norm();
-  return p;
 }
 
 }  // namespace
@@ -334,8 +312,8 @@ int main(int argc, char** argv) {
   }
 
   // Logs (hw_replay).
-  const Controller<DfkiArm> dfki_ctrl(dfki_controller(
-      load_dfki_arm(std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml")));
+  const Controller<DfkiArm> dfki_ctrl(dfki_sasmc1(
+      load_dfki_arm(std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml"), 0.0));
   benchmark::RegisterBenchmark("BM_ReadLog", BM_ReadLog)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReplayLog", BM_ReplayLog, &dfki_ctrl)->Unit(benchmark::kMillisecond);
 

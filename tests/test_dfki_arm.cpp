@@ -11,7 +11,7 @@
 #include "check_helpers.hpp"
 #include "generators.hpp"
 #include "sasmc/core/closed_loop.hpp"
-#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/inertia_bounds.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
 
@@ -133,28 +133,7 @@ struct SwingTrajectory {
 // the theorem monitors observe it (Theorem 5 (43), Ω_β invariance, Property 1-3).
 TEST(DfkiArm, ControllerAndMonitorsTakeTheModel) {
   const DfkiArm truth = model_30();
-  ControllerParams<DfkiArm> p;
-  p.name = "SASMC I (DFKI)";
-  p.compensator = CompensatorParams<2, 2>::pi_form(100.0, 20.0);
-  p.K_xi = Vec<2>(2.0, 1.0).asDiagonal();
-  p.robust.kind = RobustKind::smoothing1;
-  p.robust.h_f = 0.5;
-  p.robust.alpha1 = 0.01;
-  p.robust.phi = {2.0, 0.0};
-  p.beta_nominal = truth.beta();
-  for (int j = 0; j < DfkiArm::kE; ++j) p.beta_nominal[j] *= 1.3;
-  p.adaptation.kind = AdaptationKind::projection;
-  p.adaptation.Gamma = Vec<6>::Constant(0.05).asDiagonal();
-  Vec<6> lo, hi, bE;
-  for (int j = 0; j < 6; ++j) {
-    bE[j] = truth.beta()[j];
-    lo[j] = std::min(0.5 * bE[j], 1.5 * bE[j]);
-    hi[j] = std::max(0.5 * bE[j], 1.5 * bE[j]);
-  }
-  p.adaptation.beta_min = lo;
-  p.adaptation.beta_max = hi;
-  // β_max >= ‖β̂_E − β_E‖ over the box: the half-width vector's norm is 0.5‖β_E‖, one end 1.5.
-  p.robust.beta_max = 1.0 * bE.norm();
+  const ControllerParams<DfkiArm> p = dfki_sasmc1(truth);
   Plant<DfkiArm> plant;
   plant.model = truth;
   SimOptions opt;

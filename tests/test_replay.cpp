@@ -3,7 +3,7 @@
 // projected estimate inside its box.
 #include <gtest/gtest.h>
 
-#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
 #include "sasmc/hw_replay/log_indices.hpp"
@@ -38,40 +38,12 @@ TEST(Replay, SimLogReplayIsBitExact) {
   }
 }
 
-// A regulation controller for the DFKI arm: SASMC I over its six inertial and gravity parameters,
-// q_d = 0 (hanging), β̂(0) 30% off and a ±50% box (as in DfkiArm.ControllerAndMonitorsTakeTheModel).
-ControllerParams<DfkiArm> dfki_sasmc(const DfkiArm& truth) {
-  ControllerParams<DfkiArm> p;
-  p.compensator = CompensatorParams<2, 2>::pi_form(100.0, 20.0);
-  p.K_xi = Vec<2>(2.0, 1.0).asDiagonal();
-  p.robust.kind = RobustKind::smoothing1;
-  p.robust.h_f = 0.5;
-  p.robust.alpha1 = 0.01;
-  p.robust.phi = {2.0, 0.0};
-  p.beta_nominal = truth.beta();
-  Vec<6> bE;
-  for (int j = 0; j < 6; ++j) {
-    bE[j] = truth.beta()[j];
-    p.beta_nominal[j] *= 1.3;
-  }
-  p.adaptation.kind = AdaptationKind::projection;
-  p.adaptation.Gamma = Vec<6>::Constant(0.05).asDiagonal();
-  p.adaptation.beta_min = 0.5 * bE;
-  p.adaptation.beta_max = 1.5 * bE;
-  p.robust.beta_max = bE.norm();
-  return p;
-}
-
-struct Hanging {
-  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
-};
-
 TEST(Replay, DfkiLogsThroughTheUnchangedController) {
   const DfkiArm truth = load_dfki_arm(dfki + "design_C.0_model_3.0_parameters.yml");
-  const Controller<DfkiArm> ctrl(dfki_sasmc(truth));
+  const Controller<DfkiArm> ctrl(dfki_sasmc1(truth));
   for (const char* file : {"design_C.0_sysid_trajectory_00.csv", "design_C.0_sysid_trajectory_02.csv"}) {
-    const ReplayReport a = replay_controller(dfki + file, ColumnMap::dfki(), ctrl, Hanging{}, false, nullptr);
-    const ReplayReport b = replay_controller(dfki + file, ColumnMap::dfki(), ctrl, Hanging{}, false, nullptr);
+    const ReplayReport a = replay_controller(dfki + file, ColumnMap::dfki(), ctrl, DfkiHanging{}, false, nullptr);
+    const ReplayReport b = replay_controller(dfki + file, ColumnMap::dfki(), ctrl, DfkiHanging{}, false, nullptr);
     EXPECT_TRUE(a.finite) << file;
     EXPECT_GE(a.omega_margin, 0.0) << file;       // (36): β̂_E stays in its box
     EXPECT_EQ(a.beta_hat_E_final, b.beta_hat_E_final);  // deterministic

@@ -1,0 +1,47 @@
+// Controllers for the DFKI arm (dfki_arm.hpp). The paper tuned its gains for the SCARA only; this
+// is the regulation case used by the hardware replay, its tests and benchmarks: SASMC I (section
+// 5) with the box projection (36) over the six inertial and gravity parameters β_E, q_d = 0
+// (hanging). β̂_E(0) = (1 + nominal_error) β_E of `truth`, box [0.5, 1.5] × β_E per component
+// (ordered when a component is negative), β_max = ‖β_E‖ (≥ ‖β̂_E − β_E‖ over the box: its
+// half-width vector has norm 0.5‖β_E‖, its far corner 1.5‖β_E‖ from 0, so ‖β̃‖ ≤ ‖β_E‖).
+#pragma once
+
+#include <algorithm>
+
+#include "sasmc/core/controller.hpp"
+#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/trajectory.hpp"
+
+namespace sasmc {
+
+inline ControllerParams<DfkiArm> dfki_sasmc1(const DfkiArm& truth, double nominal_error = 0.3) {
+  ControllerParams<DfkiArm> p;
+  p.name = "SASMC I (DFKI)";
+  p.compensator = CompensatorParams<2, 2>::pi_form(100.0, 20.0);
+  p.K_xi = Vec<2>(2.0, 1.0).asDiagonal();
+  p.robust.kind = RobustKind::smoothing1;
+  p.robust.h_f = 0.5;
+  p.robust.alpha1 = 0.01;
+  p.robust.phi = {2.0, 0.0};
+  p.beta_nominal = truth.beta();
+  Vec<DfkiArm::kE> bE;
+  for (int j = 0; j < DfkiArm::kE; ++j) {
+    bE[j] = truth.beta()[DfkiArm::estimated[static_cast<std::size_t>(j)]];
+    p.beta_nominal[DfkiArm::estimated[static_cast<std::size_t>(j)]] *= 1.0 + nominal_error;
+  }
+  p.adaptation.kind = AdaptationKind::projection;
+  p.adaptation.Gamma = Vec<DfkiArm::kE>::Constant(0.05).asDiagonal();
+  for (int j = 0; j < DfkiArm::kE; ++j) {
+    p.adaptation.beta_min[j] = std::min(0.5 * bE[j], 1.5 * bE[j]);
+    p.adaptation.beta_max[j] = std::max(0.5 * bE[j], 1.5 * bE[j]);
+  }
+  p.robust.beta_max = bE.norm();
+  return p;
+}
+
+// q_d ≡ 0: the arm hanging still.
+struct DfkiHanging {
+  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
+};
+
+}  // namespace sasmc
