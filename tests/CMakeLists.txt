@@ -110,3 +110,14 @@ add_test(NAME cli.run_log_replay
 set_tests_properties(cli.run_log_replay PROPERTIES LABELS cli)
 sasmc_cli_test(replay_bad_log 2 "non_numeric.csv:1: column q_dot1: missing column"
                "replay|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_logs/non_numeric.csv|--scenario|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC I")
+
+# sasmc latency (issue 7): percentiles and zero heap allocations in the timed loop; bad options exit 2.
+sasmc_cli_test(latency_scara2 0 "p50 +p90 +p99 +p99.9 +p99.99 +max.*histogram.*heap allocations in the timed loop: 0"
+               "latency|--preset|SASMC I|--steps|20000|--warmup|1000")
+sasmc_cli_test(latency_dfki_log 0 "DFKI columns.*heap allocations in the timed loop: 0"
+               "latency|--preset|SASMC I|--model|dfki|--steps|20000|--clock|steady|--log|${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid/design_C.0_sysid_trajectory_00.csv")
+sasmc_cli_test(latency_unknown_preset 2 "--preset = \"SASMC III\": expected one of SASMC I" "latency|--preset|SASMC III")
+sasmc_cli_test(latency_unknown_model 2 "--model = \"puma\": expected scara2 or dfki" "latency|--preset|SASMC I|--model|puma")
+sasmc_cli_test(latency_bad_steps 2 "--steps = 0: expected an integer in \\[1, 100000000\\]" "latency|--preset|SASMC I|--steps|0")
+sasmc_cli_test(latency_bad_cpu 2 "--pin = 4096: expected a CPU this process may run on" "latency|--preset|SASMC I|--pin|4096")
+sasmc_cli_test(latency_dfki_preset 2 "--preset = \"AC\\(i\\)\": expected SASMC I \\(model dfki" "latency|--preset|AC(i)|--model|dfki")

@@ -8,6 +8,7 @@
 
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
+#include "sasmc/analysis/latency_cmd.hpp"
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
@@ -157,6 +158,21 @@ int main(int argc, char** argv) {
   rpl->add_flag("--indices", rpo.indices, "Also the paper's indices (6-2) from the log, with the scenario's q_d");
   rpl->add_option("--out", rpo.out_path, "Write the replayed time, tau, xi, beta_hat_E, z per row to this CSV");
 
+  auto* lat = app.add_subcommand("latency", "Time every control step of a preset (percentiles, histogram, heap allocations)");
+  sasmc::LatencyOptions lo;
+  int lat_pin = -1;
+  lat->add_option("--preset", lo.preset, "Preset name")->required();
+  lat->add_option("--model", lo.model, "scara2 or dfki")->capture_default_str();
+  lat->add_option("--steps", lo.steps, "Timed steps")->capture_default_str();
+  lat->add_option("--warmup", lo.warmup, "Untimed steps before them")->capture_default_str();
+  auto* lat_pin_opt = lat->add_option("--pin", lat_pin, "CPU to pin the thread to");
+  lat->add_option("--clock", lo.clock, "tsc or steady")->capture_default_str();
+  lat->add_option("--reference", lo.reference, "precomputed or evaluate")->capture_default_str();
+  lat->add_option("--log", lo.log, "Measurement stream from a log instead of a simulated run");
+  lat->add_option("--params", lo.dfki_params, "DFKI model file");
+  lat->add_option("--json", lo.json_path, "Write the figures as JSON");
+  lat->add_flag("!--no-realtime", lo.realtime, "Do not try SCHED_FIFO and mlockall");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -164,6 +180,10 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (lat->parsed()) {
+      if (lat_pin_opt->count() > 0) lo.pin = lat_pin;
+      return sasmc::latency_command(lo, std::cout);
+    }
     if (rpl->parsed()) return sasmc::replay_command(rpl_log, rpo, std::cout);
     if (fal->parsed()) {
       if (payload_range.size() == 2) {
