@@ -1,9 +1,20 @@
-// Google Benchmark programs for the core kernels (bench/RESULTS.md has the numbers and targets):
-//   BM_ControllerStep/<preset>            one Controller<Scara2>::evaluate, simulation gains
+// Google Benchmark programs for the core kernels (bench/RESULTS.md has the numbers and targets;
+// `cmake --build BUILD --target bench-record` rewrites it). Templated over the model (Scara2, DfkiArm):
+//   BM_ControllerStep/<preset>            one Controller::evaluate, q_d(t) precomputed (scara2 presets
+//                                         with the 6-4 gains; "DFKI SASMC I" = dfki_sasmc1)
+//   BM_ControllerStepEvalRef/<preset>     q_d(t) evaluated (PaperTrajectory) + evaluate
 //   BM_ControllerStepWithUpdate/<preset>  evaluate + advance_euler (the per-sample controller work)
-//   BM_Regressor                          Scara2::Y
-//   BM_PlantRhs                           Plant<Scara2>::rhs
-//   BM_ClosedLoop10s/<case>               one 10-s sampled-data run of a 6-4 case (default SimOptions)
+//   BM_Trajectory                         PaperTrajectory (6-2): q_d, q̇_d, q̈_d at t
+//   BM_Regressor/<model>                  Model::Y (2)
+//   BM_RobustTerm/<kind>                  robust_term: ideal (11), smoothing 1 (18), smoothing 2 (22)
+//   BM_Projection/<model>                 adaptation_rate (36) + the Euler update and clamp to the box
+//   BM_PlantRhs/<model>                   Plant<Model>::rhs (1)
+//   BM_Sensor                             the sensor model of scenarios/paper-experiment.toml: noise,
+//                                         resolver quantisation, filtered velocity (both joints)
+//   BM_ClosedLoop10s/<case>               one 10-s sampled-data run of a 6-4 case (default SimOptions),
+//                                         of SMC on the same set-up, and of DFKI SASMC I (swing, no delay)
+//   BM_SweepThroughput/threads:<T>        sasmc sweep of tests/sweeps/small.toml (96 samples x 2
+//                                         controllers) into a fresh SQLite store; samples/s
 //   BM_ReproducePaperSim                  the seven 6-4 cases, as `sasmc reproduce paper-sim` runs them
 //   BM_ExperimentClosedLoop10s/<case>     one 10-s run of scenarios/paper-experiment.toml (6-5 gains)
 //   BM_CheckCase/<case>/<loop>            sasmc check for one 6-4 case: the recorded run (and, in
@@ -20,10 +31,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
+#include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/controller.hpp"
 #include "sasmc/core/plant.hpp"
@@ -44,43 +59,48 @@ using Ctrl = Controller<Scara2>;
 constexpr std::size_t kInputs = 1024;  // a power of two: the index wraps with a mask
 static_assert((kInputs & (kInputs - 1)) == 0);
 
+template <RobotModel Model>
 struct StepInput {
   double t;
-  Ctrl::State s;
+  typename Controller<Model>::State s;
   Vec<2> q, q_dot;
   Desired<2> d;
   Vec<2> u;  // torque applied on the sample interval (for the plant benchmark)
 };
 
-// kInputs samples spread evenly over a recorded closed-loop run of params on the paper's setup.
-std::vector<StepInput> recorded_inputs(const PaperSim& sim, const ControllerParams<Scara2>& params) {
-  const Ctrl ctrl(params);
-  SimOptions opt = sim.options;
+// kInputs samples spread evenly over a recorded closed-loop run of params.
+template <RobotModel Model, typename Traj>
+std::vector<StepInput<Model>> recorded_inputs(const Plant<Model>& plant, const Traj& traj, const Vec<2>& q0,
+                                              const Vec<2>& q0_dot, SimOptions opt,
+                                              const ControllerParams<Model>& params) {
+  const Controller<Model> ctrl(params);
   opt.record = true;
-  const auto res = simulate(sim.plant, ctrl, sim.trajectory, sim.q0, sim.q0_dot, opt);
+  const auto res = simulate(plant, ctrl, traj, q0, q0_dot, opt);
   const auto& ser = res.series;  // shorter than N + 1 samples if the run diverged
-  std::vector<StepInput> in;
+  std::vector<StepInput<Model>> in;
   in.reserve(kInputs);
   for (std::size_t i = 0; i < kInputs; ++i) {
     const auto& r = ser[std::min(ser.size() - 1, i * ser.size() / kInputs)];
-    StepInput x;
+    StepInput<Model> x;
     x.t = r.t;
     x.s.z = r.z;
     x.s.beta_hat_E = r.beta_hat_E;
     x.q = r.q;
     x.q_dot = r.q_dot;
-    x.d = sim.trajectory(r.t);
+    x.d = traj(r.t);
     x.u = r.u;
     in.push_back(x);
   }
   return in;
 }
 
-void BM_ControllerStep(benchmark::State& state, const Ctrl* ctrl, const std::vector<StepInput>* inputs) {
+template <RobotModel Model>
+void BM_ControllerStep(benchmark::State& state, const Controller<Model>* ctrl,
+                       const std::vector<StepInput<Model>>* inputs) {
   const auto& in = *inputs;
   std::size_t i = 0;
   for (auto _ : state) {
-    const StepInput& x = in[i];
+    const auto& x = in[i];
     auto out = ctrl->evaluate(x.t, x.s, x.q, x.q_dot, x.d);
     benchmark::DoNotOptimize(out);
     i = (i + 1) & (kInputs - 1);
@@ -88,13 +108,30 @@ void BM_ControllerStep(benchmark::State& state, const Ctrl* ctrl, const std::vec
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_ControllerStepWithUpdate(benchmark::State& state, const Ctrl* ctrl, const std::vector<StepInput>* inputs,
-                                 double dt) {
+// The reference evaluated in the step, as a loop without a precomputed trajectory does it.
+template <RobotModel Model, typename Traj>
+void BM_ControllerStepEvalRef(benchmark::State& state, const Controller<Model>* ctrl,
+                              const std::vector<StepInput<Model>>* inputs, Traj traj) {
   const auto& in = *inputs;
   std::size_t i = 0;
   for (auto _ : state) {
-    const StepInput& x = in[i];
-    Ctrl::State s = x.s;
+    const auto& x = in[i];
+    const Desired<2> d = traj(x.t);
+    auto out = ctrl->evaluate(x.t, x.s, x.q, x.q_dot, d);
+    benchmark::DoNotOptimize(out);
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <RobotModel Model>
+void BM_ControllerStepWithUpdate(benchmark::State& state, const Controller<Model>* ctrl,
+                                 const std::vector<StepInput<Model>>* inputs, double dt) {
+  const auto& in = *inputs;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& x = in[i];
+    auto s = x.s;
     const auto out = ctrl->evaluate(x.t, s, x.q, x.q_dot, x.d);
     ctrl->advance_euler(s, out, dt);
     benchmark::DoNotOptimize(s);
@@ -104,29 +141,125 @@ void BM_ControllerStepWithUpdate(benchmark::State& state, const Ctrl* ctrl, cons
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_Trajectory(benchmark::State& state, const std::vector<StepInput<Scara2>>* inputs) {
+  const PaperTrajectory traj;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    auto d = traj((*inputs)[i].t);
+    benchmark::DoNotOptimize(d);
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// The regressor's arguments at recorded samples: q̇_r, q̈_r from the compensator (5), (12).
 struct RegressorInput {
-  Vec<2> q, q_dot, q_r_dot, q_r_ddot;
+  Vec<2> q, q_dot, q_r_dot, q_r_ddot, xi;
+  double t;
 };
 
+template <RobotModel Model>
+std::vector<RegressorInput> regressor_inputs(const Controller<Model>& ctrl, const std::vector<StepInput<Model>>& in) {
+  std::vector<RegressorInput> r;
+  for (const auto& x : in) {
+    const auto sig = ctrl.compensator().eval(x.s.z, x.q, x.q_dot, x.d);
+    r.push_back({x.q, x.q_dot, sig.q_r_dot, sig.q_r_ddot, sig.xi, x.t});
+  }
+  return r;
+}
+
+template <RobotModel Model>
 void BM_Regressor(benchmark::State& state, const std::vector<RegressorInput>* inputs) {
   const auto& in = *inputs;
   std::size_t i = 0;
   for (auto _ : state) {
     const RegressorInput& x = in[i];
-    Mat<2, 4> Y = Scara2::Y(x.q, x.q_dot, x.q_r_dot, x.q_r_ddot);
+    Mat<2, Model::k> Y = Model::Y(x.q, x.q_dot, x.q_r_dot, x.q_r_ddot);  // (2)
     benchmark::DoNotOptimize(Y);
     i = (i + 1) & (kInputs - 1);
   }
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_PlantRhs(benchmark::State& state, const Plant<Scara2>* plant, const std::vector<Vec<4>>* xs,
-                 const std::vector<Vec<2>>* taus) {
+// ξ, h = h_f + ‖Y_E‖ β_max and t at recorded samples of a preset with that robust term.
+struct RobustInput {
+  Vec<2> xi;
+  double h, t;
+};
+
+void BM_RobustTerm(benchmark::State& state, const RobustParams<2>* p, const std::vector<RobustInput>* inputs) {
+  const auto& in = *inputs;
   std::size_t i = 0;
   for (auto _ : state) {
-    Vec<4> dx = plant->rhs((*xs)[i], (*taus)[i]);
+    const RobustInput& x = in[i];
+    Vec<2> tau = robust_term(*p, x.xi, x.h, x.t);  // (11), (18), (22)
+    benchmark::DoNotOptimize(tau);
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// The projection (36): β̂̇_E from ρ = Y_Eᵀ ξ, then the Euler step and the clamp to the box.
+template <int KE>
+struct ProjectionInput {
+  Vec<KE> beta_hat_E, rho;
+};
+
+template <int KE>
+void BM_Projection(benchmark::State& state, const AdaptationParams<KE>* p, const std::vector<ProjectionInput<KE>>* inputs,
+                   double dt) {
+  const auto& in = *inputs;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& x = in[i];
+    Vec<KE> b = x.beta_hat_E;
+    const Vec<KE> rate = adaptation_rate(*p, b, x.rho);  // (36)
+    b += dt * rate;
+    clamp_to_box(*p, b);
+    benchmark::DoNotOptimize(b);
+    i = (i + 1) & (kInputs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <RobotModel Model>
+void BM_PlantRhs(benchmark::State& state, const Plant<Model>* plant, const std::vector<StepInput<Model>>* inputs) {
+  std::vector<Vec<4>> xs;
+  for (const auto& x : *inputs) {
+    Vec<4> v;
+    v << x.q, x.q_dot;
+    xs.push_back(v);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    Vec<4> dx = plant->rhs(xs[i], (*inputs)[i].u);  // (1)
     benchmark::DoNotOptimize(dx);
     i = (i + 1) & (kInputs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// One sample of the sensor model as run_sampled applies it (core/closed_loop.hpp): noise from the
+// counter-based streams, resolver quantisation, and the filtered backward-difference velocity.
+void BM_Sensor(benchmark::State& state, const SensorModel<2>* sensor, const std::vector<StepInput<Scara2>>* inputs,
+               double dt) {
+  const std::array<RandomStream, 2> noise = {RandomStream(1, 0, "sensor/noise/joint0"),
+                                             RandomStream(1, 0, "sensor/noise/joint1")};
+  VelocityFilter<2> vf(sensor->velocity_cutoff_hz, dt);
+  vf.reset((*inputs)[0].q, (*inputs)[0].q_dot);
+  std::size_t i = 0;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    Vec<2> q_meas = (*inputs)[i].q;
+    for (int j = 0; j < 2; ++j) {
+      q_meas[j] += sensor->noise_std[j] * noise[static_cast<std::size_t>(j)].normal(k);
+      q_meas[j] = sensor->quantise(q_meas[j]);
+    }
+    const Vec<2>& v = vf.update(q_meas);
+    benchmark::DoNotOptimize(q_meas);
+    benchmark::DoNotOptimize(v);
+    i = (i + 1) & (kInputs - 1);
+    ++k;
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -235,6 +368,63 @@ void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
 }
 
+// The DFKI arm tracking a swing (as tests/test_dfki_arm.cpp and `sasmc latency --model dfki` do).
+struct DfkiSwing {
+  Desired<2> operator()(double t) const noexcept {
+    constexpr double w = 2.0;
+    Desired<2> d;
+    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
+    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
+    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
+    return d;
+  }
+};
+
+// 1 ms without the sample of delay: with it, dfki_sasmc1 diverges on the swing at t = 0.94 s.
+SimOptions dfki_options() {
+  SimOptions opt;
+  opt.delay = 0;
+  return opt;
+}
+
+void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, const Controller<DfkiArm>* ctrl) {
+  const DfkiSwing traj;
+  const auto d0 = traj(0.0);
+  const SimOptions opt = dfki_options();
+  for (auto _ : state) {
+    auto res = simulate(*plant, *ctrl, traj, d0.q_d, d0.q_d_dot, opt);
+    benchmark::DoNotOptimize(res.indices);
+    if (res.status != RunStatus::ok) {
+      state.SkipWithError(("run ended " + std::string(to_string(res.status))).c_str());
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * (opt.samples() + 1));
+}
+
+// A sweep's throughput against threads: tests/sweeps/small.toml with 96 samples (x 2 controllers)
+// into a fresh store per iteration; the store's creation is inside the timing.
+void BM_SweepThroughput(benchmark::State& state, const Sweep* sweep) {
+  const std::string db = "/tmp/sasmc_bench_sweep.db";
+  long samples = 0;
+  for (auto _ : state) {
+    std::remove(db.c_str());
+    SweepOptions o;
+    o.db_path = db;
+    o.threads = static_cast<int>(state.range(0));
+    o.quiet = true;
+    std::ostringstream progress;
+    const auto r = run_sweep(*sweep, o, progress);
+    samples += r.samples_run;
+    if (r.failed > 0) {
+      state.SkipWithError("a sweep sample failed");
+      break;
+    }
+  }
+  std::remove(db.c_str());
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -245,41 +435,92 @@ int main(int argc, char** argv) {
   const auto& names = preset_names();
   std::vector<Ctrl> controllers;
   controllers.reserve(names.size());
-  std::vector<std::vector<StepInput>> inputs;
+  std::vector<std::vector<StepInput<Scara2>>> inputs;
   inputs.reserve(names.size());
   for (const auto& name : names) {
     const auto params = scara_preset(name, GainSet::simulation);
     controllers.emplace_back(params);
-    inputs.push_back(recorded_inputs(sim, params));
+    inputs.push_back(recorded_inputs(sim.plant, sim.trajectory, sim.q0, sim.q0_dot, sim.options, params));
   }
+  auto preset_index = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? std::size_t{0} : static_cast<std::size_t>(it - names.begin());
+  };
 
-  // Regressor and plant inputs from the SASMC I run: q̇_r, q̈_r from the compensator (5), (12).
-  std::vector<RegressorInput> reg_inputs;
-  std::vector<Vec<4>> plant_x;
-  std::vector<Vec<2>> plant_tau;
-  {
-    const auto it = std::find(names.begin(), names.end(), "SASMC I");
-    const std::size_t p = it == names.end() ? 0 : static_cast<std::size_t>(it - names.begin());
-    const auto& in = inputs[p];
-    const Compensator<2, 2> comp{controllers[p].params().compensator};
-    for (const auto& x : in) {
-      const auto sig = comp.eval(x.s.z, x.q, x.q_dot, x.d);
-      reg_inputs.push_back({x.q, x.q_dot, sig.q_r_dot, sig.q_r_ddot});
-      Vec<4> xs;
-      xs << x.q, x.q_dot;
-      plant_x.push_back(xs);
-      plant_tau.push_back(x.u);
-    }
-  }
+  // The DFKI arm (model 3.0 file) with dfki_sasmc1, tracking a swing.
+  const DfkiArm dfki_truth = load_dfki_arm(std::string(SASMC_SOURCE_DIR) +
+                                           "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml");
+  Plant<DfkiArm> dfki_plant;
+  dfki_plant.model = dfki_truth;
+  const Controller<DfkiArm> dfki_swing_ctrl(dfki_sasmc1(dfki_truth));
+  const auto dfki_d0 = DfkiSwing{}(0.0);
+  const auto dfki_inputs = recorded_inputs(dfki_plant, DfkiSwing{}, dfki_d0.q_d, dfki_d0.q_d_dot, dfki_options(),
+                                           dfki_sasmc1(dfki_truth));
 
   for (std::size_t p = 0; p < names.size(); ++p)
-    benchmark::RegisterBenchmark(("BM_ControllerStep/" + names[p]).c_str(), BM_ControllerStep, &controllers[p],
+    benchmark::RegisterBenchmark(("BM_ControllerStep/" + names[p]).c_str(), BM_ControllerStep<Scara2>, &controllers[p],
                                  &inputs[p]);
+  benchmark::RegisterBenchmark("BM_ControllerStep/DFKI SASMC I", BM_ControllerStep<DfkiArm>, &dfki_swing_ctrl, &dfki_inputs);
   for (std::size_t p = 0; p < names.size(); ++p)
-    benchmark::RegisterBenchmark(("BM_ControllerStepWithUpdate/" + names[p]).c_str(), BM_ControllerStepWithUpdate,
+    benchmark::RegisterBenchmark(("BM_ControllerStepEvalRef/" + names[p]).c_str(),
+                                 BM_ControllerStepEvalRef<Scara2, PaperTrajectory>, &controllers[p], &inputs[p],
+                                 PaperTrajectory{});
+  benchmark::RegisterBenchmark("BM_ControllerStepEvalRef/DFKI SASMC I", BM_ControllerStepEvalRef<DfkiArm, DfkiSwing>,
+                               &dfki_swing_ctrl, &dfki_inputs, DfkiSwing{});
+  for (std::size_t p = 0; p < names.size(); ++p)
+    benchmark::RegisterBenchmark(("BM_ControllerStepWithUpdate/" + names[p]).c_str(), BM_ControllerStepWithUpdate<Scara2>,
                                  &controllers[p], &inputs[p], dt);
-  benchmark::RegisterBenchmark("BM_Regressor", BM_Regressor, &reg_inputs);
-  benchmark::RegisterBenchmark("BM_PlantRhs", BM_PlantRhs, &sim.plant, &plant_x, &plant_tau);
+  benchmark::RegisterBenchmark("BM_ControllerStepWithUpdate/DFKI SASMC I", BM_ControllerStepWithUpdate<DfkiArm>,
+                               &dfki_swing_ctrl, &dfki_inputs, dt);
+  benchmark::RegisterBenchmark("BM_Trajectory", BM_Trajectory, &inputs[preset_index("SASMC I")]);
+
+  // Kernels at the SASMC I samples (scara2) and the DFKI swing samples.
+  const std::size_t p1 = preset_index("SASMC I");
+  const auto reg_scara = regressor_inputs(controllers[p1], inputs[p1]);
+  const auto reg_dfki = regressor_inputs(dfki_swing_ctrl, dfki_inputs);
+  benchmark::RegisterBenchmark("BM_Regressor/scara2", BM_Regressor<Scara2>, &reg_scara);
+  benchmark::RegisterBenchmark("BM_Regressor/dfki", BM_Regressor<DfkiArm>, &reg_dfki);
+
+  // Robust terms: (11) at the SMC samples, (18) at SASMC I's, (22) at SASMC II's.
+  std::vector<std::vector<RobustInput>> robust_inputs;
+  std::vector<const RobustParams<2>*> robust_params;
+  const std::vector<std::pair<std::string, std::string>> robust_cases = {
+      {"ideal", "SMC"}, {"smoothing1", "SASMC I"}, {"smoothing2", "SASMC II"}};
+  robust_inputs.reserve(robust_cases.size());
+  for (const auto& [kind, preset] : robust_cases) {
+    const std::size_t p = preset_index(preset);
+    const auto& rp = controllers[p].params().robust;
+    std::vector<RobustInput> ri;
+    for (const auto& x : regressor_inputs(controllers[p], inputs[p])) {
+      const Mat<2, 4> Y = Scara2::Y(x.q, x.q_dot, x.q_r_dot, x.q_r_ddot);
+      ri.push_back({x.xi, rp.h_f + Y.col(3).norm() * rp.beta_max, x.t});  // (10), (11)
+    }
+    robust_inputs.push_back(std::move(ri));
+    robust_params.push_back(&rp);
+  }
+  for (std::size_t r = 0; r < robust_cases.size(); ++r)
+    benchmark::RegisterBenchmark(("BM_RobustTerm/" + robust_cases[r].first).c_str(), BM_RobustTerm, robust_params[r],
+                                 &robust_inputs[r]);
+
+  // Projection (36): SASMC I on the SCARA (k_E = 1), DFKI SASMC I (k_E = 6).
+  std::vector<ProjectionInput<1>> proj_scara;
+  for (std::size_t i = 0; i < kInputs; ++i) {
+    const auto& x = reg_scara[i];
+    const Mat<2, 4> Y = Scara2::Y(x.q, x.q_dot, x.q_r_dot, x.q_r_ddot);
+    proj_scara.push_back({inputs[p1][i].s.beta_hat_E, Vec<1>(Y.col(3).transpose() * x.xi)});
+  }
+  std::vector<ProjectionInput<6>> proj_dfki;
+  for (std::size_t i = 0; i < kInputs; ++i) {
+    const auto& x = reg_dfki[i];
+    const Mat<2, 10> Y = DfkiArm::Y(x.q, x.q_dot, x.q_r_dot, x.q_r_ddot);
+    proj_dfki.push_back({dfki_inputs[i].s.beta_hat_E, Vec<6>(Y.leftCols<6>().transpose() * x.xi)});
+  }
+  benchmark::RegisterBenchmark("BM_Projection/scara2", BM_Projection<1>, &controllers[p1].params().adaptation,
+                               &proj_scara, dt);
+  benchmark::RegisterBenchmark("BM_Projection/dfki", BM_Projection<6>, &dfki_swing_ctrl.params().adaptation, &proj_dfki, dt);
+
+  benchmark::RegisterBenchmark("BM_PlantRhs/scara2", BM_PlantRhs<Scara2>, &sim.plant, &inputs[p1]);
+  benchmark::RegisterBenchmark("BM_PlantRhs/dfki", BM_PlantRhs<DfkiArm>, &dfki_plant, &dfki_inputs);
 
   std::vector<Ctrl> case_controllers;
   case_controllers.reserve(sim.cases.size());
@@ -288,6 +529,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_ClosedLoop10s/" + sim.cases[c].name).c_str(), BM_ClosedLoop10s, &sim,
                                  &case_controllers[c])
         ->Unit(benchmark::kMillisecond);
+  const Ctrl smc_ctrl(scara_preset("SMC", GainSet::simulation));
+  benchmark::RegisterBenchmark("BM_ClosedLoop10s/SMC", BM_ClosedLoop10s, &sim, &smc_ctrl)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ClosedLoop10s/DFKI SASMC I", BM_ClosedLoop10sDfki, &dfki_plant, &dfki_swing_ctrl)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReproducePaperSim", BM_ReproducePaperSim)->Unit(benchmark::kMillisecond);
 
   // scenarios/paper-experiment.toml: friction, 100 Hz torque-path mode, resolver, filtered
@@ -300,6 +545,17 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_ExperimentClosedLoop10s/" + exp.cases[c].name).c_str(), BM_ClosedLoop10s, &exp,
                                  &exp_controllers[c])
         ->Unit(benchmark::kMillisecond);
+  // The experiment scenario's sensor model (noise, resolver, filtered velocity) at SASMC I's samples.
+  benchmark::RegisterBenchmark("BM_Sensor", BM_Sensor, &exp.plant.effects.sensor, &inputs[p1], dt);
+
+  Sweep sweep = load_sweep(std::string(SASMC_SOURCE_DIR) + "/tests/sweeps/small.toml");
+  sweep.samples = 96;
+  benchmark::RegisterBenchmark("BM_SweepThroughput", BM_SweepThroughput, &sweep)
+      ->Arg(1)
+      ->Arg(2)
+      ->ArgName("threads")
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 
   const InertiaBounds kb = checks::true_inertia_bounds(sim);
   for (std::size_t c = 0; c < sim.cases.size(); ++c) {
