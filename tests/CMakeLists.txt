@@ -21,7 +21,8 @@ add_executable(sasmc_tests
   test_properties_theorems.cpp
   test_dfki_arm.cpp
   test_log_csv.cpp
-  test_replay.cpp)
+  test_replay.cpp
+  test_replay_model.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -108,6 +109,29 @@ set_tests_properties(sweep.checks PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.run_log_replay
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_log_replay.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml)
 set_tests_properties(cli.run_log_replay PROPERTIES LABELS cli)
+set(dfki_dir ${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid)
+# All four modes on both DFKI recordings, with both parameter files.
+foreach(traj 00 02)
+  foreach(model 3.0 3.1)
+    sasmc_cli_test(replay_dfki_${traj}_${model} 0
+                   "rows 49[79][39].*Omega_beta invariance \\(36\\): holds.*indices.*quantiles.*whole log.*diverged 0"
+                   "replay|${dfki_dir}/design_C.0_sysid_trajectory_${traj}.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_${model}_parameters.yml|--mode|controller,indices,residual,resim")
+  endforeach()
+endforeach()
+sasmc_cli_test(replay_bad_mode 2 "--mode = \"fit\": expected controller, indices, residual or resim"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|residual,fit")
+sasmc_cli_test(replay_dfki_needs_params 2 "--params = \\(none\\)"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki")
+sasmc_cli_test(replay_bad_velocity 2 "--velocity = \"raw\""
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|resim|--velocity|raw")
+sasmc_cli_test(replay_bad_sg 2 "--sg-half-width = 0"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|residual|--sg-half-width|0")
+sasmc_cli_test(replay_bad_horizon 2 "--horizon = -1"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|resim|--horizon|-1")
+sasmc_cli_test(replay_map_file 0 "rows 4993.*quantiles"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|${CMAKE_CURRENT_SOURCE_DIR}/data/dfki_map.toml|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|residual")
+sasmc_cli_test(replay_bad_map_name 2 "--map = \"dfky\": expected sasmc, dfki or a column-map file"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfky|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
 sasmc_cli_test(replay_bad_log 2 "non_numeric.csv:1: column q_dot1: missing column"
                "replay|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_logs/non_numeric.csv|--scenario|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC I")
 

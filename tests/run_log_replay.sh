@@ -1,13 +1,22 @@
 #!/usr/bin/env bash
-# sasmc run --log, then sasmc replay of that log through the same controller: bit for bit.
+# sasmc run --log, then sasmc replay of that log in all four modes: the controller replay is bit
+# for bit, the indices come from the log, the residual and the open-loop re-simulation of the
+# scenario's own plant are near zero (no disturbance in paper-sim).
 set -euo pipefail
 sasmc="$1"; scenario="$2"; d="$(mktemp -d)"
 trap 'rm -rf "$d"' EXIT
 "$sasmc" run "$scenario" --log "$d/run.csv" >/dev/null
 [ -f "$d/run.SASMC_II.csv" ] || { echo "no per-controller log $d/run.SASMC_II.csv"; ls "$d"; exit 1; }
-"$sasmc" replay "$d/run.SASMC_II.csv" --scenario "$scenario" --controller "SASMC II" --indices | tee "$d/out.txt"
-grep -q "indices (6-2) from the log" "$d/out.txt"
+"$sasmc" replay "$d/run.SASMC_II.csv" --scenario "$scenario" --controller "SASMC II" \
+  --mode controller,indices,residual,resim --velocity log --residual-out "$d/res.csv" | tee "$d/out.txt"
+grep -q "indices (6-2) from the log.*q_d from the log" "$d/out.txt"
 grep -q "max difference 0 N.m.*bit for bit" "$d/out.txt"
 grep -q "invariance (36): holds" "$d/out.txt"
 grep -q "rows 10001" "$d/out.txt"
-echo "run --log / replay: ok"
+grep -q "model residual f = u - (M qdd" "$d/out.txt"
+grep -q "windows 10, diverged 0" "$d/out.txt"
+head -1 "$d/res.csv" | grep -q "^time,q_dot1,q_dot2,q_ddot1,q_ddot2,f_tilde1,f_tilde2$"
+# The re-simulation follows the log to the integration error: every horizon's max below 1e-6 rad.
+awk '/horizon \[s\]/{on=1; next} on && NF==6 { if ($5+0 > 1e-6) { print "resim error " $5 " at horizon " $1; bad=1 } n++ }
+     END { if (n < 7) { print "too few horizons: " n; exit 1 } exit bad }' "$d/out.txt"
+echo "run --log / replay, four modes: ok"

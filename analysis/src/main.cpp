@@ -147,16 +147,33 @@ int main(int argc, char** argv) {
   fal->add_option("--out", fo.out_path, "Worst-case scenario file to write (default falsify-CHECK.toml)");
   fal->add_option("--json", fo.json_path, "Write the search results to this JSON file");
 
-  auto* rpl = app.add_subcommand("replay", "Replay a robot log through a scenario's controller (controller replay)");
+  auto* rpl = app.add_subcommand("replay", "Replay a robot log through the same kernels: controller, indices, model residual, "
+                                            "open-loop re-simulation");
   std::string rpl_log;
   sasmc::ReplayCommandOptions rpo;
   rpl->add_option("log", rpl_log, "Log file (CSV with a header row and a time column)")->required();
-  rpl->add_option("--scenario", rpo.scenario, "Scenario whose controller replays the log")->required();
+  rpl->add_option("--mode", rpo.modes, "Modes, comma-separated: controller, indices, residual, resim")
+      ->delimiter(',')
+      ->capture_default_str();
+  rpl->add_option("--model", rpo.model, "Robot model: scara2 (plant and controller of --scenario) or dfki (--params)")
+      ->capture_default_str();
+  rpl->add_option("--params", rpo.params, "dfki: upstream's model_parameters.yml");
+  rpl->add_option("--scenario", rpo.scenario, "scara2: the scenario file (plant, controller, q_d)");
   rpl->add_option("--controller", rpo.controller, "The controller (required when the scenario has several)");
-  rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log) or dfki")->capture_default_str();
+  rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log), dfki, or a column-map file NAME.toml")
+      ->capture_default_str();
   rpl->add_flag("--skip-bad-rows", rpo.skip_bad_rows, "Skip malformed data rows, and list every one skipped");
-  rpl->add_flag("--indices", rpo.indices, "Also the paper's indices (6-2) from the log, with the scenario's q_d");
-  rpl->add_option("--out", rpo.out_path, "Write the replayed time, tau, xi, beta_hat_E, z per row to this CSV");
+  rpl->add_flag("--indices", rpo.indices, "Also the indices mode (the same as adding it to --mode)");
+  rpl->add_option("--out", rpo.out_path, "controller: write the replayed time, tau, xi, beta_hat_E, z per row to this CSV");
+  rpl->add_option("--residual-out", rpo.residual_out, "residual: write time, q_dot, q_ddot, f_tilde per row to this CSV");
+  rpl->add_option("--torque", rpo.torque,
+                  "Logical torque columns for indices/residual/resim: u, tau or tau_meas (default u when the log has it, else tau)");
+  rpl->add_option("--velocity", rpo.velocity, "residual/resim: q_dot from sg (Savitzky-Golay of q) or log")->capture_default_str();
+  rpl->add_option("--sg-half-width", rpo.sg_half_width, "Savitzky-Golay window: samples on each side")->capture_default_str();
+  rpl->add_option("--sg-degree", rpo.sg_degree, "Savitzky-Golay polynomial degree")->capture_default_str();
+  rpl->add_option("--window", rpo.window, "residual: least-squares window [s]")->capture_default_str();
+  rpl->add_option("--horizon", rpo.horizon, "resim: window length [s]")->capture_default_str();
+  rpl->add_option("--stride", rpo.stride, "resim: time between window starts [s] (0: the horizon)")->capture_default_str();
 
   auto* lat = app.add_subcommand("latency", "Time every control step of a preset (percentiles, histogram, heap allocations)");
   sasmc::LatencyOptions lo;

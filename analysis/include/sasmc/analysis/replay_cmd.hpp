@@ -1,20 +1,40 @@
-// `sasmc replay LOG --scenario S.toml [--controller NAME]`: controller replay (issue 6, mode a) of a
-// log through the scenario's controller; prints rows, timestamp jitter, skipped rows, the Ω_β
-// invariance check and, when the log has commanded torques, the largest difference.
+// `sasmc replay LOG [--mode controller,indices,residual,resim] ...`: a robot log through the same
+// kernels the simulations use (issue 6).
+//   controller  the logged q, q̇ at the logged times through the controller: τ, ξ, β̂_E, the Ω_β
+//               invariance check (36), the largest difference to the log's commanded torques;
+//   indices     the paper's indices (6-2) from the log (q_d from the log when it has q_d columns,
+//               else the scenario's, or q_d = 0 on the DFKI arm);
+//   residual    f̃ = τ − (M q̈ + C q̇ + G + F_f) with a Savitzky–Golay q̈: ‖f̃‖ quantiles (the h_f
+//               assumption (3) would need), per-window least-squares β_E with condition numbers;
+//   resim       open-loop re-simulation of the model driven by the logged torques, the prediction
+//               error against the horizon.
+// Models: scara2 (the plant and the controller of --scenario) or dfki (--params, upstream's
+// model_parameters.yml; the controller is the built-in SASMC I of core/dfki_presets.hpp).
 #pragma once
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace sasmc {
 
 struct ReplayCommandOptions {
-  std::string scenario;
-  std::string controller;  // required when the scenario has several
-  std::string map = "sasmc";  // sasmc (logs of `sasmc run --log`) or dfki
+  std::vector<std::string> modes{"controller"};
+  std::string model = "scara2";  // scara2 or dfki
+  std::string params;            // dfki: upstream's model_parameters.yml
+  std::string scenario;          // scara2: the scenario file (plant, controller, q_d)
+  std::string controller;        // required when the scenario has several
+  std::string map = "sasmc";     // sasmc (logs of `sasmc run --log`), dfki, or a column-map TOML file
   bool skip_bad_rows = false;
-  std::string out_path;    // per row: time, tau, xi, beta_hat_E, z
-  bool indices = false;    // also mode b: the paper's indices from the log (q_d of the scenario)
+  std::string out_path;          // controller: per row time, tau, xi, beta_hat_E, z
+  std::string residual_out;      // residual: per row time, q_dot, q_ddot, f_tilde
+  bool indices = false;          // = adding "indices" to the modes (kept for the older flag)
+  std::string torque;            // logical torque columns for indices/residual/resim (default u; tau on dfki)
+  std::string velocity = "sg";   // sg or log
+  int sg_half_width = 25, sg_degree = 3;
+  double window = 1.0;           // residual: LS window [s]
+  double horizon = 1.0;          // resim: window length [s]
+  double stride = 0.0;           // resim: between window starts (0: the horizon)
 };
 
 // 0 ok; 1 when Ω_β invariance fails or the replayed torques are not finite.

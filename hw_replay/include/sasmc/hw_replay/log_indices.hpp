@@ -24,13 +24,17 @@ struct LogIndexResult {
   double t0 = 0.0, t_end = 0.0;
 };
 
-// `map` must give the logical columns q1..qN and u1..uN (the applied torque).
+// `map` must give the logical columns q1..qN and <torque>1..N (the applied torque: u in a sasmc
+// log); with q_d_from_log also q_d1..N, which then replace the trajectory's q_d.
 template <int N, typename Trajectory>
 LogIndexResult<N> log_indices(const std::string& path, const ColumnMap& map, const Trajectory& traj,
-                              double final_window = 3.0, bool skip_bad_rows = false) {
+                              double final_window = 3.0, bool skip_bad_rows = false, const std::string& torque = "u",
+                              bool q_d_from_log = false) {
   std::vector<std::string> cols;
   for (int i = 1; i <= N; ++i) cols.push_back("q" + std::to_string(i));
-  for (int i = 1; i <= N; ++i) cols.push_back("u" + std::to_string(i));
+  for (int i = 1; i <= N; ++i) cols.push_back(torque + std::to_string(i));
+  if (q_d_from_log)
+    for (int i = 1; i <= N; ++i) cols.push_back("q_d" + std::to_string(i));
   LogIndexResult<N> out;
   double t = 0.0;
   std::vector<double> v;
@@ -55,12 +59,14 @@ LogIndexResult<N> log_indices(const std::string& path, const ColumnMap& map, con
   Vec<N> u_prev = Vec<N>::Zero();
   long k = 0;
   while (r.next(t, v)) {
-    Vec<N> q, u;
+    Vec<N> q, u, q_d;
     for (int i = 0; i < N; ++i) {
       q[i] = v[static_cast<std::size_t>(i)];
       u[i] = v[static_cast<std::size_t>(N + i)];
+      q_d[i] = q_d_from_log ? v[static_cast<std::size_t>(2 * N + i)] : 0.0;
     }
-    const Vec<N> ae = (q - traj(t).q_d).cwiseAbs();
+    if (!q_d_from_log) q_d = traj(t).q_d;
+    const Vec<N> ae = (q - q_d).cwiseAbs();
     x.eM = x.eM.cwiseMax(ae);
     if (t >= t_win - tol) x.eF = x.eF.cwiseMax(ae);
     if (k >= 1) {

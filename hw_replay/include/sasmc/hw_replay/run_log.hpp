@@ -31,16 +31,12 @@ std::vector<std::string> run_log_columns() {
   return c;
 }
 
-// The columns of a sasmc log a controller replay reads: q, q_dot, tau (to compare) and dt_ctrl;
-// the others are known and ignored.
+// A sasmc log's columns, each known under its own name: any subset can be read (the replay modes
+// read q, q_dot, tau, u, q_d, dt_ctrl), the others are known and skipped.
 template <int N, int Nc, int KE>
 ColumnMap run_log_map() {
   ColumnMap m;
-  for (const auto& c : run_log_columns<N, Nc, KE>()) {
-    const bool read = c == "dt_ctrl" || (c.size() == 2 && (c[0] == 'q')) || c.rfind("q_dot", 0) == 0 ||
-                      c.rfind("tau", 0) == 0;
-    if (!read) m.ignored.push_back(c);
-  }
+  for (const auto& c : run_log_columns<N, Nc, KE>()) m.source[c] = c;
   return m;
 }
 

@@ -1,0 +1,76 @@
+#include "sasmc/hw_replay/column_map_toml.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+#include <toml++/toml.h>
+
+#include "sasmc/core/errors.hpp"
+
+namespace sasmc {
+
+namespace {
+
+bool logical_name(const std::string& k) {
+  if (k == "dt_ctrl") return true;
+  for (const char* base : {"q_dot", "q_d", "q", "tau_meas", "tau", "u", "xi", "beta_hat_E", "z"}) {
+    const std::string b = base;
+    if (k.size() > b.size() && k.compare(0, b.size(), b) == 0) {
+      const std::string idx = k.substr(b.size());
+      if (idx[0] != '0' && std::all_of(idx.begin(), idx.end(), [](unsigned char c) { return std::isdigit(c); }))
+        return true;
+    }
+  }
+  return false;
+}
+
+std::string at(const std::string& path, const toml::node& n, const std::string& key) {
+  const auto l = n.source().begin.line;
+  return path + ":" + std::to_string(l == 0 ? 1 : l) + ": " + key;
+}
+
+}  // namespace
+
+ColumnMap load_column_map(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto l = e.source().begin.line;
+    throw InputError(path + ":" + std::to_string(l == 0 ? 1 : l), "(invalid TOML)",
+                     "a column map in TOML: " + std::string(e.description()));
+  }
+  for (const auto& [k, v] : root)
+    if (std::string(k.str()) != "columns")
+      throw InputError(at(path, v, std::string(k.str())), "(a key)", "only a [columns] table in a column map");
+  const toml::table* cols = root["columns"].as_table();
+  if (!cols) throw InputError(path + ":1: columns", "(none)", "a [columns] table: logical name = \"header in the log\"");
+  ColumnMap m;
+  std::set<std::string> headers;
+  for (const auto& [k, v] : *cols) {
+    const std::string key(k.str());
+    if (key == "ignored") {
+      const toml::array* a = v.as_array();
+      if (!a) throw InputError(at(path, v, "columns.ignored"), "(not an array)", "an array of column names");
+      for (const auto& e : *a) {
+        const auto s = e.value<std::string>();
+        if (!s || s->empty()) throw InputError(at(path, e, "columns.ignored"), "(not a name)", "non-empty strings");
+        if (!headers.insert(*s).second)
+          throw InputError(at(path, e, "columns.ignored"), "\"" + *s + "\"", "each header once in the map");
+        m.ignored.push_back(*s);
+      }
+      continue;
+    }
+    if (!logical_name(key))
+      throw InputError(at(path, v, "columns." + key), "(unknown logical name)",
+                       "one of q, q_dot, tau, u, tau_meas, q_d, xi, beta_hat_E, z followed by 1, 2, ... or dt_ctrl, or ignored");
+    const auto s = v.value<std::string>();
+    if (!s || s->empty()) throw InputError(at(path, v, "columns." + key), "(not a string)", "the log's header name as a string");
+    if (!headers.insert(*s).second) throw InputError(at(path, v, "columns." + key), "\"" + *s + "\"", "each header once in the map");
+    m.source[key] = *s;
+  }
+  return m;
+}
+
+}  // namespace sasmc
