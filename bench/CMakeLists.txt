@@ -4,3 +4,21 @@ find_package(benchmark REQUIRED)
 add_executable(sasmc_bench bench_core.cpp)
 target_link_libraries(sasmc_bench PRIVATE sasmc::analysis sasmc::proofs_checks sasmc::hw_replay benchmark::benchmark sasmc::warnings)
 target_compile_definitions(sasmc_bench PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The record: `cmake --build BUILD --target bench-record` runs the suite and `sasmc latency` for every
+# preset and rewrites bench/RESULTS.md (machine, compiler and flags, date, figures, flop counts and
+# distance to one flop per cycle); the part under "# History" is kept.
+add_executable(sasmc_bench_record record.cpp)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+target_compile_definitions(sasmc_bench_record PRIVATE
+  SASMC_CXX="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, CMake ${CMAKE_VERSION}, ${CMAKE_GENERATOR}"
+  SASMC_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} -std=c++20 -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror ..."
+  SASMC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  SASMC_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(sasmc_bench_record PRIVATE nlohmann_json::nlohmann_json sasmc::warnings)
+add_custom_target(bench-record
+  COMMAND sasmc_bench_record --bench $<TARGET_FILE:sasmc_bench> --sasmc $<TARGET_FILE:sasmc>
+          --results ${CMAKE_CURRENT_SOURCE_DIR}/RESULTS.md --work-dir ${CMAKE_CURRENT_BINARY_DIR}
+  DEPENDS sasmc_bench sasmc sasmc_bench_record
+  USES_TERMINAL
+  COMMENT "Running the benchmarks and sasmc latency; rewriting bench/RESULTS.md")
