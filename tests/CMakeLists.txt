@@ -28,12 +28,20 @@ target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohm
 target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The sweep engine's tests alone: the ThreadSanitizer step of .ci/run builds only this binary
+# (the whole sasmc_tests under TSan took most of CI's time), not registered with ctest.
+add_executable(sasmc_sweep_tests test_sweep.cpp)
+target_link_libraries(sasmc_sweep_tests PRIVATE sasmc::analysis SQLite::SQLite3 GTest::gtest GTest::gtest_main sasmc::warnings)
+target_compile_definitions(sasmc_sweep_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # A binary of its own: it replaces the global operator new to count allocations.
 add_executable(sasmc_no_alloc_tests test_no_alloc.cpp)
 target_link_libraries(sasmc_no_alloc_tests PRIVATE sasmc::scenarios GTest::gtest GTest::gtest_main sasmc::warnings)
 if(SASMC_EIGEN_NO_MALLOC)
   target_compile_definitions(sasmc_no_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()
+# ReleaseChecks: in a Release build the input checks must hold with NDEBUG defined.
+target_compile_definitions(sasmc_no_alloc_tests PRIVATE $<$<CONFIG:Release>:SASMC_RELEASE_BUILD>)
 gtest_discover_tests(sasmc_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 include(scenario_tests.cmake)

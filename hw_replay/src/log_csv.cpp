@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/quantiles.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 
 namespace sasmc {
@@ -15,8 +16,6 @@ namespace sasmc {
 namespace {
 
 constexpr std::size_t kBuffer = 1 << 20;
-constexpr double kBin0 = 1e-9, kBinRatio = 1.001;
-constexpr int kBins = 32000;  // 1e-9 s … 1e-9 · 1.001^32000 ≈ 8e4 s
 
 // An InputError whose message is "FILE:LINE: column NAME: PROBLEM".
 class LogError : public InputError {
@@ -28,12 +27,6 @@ class LogError : public InputError {
  private:
   std::string message_;
 };
-
-int bin_of(double step) {
-  const int b = static_cast<int>(std::floor(std::log(step / kBin0) / std::log(kBinRatio)));
-  return std::clamp(b, 0, kBins - 1);
-}
-double bin_centre(int b) { return kBin0 * std::pow(kBinRatio, b + 0.5); }
 
 std::string show(std::string_view s) {
   std::string out = "\"";
@@ -54,7 +47,7 @@ ColumnMap ColumnMap::dfki() {
 
 LogReader::LogReader(const std::string& path, const std::vector<std::string>& columns, const ColumnMap& map,
                      bool skip_bad_rows)
-    : path_(path), buf_(kBuffer), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), hist_(kBins, 0) {
+    : path_(path), buf_(kBuffer), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), step_q_(std::make_unique<LogQuantiles>(1e-9, 1e5)) {
   f_ = std::fopen(path.c_str(), "rb");
   if (!f_) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string_view head;
@@ -203,7 +196,7 @@ bool LogReader::next(double& time, std::vector<double>& values) {
     }
     if (have_time_) {
       const double step = t - last_time_;
-      ++hist_[static_cast<std::size_t>(bin_of(step))];
+      step_q_->add(step);
       if (steps_ == 0 || step > max_step_) {
         max_step_ = step;
         max_step_time_ = t;
@@ -228,17 +221,8 @@ JitterStats LogReader::jitter() const {
   j.max_step = max_step_;
   j.min_step = min_step_;
   j.max_step_time = max_step_time_;
-  long acc = 0;
-  int med = 0;
-  for (int b = 0; b < kBins; ++b) {
-    acc += hist_[static_cast<std::size_t>(b)];
-    if (2 * acc >= steps_) {
-      med = b;
-      break;
-    }
-  }
-  j.median_step = std::clamp(bin_centre(med), min_step_, max_step_);
-  for (int b = bin_of(1.25 * j.median_step) + 1; b < kBins; ++b) j.long_steps += hist_[static_cast<std::size_t>(b)];
+  j.median_step = step_q_->quantile(0.5);
+  j.long_steps = step_q_->count_above(1.25 * j.median_step);
   return j;
 }
 

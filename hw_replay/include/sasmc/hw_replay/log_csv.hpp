@@ -1,7 +1,7 @@
 // Robot logs as CSV (issue 6): a header row, a `time` column in seconds, other columns named.
 //
 // LogReader streams a file in constant memory (a fixed read buffer; timestamp jitter in a fixed
-// log-spaced histogram). Reading is strict: a missing or unknown column, a row with the wrong number
+// log-spaced histogram, quantiles.hpp). Reading is strict: a missing or unknown column, a row with the wrong number
 // of fields, a non-numeric, NaN or infinite cell, a non-increasing (duplicate or backward)
 // timestamp, a last line without its newline (truncated) and an empty file are each an InputError
 //   FILE:LINE: column NAME: PROBLEM
@@ -81,8 +81,8 @@ class LogReader {
   double last_time_ = 0.0;
   bool have_time_ = false;
   std::vector<SkippedRow> skipped_;
-  // Jitter histogram: log-spaced bins of 0.1% from 1e-9 s.
-  std::vector<std::uint32_t> hist_;
+  // Timestamp steps: quantiles to 0.1% (log-spaced bins from 1e-9 s to 1e5 s, quantiles.hpp).
+  std::unique_ptr<class LogQuantiles> step_q_;
   long steps_ = 0;
   double max_step_ = 0.0, min_step_ = 0.0, max_step_time_ = 0.0;
 };
