@@ -42,6 +42,8 @@ if(SASMC_EIGEN_NO_MALLOC)
 endif()
 # ReleaseChecks: in a Release build the input checks must hold with NDEBUG defined.
 target_compile_definitions(sasmc_no_alloc_tests PRIVATE $<$<CONFIG:Release>:SASMC_RELEASE_BUILD>)
+# ReleaseChecks: in a Release build the input checks must hold with NDEBUG defined.
+target_compile_definitions(sasmc_no_alloc_tests PRIVATE $<$<CONFIG:Release>:SASMC_RELEASE_BUILD>)
 gtest_discover_tests(sasmc_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 include(scenario_tests.cmake)
