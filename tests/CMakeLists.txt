@@ -15,6 +15,7 @@ add_executable(sasmc_tests
   test_effects.cpp
   test_scenario_runs.cpp
   test_sweep.cpp
+  test_shard.cpp
   test_stats.cpp
   test_store.cpp
   test_checks.cpp
@@ -86,6 +87,10 @@ sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMA
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
+# Cluster runs: --shard i/N + merge give the single-process rows (and merge refuses what it must).
+add_test(NAME sweep.shard_merge
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_shard.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
+set_tests_properties(sweep.shard_merge PROPERTIES LABELS cli TIMEOUT 300)
 
 # Theorem checks and falsification (proofs_checks/).
 sasmc_cli_test(check_paper_sim_continuous 0 "SASMC I — continuous loop.*theorem5_43 +holds.*0 violated"

@@ -3,12 +3,15 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
 #include "sasmc/analysis/latency_cmd.hpp"
+#include "sasmc/analysis/merge.hpp"
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
@@ -83,6 +86,16 @@ int main(int argc, char** argv) {
   sw->add_option("--threads", so.threads, "Worker threads (0: all cores)")->capture_default_str();
   sw->add_option("--batch", so.batch, "Samples per store transaction (0: 64 x threads)")->capture_default_str();
   sw->add_flag("--quiet", so.quiet, "No progress on stderr");
+  std::string sw_shard;
+  sw->add_option("--shard", sw_shard,
+                 "Run only shard i of N (0 <= i < N): the samples k with k mod N = i, into a store of its own; "
+                 "join the shards with sasmc merge. Under mpirun the ranks split the sweep instead");
+
+  auto* mrg = app.add_subcommand("merge", "Merge the shard stores of one sweep (sweep --shard i/N) into one store");
+  std::string mrg_out;
+  std::vector<std::string> mrg_in;
+  mrg->add_option("out", mrg_out, "Results store to create")->required();
+  mrg->add_option("shards", mrg_in, "Shard stores, of the same sweep file and seed, every sample once")->required();
 
   auto* sum = app.add_subcommand("summary", "Statistics of a sweep's results store");
   std::string sum_db;
@@ -215,6 +228,14 @@ int main(int argc, char** argv) {
       return sasmc::check_command(chk_file, cko, std::cout);
     }
     if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
+    if (sw->parsed() && !sw_shard.empty())
+      std::tie(so.shard_index, so.shard_count) = sasmc::parse_shard("--shard", sw_shard);
+    if (mrg->parsed()) {
+      const auto m = sasmc::merge_stores(mrg_out, mrg_in);
+      std::cout << "merge -> " << mrg_out << ": " << m.samples << " samples from " << m.inputs << " shard stores, "
+                << m.seconds << " s\n";
+      return 0;
+    }
     if (sw->parsed()) {
       const auto r = sasmc::run_sweep(sasmc::load_sweep(sweep_file), so, std::cerr);
       std::cout << "sweep " << sweep_file << " -> " << so.db_path << ": " << r.samples_run << " samples run, "

@@ -1,7 +1,8 @@
 // The results store: one SQLite file per sweep (see store.hpp).
 //
 // Schema, version 1 (kSchema below):
-//   meta           (key, value): format = "sasmc results store", schema_version = "1"
+//   meta           (key, value): format = "sasmc results store", schema_version = "1", shard = "i/N"
+//                  (the share of the sweep held, RunInfo::shard_*; absent in older stores: 0/1)
 //   run            the one row (id = 1): sweep text and hash, seed (decimal text, it is a uint64),
 //                  sasmc version, total samples, started/finished (ISO 8601 UTC), status
 //   controllers    (pos, name): RunInfo::controllers in order
@@ -225,6 +226,7 @@ struct ResultStore::Impl {
   Db db;  // declared before the statements: they are finalised first
   std::vector<std::string> controllers, parameters;
   long n_samples = 0;
+  long shard_index = 0, shard_count = 1;
   // Reused by every write_batch (prepared on the first one).
   Stmt has_sample, ins_sample, ins_param, ins_result, ins_metric;
 
@@ -304,6 +306,17 @@ struct ResultStore::Impl {
     };
     controllers = names("SELECT name FROM controllers ORDER BY pos");
     parameters = names("SELECT name FROM parameters ORDER BY pos");
+    const auto shard = names("SELECT value FROM meta WHERE key = 'shard'");
+    shard_index = 0;
+    shard_count = 1;
+    if (!shard.empty()) {
+      long i = -1, n = 0;
+      char tail = 0;
+      if (std::sscanf(shard[0].c_str(), "%ld/%ld%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+        fail("meta.shard = " + in_quotes(shard[0]), "i/N with integers 0 <= i < N");
+      shard_index = i;
+      shard_count = n;
+    }
   }
 
   // A transaction; rolled back unless committed.
@@ -416,6 +429,8 @@ struct ResultStore::Impl {
     info.status = column_text(s.get(), 7);
     info.controllers = controllers;
     info.parameters = parameters;
+    info.shard_index = shard_index;
+    info.shard_count = shard_count;
     return info;
   }
 
@@ -443,6 +458,9 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
   };
   if (info.n_samples < 0) bad("n_samples", std::to_string(info.n_samples), "a number of samples >= 0");
   if (info.controllers.empty()) bad("controllers", "[]", "at least one controller");
+  if (info.shard_count < 1 || info.shard_index < 0 || info.shard_index >= info.shard_count)
+    bad("shard", std::to_string(info.shard_index) + "/" + std::to_string(info.shard_count),
+        "i/N with integers 0 <= i < N");
   for (const auto* names : {&info.controllers, &info.parameters}) {
     std::set<std::string> seen;
     for (const auto& n : *names) {
@@ -476,8 +494,10 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
       const std::string what = "recording the run";
       {
         const Stmt s = impl->prepare("INSERT INTO meta (key, value) VALUES (?1, ?2)", what);
+        const std::string shard = std::to_string(info.shard_index) + "/" + std::to_string(info.shard_count);
         for (const auto& [k, v] : {std::pair<std::string, std::string>{"format", kFormat},
-                                   std::pair<std::string, std::string>{"schema_version", kSchemaVersion}}) {
+                                   std::pair<std::string, std::string>{"schema_version", kSchemaVersion},
+                                   std::pair<std::string, std::string>{"shard", shard}}) {
           const Use u(s);
           impl->bind(*u, 1, k, what);
           impl->bind(*u, 2, v, what);
@@ -604,6 +624,11 @@ void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::
     if (r.index < 0 || r.index >= s.n_samples)
       throw InputError("sample", std::to_string(r.index),
                        "an index in [0, " + std::to_string(s.n_samples) + ") (" + in_store() + ")");
+    if (r.index % s.shard_count != s.shard_index)
+      throw InputError("sample", std::to_string(r.index),
+                       "a sample of shard " + std::to_string(s.shard_index) + "/" + std::to_string(s.shard_count) +
+                           " (index mod " + std::to_string(s.shard_count) + " = " + std::to_string(s.shard_index) +
+                           ", " + in_store() + ")");
     if (!batch.insert(r.index).second)
       throw InputError("sample", std::to_string(r.index), "each sample once in a batch (" + in_store() + ")");
     if (r.params.size() != s.parameters.size())
@@ -675,6 +700,35 @@ void ResultStore::set_status(const std::string& status) {
   s.bind(st.get(), 1, status, what);
   if (status == "complete") s.bind(st.get(), 2, finished, what);
   s.run(st.get(), what);
+}
+
+void ResultStore::append_store(const std::string& path) {
+  Impl& s = live(impl_);
+  const std::string what = "copying the samples of " + in_quotes(path);
+  {
+    const Stmt a = s.prepare("ATTACH DATABASE ?1 AS src", what);
+    s.bind(a.get(), 1, path, what);
+    s.run(a.get(), what);
+  }
+  struct Detach {
+    Impl& s;
+    ~Detach() { sqlite3_exec(s.db.p, "DETACH DATABASE src", nullptr, nullptr, nullptr); }
+  } detach{s};
+  {
+    // Column for column: the value columns have no affinity, so each value is copied as stored.
+    Impl::Txn t(s, "BEGIN IMMEDIATE");
+    s.exec("INSERT INTO main.samples (idx) SELECT idx FROM src.samples ORDER BY idx", what);
+    s.exec("INSERT INTO main.sample_params (sample, param, value) "
+           "SELECT sample, param, value FROM src.sample_params ORDER BY sample, param",
+           what);
+    s.exec("INSERT INTO main.results (sample, controller, status, t_end, reason) "
+           "SELECT sample, controller, status, t_end, reason FROM src.results ORDER BY sample, controller",
+           what);
+    s.exec("INSERT INTO main.metrics (sample, controller, name, ord, value) "
+           "SELECT sample, controller, name, ord, value FROM src.metrics ORDER BY sample, controller, name",
+           what);
+    t.commit();
+  }
 }
 
 std::vector<SampleRow> ResultStore::samples() const { return live(impl_).read_samples(); }

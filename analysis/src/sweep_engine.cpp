@@ -140,10 +140,30 @@ class Progress {
 
 }  // namespace
 
+std::pair<long, long> parse_shard(const std::string& field, const std::string& text) {
+  const std::string expected = "i/N with integers 0 <= i < N (shard i of N: the samples k with k mod N = i)";
+  const auto slash = text.find('/');
+  auto integer = [&](const std::string& t) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(field, "\"" + text + "\"", expected);
+    return std::stol(t);
+  };
+  if (slash == std::string::npos) throw InputError(field, "\"" + text + "\"", expected);
+  const long i = integer(text.substr(0, slash)), n = integer(text.substr(slash + 1));
+  if (n < 1 || i >= n) throw InputError(field, "\"" + text + "\"", expected);
+  return {i, n};
+}
+
+long shard_size(long n, long i, long N) { return n > i ? (n - i + N - 1) / N : 0; }
+
 SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.threads < 0) throw InputError("--threads", std::to_string(o.threads), "an integer >= 0 (0: all cores)");
   if (o.batch < 0) throw InputError("--batch", std::to_string(o.batch), "an integer >= 0");
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw InputError("--shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count),
+                     "i/N with integers 0 <= i < N");
+  const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   RunInfo info;
   info.sweep_text = s.text;
   info.sweep_hash = digest_hex(s.text);
@@ -152,6 +172,8 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   info.n_samples = s.samples;
   info.controllers = s.controllers;
   for (const auto& p : s.parameters) info.parameters.push_back(p.name);
+  info.shard_index = o.shard_index;
+  info.shard_count = o.shard_count;
 
   ResultStore store = o.resume ? ResultStore::open(o.db_path) : ResultStore::create(o.db_path, info);
   if (o.resume) {
@@ -159,6 +181,10 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
     if (old.sweep_hash != info.sweep_hash || old.seed != info.seed)
       throw InputError("--resume " + o.db_path, "a store of sweep " + old.sweep_hash + " seed " + std::to_string(old.seed),
                        "the store of this sweep file (hash " + info.sweep_hash + ", seed " + std::to_string(info.seed) + ")");
+    if (old.shard_index != info.shard_index || old.shard_count != info.shard_count)
+      throw InputError("--resume " + o.db_path,
+                       "a store of shard " + std::to_string(old.shard_index) + "/" + std::to_string(old.shard_count),
+                       "the store of shard " + shard + " (the --shard it was started with)");
     store.set_status("running");
   }
   std::vector<char> done(static_cast<std::size_t>(s.samples), 0);
@@ -166,7 +192,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   for (long i : store.completed_samples())
     if (i >= 0 && i < s.samples) { done[static_cast<std::size_t>(i)] = 1; ++skipped; }
   std::vector<long> todo;
-  for (long i = 0; i < s.samples; ++i)
+  for (long i = o.shard_index; i < s.samples; i += o.shard_count)
     if (!done[static_cast<std::size_t>(i)]) todo.push_back(i);
 
   std::unique_ptr<tbb::global_control> gc;
@@ -177,7 +203,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
 
   SweepReport rep;
   rep.samples_skipped = skipped;
-  Progress bar(progress, s.samples, o.quiet);
+  Progress bar(progress, shard_size(s.samples, o.shard_index, o.shard_count), o.quiet);
   // Workers (oneTBB, one task per sample: sample costs vary widely) fill `out`; a writer thread
   // commits each run of B consecutive samples (in `todo` order) as soon as all are done, so no
   // worker waits at a block boundary and the store's rows do not depend on the thread count.

@@ -26,6 +26,10 @@ struct RunInfo {
   long n_samples = 0;            // total samples of the sweep
   std::vector<std::string> controllers;  // in sweep order
   std::vector<std::string> parameters;   // varied parameter names, in sweep order
+  // The share of the sweep this store holds (sasmc sweep --shard i/N, or one MPI rank's store):
+  // the samples k with k mod shard_count == shard_index; 0/1 is the whole sweep. Kept in the meta
+  // table (key "shard", "i/N"); a store without the key holds the whole sweep.
+  long shard_index = 0, shard_count = 1;
   // Filled by the store:
   std::string started_at, finished_at;   // ISO 8601 UTC
   std::string status;                    // "running", "complete", "interrupted"
@@ -63,6 +67,11 @@ class ResultStore {
   // an error (InputError naming the sample).
   void write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results);
   void set_status(const std::string& status);  // also sets finished_at for "complete"
+  // Copies every sample of the store at `path` (with its parameters, results and metrics, value
+  // for value: the doubles keep their bits) into this one, in one transaction (sasmc merge). The
+  // caller has checked that the two stores are of the same sweep and share no sample; a sample
+  // present in both fails the transaction, which then leaves this store unchanged.
+  void append_store(const std::string& path);
 
   std::vector<SampleRow> samples() const;       // by index
   std::vector<ResultRow> results() const;       // by (sample, controller order of RunInfo)

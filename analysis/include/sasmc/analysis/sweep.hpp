@@ -13,6 +13,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sasmc/analysis/store.hpp"
@@ -75,8 +76,15 @@ struct SweepOptions {
   int threads = 0;               // 0: oneTBB's default
   long batch = 0;                // samples per transaction; 0: 64 × threads
   bool quiet = false;
-  long shard_index = 0, shard_count = 1;  // reserved for the cluster issue
+  // Run only shard i of N (--shard i/N): the samples k with k mod N == i, into a store of its own
+  // that records the shard; `sasmc merge` joins the shards. 0/1: the whole sweep.
+  long shard_index = 0, shard_count = 1;
 };
+
+// "i/N" (--shard) -> {i, N}; InputError naming `field` unless 0 <= i < N are integers.
+std::pair<long, long> parse_shard(const std::string& field, const std::string& text);
+// The number of samples k < n with k mod N == i.
+long shard_size(long n, long i, long N);
 
 struct SweepReport {
   long samples_run = 0, samples_skipped = 0;
