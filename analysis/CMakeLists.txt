@@ -14,7 +14,30 @@ set_source_files_properties(src/latency_cmd.cpp PROPERTIES COMPILE_DEFINITIONS
                             SASMC_DFKI_DIR="${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid")
 
 # alloc_counter.cpp: the counting global operator new that `sasmc latency` reads (this binary only).
-add_executable(sasmc src/main.cpp src/alloc_counter.cpp)
+add_executable(sasmc src/main.cpp src/alloc_counter.cpp src/mpi_sweep.cpp)
 target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}"
                            SASMC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)
+
+# MPI sweeps (mpirun -np N sasmc sweep, src/mpi_sweep.cpp; only the executable links MPI).
+# AUTO: when OpenMPI (libopenmpi-dev) is found; ON: required; OFF: never (mpirun then gets an error
+# that names --shard and sasmc merge).
+set(SASMC_MPI AUTO CACHE STRING "MPI sweeps: AUTO (when MPI is found), ON (required) or OFF")
+set_property(CACHE SASMC_MPI PROPERTY STRINGS AUTO ON OFF)
+set(SASMC_HAVE_MPI OFF CACHE INTERNAL "sasmc is built with MPI")
+if(NOT SASMC_MPI STREQUAL "OFF")
+  # The C API from C++ (the project enables CXX only; no deprecated C++ bindings).
+  set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "" FORCE)
+  if(SASMC_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    target_link_libraries(sasmc PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(sasmc PRIVATE SASMC_HAVE_MPI)
+    set(SASMC_HAVE_MPI ON CACHE INTERNAL "sasmc is built with MPI")
+  else()
+    message(STATUS "sasmc: MPI not found, building without MPI sweeps (install libopenmpi-dev for them)")
+  endif()
+endif()

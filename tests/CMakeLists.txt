@@ -91,6 +91,12 @@ set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300
 add_test(NAME sweep.shard_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_shard.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.shard_merge PROPERTIES LABELS cli TIMEOUT 300)
+if(SASMC_HAVE_MPI)
+  add_test(NAME sweep.mpi
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps ${MPIEXEC_EXECUTABLE})
+  # Two ranks on this 2-core machine: not alongside other tests' processes for the kill timing.
+  set_tests_properties(sweep.mpi PROPERTIES LABELS "cli;mpi" TIMEOUT 600 PROCESSORS 2)
+endif()
 
 # Theorem checks and falsification (proofs_checks/).
 sasmc_cli_test(check_paper_sim_continuous 0 "SASMC I — continuous loop.*theorem5_43 +holds.*0 violated"

@@ -12,6 +12,7 @@
 #include "sasmc/analysis/falsify_cmd.hpp"
 #include "sasmc/analysis/latency_cmd.hpp"
 #include "sasmc/analysis/merge.hpp"
+#include "sasmc/analysis/mpi_sweep.hpp"
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
@@ -230,6 +231,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
     if (sw->parsed() && !sw_shard.empty())
       std::tie(so.shard_index, so.shard_count) = sasmc::parse_shard("--shard", sw_shard);
+    if (sw->parsed() && sasmc::launched_by_mpi()) return sasmc::mpi_sweep_command(sweep_file, so, std::cout);
     if (mrg->parsed()) {
       const auto m = sasmc::merge_stores(mrg_out, mrg_in);
       std::cout << "merge -> " << mrg_out << ": " << m.samples << " samples from " << m.inputs << " shard stores, "
