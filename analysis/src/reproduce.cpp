@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "sasmc/analysis/report.hpp"
 #include "sasmc/hw_replay/run_log.hpp"
 
 
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <sstream>
 
 namespace sasmc {
 
@@ -168,6 +170,21 @@ void write_outputs(const OutputOptions& o, const std::vector<NamedRun>& runs) {
   if (!o.csv_dir.empty()) write_csv_dir(o.csv_dir, runs);
 }
 
+// The printed text goes to `out`; with --report DIR the same text and the runs' figures go to the
+// report (report.hpp).
+void finish(std::ostream& out, const std::ostringstream& text, const OutputOptions& o, const std::string& scenario,
+            const RunSetup& setup, const SimOptions& opt, const std::vector<NamedRun>& runs) {
+  out << text.str();
+  if (o.report_dir.empty()) return;
+  report::ReproduceReport r;
+  r.scenario = scenario;
+  r.setup = &setup;
+  r.options = opt;
+  r.runs = runs;
+  r.text = text.str();
+  out << "report: " << report::reproduce_report(r, o.report_dir) << "\n";
+}
+
 void print_wall(std::ostream& out, std::chrono::steady_clock::time_point t0) {
   char line[64];
   std::snprintf(line, sizeof line, "\nwall time %.3f s\n",
@@ -183,11 +200,12 @@ CaseResults to_results(const std::vector<NamedRun>& runs) {
 
 }  // namespace
 
-int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
+int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out_final) {
+  std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup sim = paper_sim(o.design, o.true_payload);
   SimOptions opt = o.sim;
-  opt.record = !o.csv_dir.empty();
+  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
   const auto runs = run_all(sim, opt);
   int code = 0;
   print_header(out, "sasmc reproduce paper-sim: Yao & Tomizuka (1996), section 6-4", sim, opt);
@@ -200,6 +218,7 @@ int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
   if (o.verify_convergence && !check_convergence(out, sim, opt, runs, o.contract)) code = 1;
   write_outputs(o, runs);
   print_wall(out, t0);
+  finish(out_final, out, o, "paper-sim (section 6-4)", sim, opt, runs);
   return code;
 }
 
@@ -223,11 +242,12 @@ void write_run_logs(const std::string& path, const std::vector<NamedRun>& runs, 
 
 }  // namespace
 
-int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out) {
+int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out_final) {
+  std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup s = make_setup(load_scenario(path));
   SimOptions opt = s.options;
-  opt.record = !o.csv_dir.empty() || !o.log_path.empty();
+  opt.record = !o.csv_dir.empty() || !o.log_path.empty() || !o.report_dir.empty();
   const auto runs = run_all(s, opt);
   if (!o.log_path.empty()) write_run_logs(o.log_path, runs, opt.dt);
   print_header(out, "sasmc run " + path + ": " + s.name, s, opt);
@@ -237,14 +257,16 @@ int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostr
   if (o.verify_convergence && !check_convergence(out, s, opt, runs, o.contract)) code = 1;
   write_outputs(o, runs);
   print_wall(out, t0);
+  finish(out_final, out, o, path + " (" + s.name + ")", s, opt, runs);
   return code;
 }
 
-int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out) {
+int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out_final) {
+  std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup exp = make_setup(load_scenario(scenario_path));
   SimOptions opt = exp.options;
-  opt.record = !o.csv_dir.empty();
+  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
   const auto runs = run_all(exp, opt);
   print_header(out, "sasmc reproduce paper-experiment (" + scenario_path + "): section 6-5", exp, opt);
   print_index_table(out, runs);
@@ -275,6 +297,7 @@ int reproduce_paper_experiment(const std::string& scenario_path, const OutputOpt
   if (o.verify_convergence && !check_convergence(out, exp, opt, runs, o.contract)) code = 1;
   write_outputs(o, runs);
   print_wall(out, t0);
+  finish(out_final, out, o, "paper-experiment (section 6-5, " + scenario_path + ")", exp, opt, runs);
   return code;
 }
 

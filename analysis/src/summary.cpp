@@ -9,61 +9,14 @@
 
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep_table.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
 
 namespace sasmc {
 namespace {
 
-// controller → metric → (sample → value), ok runs only; plus status counts.
-struct Table {
-  RunInfo info;
-  std::vector<SampleRow> samples;
-  std::map<std::string, std::map<std::string, std::map<long, double>>> values;
-  std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
-  std::map<std::string, long> runs;
-  // Theorem checks (sweep.checks), from every run whatever its status:
-  // controller → check → per sample (verdict code, tightness, margin).
-  struct CheckObs {
-    int verdict;
-    double tightness, margin;
-  };
-  std::map<std::string, std::map<std::string, std::vector<CheckObs>>> checks;
-};
-
-Table load(const std::string& db) {
-  const ResultStore st = ResultStore::open(db);
-  Table t;
-  t.info = st.run_info();
-  t.samples = st.samples();
-  for (const auto& r : st.results()) {
-    ++t.runs[r.controller];
-    ++t.status[r.controller][r.status];
-    std::map<std::string, Table::CheckObs> ck;
-    for (const auto& [k, v] : r.metrics) {
-      if (k.rfind("check.", 0) != 0) continue;
-      const auto dot = k.rfind('.');
-      const std::string name = k.substr(6, dot - 6), field = k.substr(dot + 1);
-      auto& c = ck.try_emplace(name, Table::CheckObs{-1, std::nan(""), std::nan("")}).first->second;
-      if (field == "verdict") c.verdict = std::isfinite(v) ? static_cast<int>(v) : -1;
-      else if (field == "tightness") c.tightness = v;
-      else if (field == "margin") c.margin = v;
-    }
-    for (const auto& [name, c] : ck) t.checks[r.controller][name].push_back(c);
-    if (r.status != "ok") continue;
-    for (const auto& [k, v] : r.metrics)
-      if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
-  }
-  return t;
-}
-
-std::vector<double> column(const std::map<long, double>& m) {
-  std::vector<double> v;
-  for (const auto& [i, x] : m) v.push_back(x);
-  return v;
-}
-
-void check_metrics(const Table& t, const std::vector<std::string>& metrics, const std::string& db) {
+void check_metrics(const SweepTable& t, const std::vector<std::string>& metrics, const std::string& db) {
   std::set<std::string> known;
   for (const auto& [c, mm] : t.values)
     for (const auto& [k, v] : mm) known.insert(k);
@@ -84,7 +37,7 @@ std::string g(double v) {
 }  // namespace
 
 int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out) {
-  const Table t = load(db);
+  const SweepTable t = load_sweep_table(db);
   check_metrics(t, o.metrics, db);
   char line[512];
   out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "
@@ -113,21 +66,8 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
   for (const auto& c : t.info.controllers) {
     const long n = t.runs.count(c) ? t.runs.at(c) : 0;
     if (n == 0) continue;
-    auto count = [&](const char* st) {
-      auto it = t.status.find(c);
-      if (it == t.status.end()) return 0L;
-      auto jt = it->second.find(st);
-      return jt == it->second.end() ? 0L : jt->second;
-    };
-    long chatter = 0;
-    if (t.values.count(c)) {
-      const auto& mm = t.values.at(c);
-      std::map<long, double> worst;
-      for (const char* k : {"Ldu[1]", "Ldu[2]"})
-        if (mm.count(k))
-          for (const auto& [i, v] : mm.at(k)) worst[i] = std::max(worst[i], v);
-      for (const auto& [i, v] : worst) chatter += v > o.chatter_threshold;
-    }
+    auto count = [&](const char* st) { return status_count(t, c, st); };
+    const long chatter = chatter_count(t, c, o.chatter_threshold);
     const auto un = static_cast<std::size_t>(n);
     for (const auto& [label, k] : {std::pair<const char*, long>{"diverged", count("diverged")},
                                    {"failed", count("failed")}, {"chatter", chatter}}) {
@@ -230,7 +170,7 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
 int compare_command(const std::string& old_db, const std::string& new_db, const CompareOptions& o, std::ostream& out) {
   require_positive("--alpha", o.alpha);
   require_nonnegative("--threshold", o.threshold);
-  const Table a = load(old_db), b = load(new_db);
+  const SweepTable a = load_sweep_table(old_db), b = load_sweep_table(new_db);
   check_metrics(a, o.metrics, old_db);
   check_metrics(b, o.metrics, new_db);
   char line[512];

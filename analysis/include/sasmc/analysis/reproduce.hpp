@@ -20,6 +20,7 @@ struct OutputOptions {
   double contract = 1e-6;        // relative agreement of every index with the refined run
   std::string json_path;
   std::string csv_dir;
+  std::string report_dir;  // --report DIR: index.html and the figures (report.hpp)
   std::string log_path;  // `run --log`: the run log (hw_replay/run_log.hpp); one file per controller
 };
 

@@ -1,0 +1,80 @@
+// Reports with plots (issue 8): DIR/index.html, self-contained apart from the figure files beside
+// it, with PNG and SVG figures rendered by gnuplot (Debian's gnuplot-nox) from data files the
+// report keeps in DIR/data/ (NAME.dat, and NAME.gp, the script that drew it: re-run it there with
+// `gnuplot data/NAME.gp` to redraw).
+//   sasmc report --db DB [--db OLDER.db ...] --out DIR     a sweep (and the nightly trend)
+//   sasmc reproduce paper-sim --report DIR                  the paper's figures regenerated
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sasmc/analysis/output.hpp"
+#include "sasmc/scenarios/paper_sim.hpp"
+
+namespace sasmc::report {
+
+// One figure: a data file (a header of column names, then rows of whitespace-separated cells;
+// text cells are quoted) and the gnuplot commands that plot it, with @DATA@ standing for the
+// data file's path. The common preamble sets the terminal, size, title, labels, grid and key.
+struct Figure {
+  std::string name;                 // file stem: NAME.png, NAME.svg, data/NAME.dat, data/NAME.gp
+  std::string title, caption;       // the caption names the scenario and the sample count
+  std::string xlabel, ylabel;
+  int width = 760, height = 440;    // pixels (PNG) and user units (SVG)
+  bool enhanced = true;             // gnuplot's enhanced text (_ subscript, ^ superscript); off for raw names
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::string setup;                // extra gnuplot settings before the plot (ranges, styles, logscale)
+  std::string plot;                 // the plot command(s)
+};
+
+std::string cell(double v);                 // a number as a data cell (NaN as "NaN")
+std::string text_cell(const std::string& s);  // a quoted label
+
+class Page {
+ public:
+  // Creates DIR and DIR/data (an error names DIR if it cannot). gnuplot must be on the PATH.
+  Page(std::string dir, std::string title);
+  void heading(const std::string& text);
+  void paragraph(const std::string& html);
+  void preformatted(const std::string& text);  // HTML-escaped
+  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+             const std::string& caption = "");
+  // Writes the data and the script, runs gnuplot, and adds the figure with its caption, links to
+  // its SVG and data file. An error names the script and gnuplot's message.
+  void figure(const Figure& f);
+  // Writes DIR/index.html; returns its path.
+  std::string write() const;
+  int figures() const noexcept { return figures_; }
+
+ private:
+  std::string dir_, title_, body_;
+  int figures_ = 0;
+};
+
+std::string html_escape(const std::string& s);
+
+// The sweep report: `stores` newest first (the first is tonight's; the others make the trend).
+struct SweepReportOptions {
+  std::vector<std::string> metrics = {"L2_e", "eM[1]", "eM[2]", "Lef[1]", "Lef[2]", "Ldu[1]", "Ldu[2]"};
+  double chatter_threshold = 1.0;
+  double level = 0.95;
+  int bootstrap = 2000;
+};
+std::string sweep_report(const std::vector<std::string>& stores, const std::string& dir, const SweepReportOptions& o);
+
+// The reproduction report: the index bars of Figs. 1–3 (5–8 for the experiment), the payload
+// estimate of Fig. 4 (10), the control input of SASMC II of Fig. 9, and Figs. 11–12 (SASMC II from a
+// non-zero initial error e0). `runs` must carry their series (SimOptions::record).
+struct ReproduceReport {
+  std::string scenario;              // e.g. "paper-sim (section 6-4)"
+  const RunSetup* setup = nullptr;
+  SimOptions options;
+  std::vector<NamedRun> runs;
+  std::string text;                  // the command's printed output (tables, claims)
+  Vec<2> e0 = Vec<2>(0.2, -0.2);     // Figs. 11–12 [rad]
+};
+std::string reproduce_report(const ReproduceReport& r, const std::string& dir);
+
+}  // namespace sasmc::report

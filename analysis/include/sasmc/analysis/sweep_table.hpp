@@ -1,0 +1,84 @@
+// A sweep's store loaded for statistics (`summary`, `compare`, `report`): per controller and
+// metric the values of runs with status ok, status counts, and the theorem-check observations.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sasmc/analysis/store.hpp"
+
+namespace sasmc {
+
+// controller → metric → (sample → value), ok runs only; plus status counts.
+struct SweepTable {
+  RunInfo info;
+  std::vector<SampleRow> samples;
+  std::map<std::string, std::map<std::string, std::map<long, double>>> values;
+  std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
+  std::map<std::string, long> runs;
+  // Theorem checks (sweep.checks), from every run whatever its status:
+  // controller → check → per sample (verdict code, tightness, margin).
+  struct CheckObs {
+    int verdict;
+    double tightness, margin;
+  };
+  std::map<std::string, std::map<std::string, std::vector<CheckObs>>> checks;
+};
+
+inline SweepTable load_sweep_table(const std::string& db) {
+  const ResultStore st = ResultStore::open(db);
+  SweepTable t;
+  t.info = st.run_info();
+  t.samples = st.samples();
+  for (const auto& r : st.results()) {
+    ++t.runs[r.controller];
+    ++t.status[r.controller][r.status];
+    std::map<std::string, SweepTable::CheckObs> ck;
+    for (const auto& [k, v] : r.metrics) {
+      if (k.rfind("check.", 0) != 0) continue;
+      const auto dot = k.rfind('.');
+      const std::string name = k.substr(6, dot - 6), field = k.substr(dot + 1);
+      auto& c = ck.try_emplace(name, SweepTable::CheckObs{-1, std::nan(""), std::nan("")}).first->second;
+      if (field == "verdict") c.verdict = std::isfinite(v) ? static_cast<int>(v) : -1;
+      else if (field == "tightness") c.tightness = v;
+      else if (field == "margin") c.margin = v;
+    }
+    for (const auto& [name, c] : ck) t.checks[r.controller][name].push_back(c);
+    if (r.status != "ok") continue;
+    for (const auto& [k, v] : r.metrics)
+      if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
+  }
+  return t;
+}
+
+// Runs of a controller with the given status.
+inline long status_count(const SweepTable& t, const std::string& controller, const std::string& status) {
+  auto it = t.status.find(controller);
+  if (it == t.status.end()) return 0;
+  auto jt = it->second.find(status);
+  return jt == it->second.end() ? 0 : jt->second;
+}
+
+// Ok runs of a controller that chatter: max_i L[Δu_i] > threshold.
+inline long chatter_count(const SweepTable& t, const std::string& controller, double threshold) {
+  if (!t.values.count(controller)) return 0;
+  const auto& mm = t.values.at(controller);
+  std::map<long, double> worst;
+  for (const char* k : {"Ldu[1]", "Ldu[2]"})
+    if (mm.count(k))
+      for (const auto& [i, v] : mm.at(k)) worst[i] = std::max(worst[i], v);
+  long chatter = 0;
+  for (const auto& [i, v] : worst) chatter += v > threshold;
+  return chatter;
+}
+
+inline std::vector<double> column(const std::map<long, double>& m) {
+  std::vector<double> v;
+  for (const auto& [i, x] : m) v.push_back(x);
+  return v;
+}
+
+}  // namespace sasmc

@@ -1,0 +1,406 @@
+// The sweep report (report.hpp): Monte Carlo distributions, paired ratios, rates with intervals,
+// theorem-check tightness, sensitivity, the most influential parameter's scatter and the nightly
+// trend, from one or more results stores; the numbers behind every figure are in its data file and
+// the page's tables mirror `sasmc summary`.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/sweep_table.hpp"
+#include "sasmc/core/errors.hpp"
+#include "sasmc/proofs_checks/checks.hpp"
+
+namespace sasmc::report {
+
+namespace {
+
+std::string g4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// "eM[1]" -> "eM_1" (file names).
+std::string stem(const std::string& m) {
+  std::string s;
+  for (char c : m) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  while (!s.empty() && s.back() == '_') s.pop_back();
+  return s;
+}
+
+std::string xtics_of(const std::vector<std::string>& names) {
+  std::string s = "set xtics (";
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + text_cell(names[i]) + " " + std::to_string(i + 1);
+  return s + ")\nset xrange [0.3:" + std::to_string(names.size()) + ".7]\n";
+}
+
+// Columns of different lengths side by side, NaN-padded.
+void wide(Figure& f, const std::vector<std::vector<double>>& cols) {
+  std::size_t n = 0;
+  for (const auto& c : cols) n = std::max(n, c.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<std::string> row;
+    for (const auto& c : cols) row.push_back(k < c.size() ? cell(c[k]) : "NaN");
+    f.rows.push_back(row);
+  }
+}
+
+bool all_positive(const std::vector<std::vector<double>>& cols) {
+  for (const auto& c : cols)
+    for (double v : c)
+      if (!(v > 0.0)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string sweep_report(const std::vector<std::string>& stores, const std::string& dir, const SweepReportOptions& o) {
+  if (stores.empty()) throw InputError("--db", "(none)", "at least one results store");
+  std::vector<SweepTable> tables;
+  for (const auto& s : stores) tables.push_back(load_sweep_table(s));
+  const SweepTable& t = tables.front();
+  const auto& cs = t.info.controllers;
+  // Metrics: those asked for that the store has.
+  std::set<std::string> known;
+  for (const auto& [c, mm] : t.values)
+    for (const auto& [k, v] : mm) known.insert(k);
+  std::vector<std::string> metrics;
+  for (const auto& m : o.metrics) {
+    if (!known.count(m)) {
+      if (known.empty()) continue;
+      std::string all;
+      for (const auto& k : known)
+        if (k.rfind("check.", 0) != 0) all += (all.empty() ? "" : ", ") + k;
+      throw InputError("--metrics", "\"" + m + "\"", "a metric of " + stores.front() + ": " + all);
+    }
+    metrics.push_back(m);
+  }
+  const std::string what = "sweep " + t.info.sweep_hash + " (" + stores.front() + "), " + std::to_string(t.samples.size()) +
+                           "/" + std::to_string(t.info.n_samples) + " samples, seed " + std::to_string(t.info.seed);
+  Page page(dir, "sasmc sweep report: " + stores.front());
+  page.paragraph("The " + html_escape(what) + ", status " + html_escape(t.info.status) + ", controllers " +
+                 std::to_string(cs.size()) + ". Distributions are over the runs with status ok; rates over every run.");
+
+  // Rates with Clopper–Pearson intervals.
+  {
+    Figure f;
+    f.enhanced = false;  // metric and check names carry _
+    f.name = "rates";
+    f.title = "Divergence, failure and chattering rates";
+    f.ylabel = "rate";
+    f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " +
+                g4(o.chatter_threshold) + " N m), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
+    f.columns = {"controller", "diverged", "lo", "hi", "failed", "lo", "hi", "chatter", "lo", "hi", "runs"};
+    std::vector<std::vector<std::string>> table;
+    for (const auto& c : cs) {
+      const long n = t.runs.count(c) ? t.runs.at(c) : 0;
+      std::vector<std::string> row{text_cell(c)}, trow{c};
+      for (const long k : {status_count(t, c, "diverged"), status_count(t, c, "failed"), chatter_count(t, c, o.chatter_threshold)}) {
+        const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), static_cast<std::size_t>(n), o.level);
+        const double rate = n ? static_cast<double>(k) / static_cast<double>(n) : std::nan("");
+        row.insert(row.end(), {cell(rate), cell(ci.lo), cell(ci.hi)});
+        trow.push_back(std::to_string(k) + "/" + std::to_string(n) + " = " + g4(rate) + " [" + g4(ci.lo) + ", " + g4(ci.hi) + "]");
+      }
+      row.push_back(std::to_string(n));
+      f.rows.push_back(row);
+      table.push_back(trow);
+    }
+    f.setup = "set style data histograms\nset style histogram errorbars gap 2 lw 1\nset style fill solid 0.8 border -1\n"
+              "set yrange [0:1.05]\nset xtics rotate by -25\n";
+    f.plot = "plot @DATA@ using 2:3:4:xtic(1) title \"diverged\", '' using 5:6:7 title \"failed\", '' using 8:9:10 title \"chatter\"";
+    page.heading("Rates");
+    page.figure(f);
+    page.table({"controller", "diverged", "failed", "chatter"}, table, "Rates (k/n = rate [interval])");
+  }
+
+  page.heading("Distributions per metric");
+  for (const auto& m : metrics) {
+    std::vector<std::vector<double>> cols;
+    std::vector<std::string> names;
+    for (const auto& c : cs) {
+      names.push_back(c);
+      cols.push_back(t.values.count(c) && t.values.at(c).count(m) ? column(t.values.at(c).at(m)) : std::vector<double>{});
+    }
+    const bool log_y = all_positive(cols);
+    Figure b;
+    b.enhanced = false;  // metric and check names carry _
+    b.name = "box_" + stem(m);
+    b.title = m + " per controller";
+    b.ylabel = m;
+    b.caption = "Box plots of " + m + " per controller (box: quartiles, whiskers: 1.5 IQR, points: outliers); " + what + "." +
+                (log_y ? " Logarithmic axis." : "");
+    b.columns = names;
+    wide(b, cols);
+    b.setup = "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
+              xtics_of(names) + (log_y ? "set logscale y\n" : "");
+    b.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i";
+    page.figure(b);
+    Figure e;
+    e.enhanced = false;  // metric and check names carry _
+    e.name = "ecdf_" + stem(m);
+    e.title = "ECDF of " + m;
+    e.xlabel = m;
+    e.ylabel = "fraction of runs <= x";
+    e.caption = "Empirical distribution functions of " + m + " per controller; " + what + "." + (log_y ? " Logarithmic axis." : "");
+    std::vector<std::vector<double>> ecols;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      auto v = cols[i];
+      std::sort(v.begin(), v.end());
+      std::vector<double> fr;
+      for (std::size_t k = 0; k < v.size(); ++k) fr.push_back(static_cast<double>(k + 1) / static_cast<double>(v.size()));
+      ecols.push_back(v);
+      ecols.push_back(fr);
+      e.columns.push_back(stem(names[i]) + "_x");
+      e.columns.push_back(stem(names[i]) + "_F");
+    }
+    wide(e, ecols);
+    e.setup = std::string("set yrange [0:1.02]\nset key inside bottom right\n") + (log_y ? "set logscale x\n" : "");
+    e.plot = "plot ";
+    for (std::size_t i = 0; i < names.size(); ++i)
+      e.plot += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) +
+                " with steps lw 1.5 title " + text_cell(names[i]);
+    page.figure(e);
+  }
+
+  // Paired ratios against the first controller.
+  if (cs.size() >= 2) {
+    page.heading("Paired ratios (against " + cs.front() + ")");
+    for (const auto& m : metrics) {
+      if (!t.values.count(cs.front()) || !t.values.at(cs.front()).count(m)) continue;
+      const auto& ref = t.values.at(cs.front()).at(m);
+      std::vector<std::vector<double>> cols;
+      std::vector<std::string> names;
+      std::vector<std::vector<std::string>> table;
+      for (std::size_t j = 1; j < cs.size(); ++j) {
+        std::vector<double> r;
+        if (t.values.count(cs[j]) && t.values.at(cs[j]).count(m))
+          for (const auto& [i, v] : t.values.at(cs[j]).at(m))
+            if (ref.count(i) && ref.at(i) != 0.0) r.push_back(v / ref.at(i));
+        if (r.empty()) continue;
+        names.push_back(cs[j]);
+        table.push_back({cs[j], std::to_string(r.size()), g4(stats::quantile(r, 0.05)), g4(stats::quantile(r, 0.5)),
+                         g4(stats::quantile(r, 0.95))});
+        cols.push_back(std::move(r));
+      }
+      if (cols.empty()) continue;
+      const bool log_y = all_positive(cols);
+      Figure f;
+      f.enhanced = false;  // metric and check names carry _
+      f.name = "ratio_" + stem(m);
+      f.title = m + " of each controller / " + cs.front() + ", paired by sample";
+      f.ylabel = "ratio";
+      f.caption = "Distribution of the paired ratio " + m + "(controller) / " + m + "(" + cs.front() +
+                  ") over the samples both ran ok (the line: 1, equal); " + what + ".";
+      f.columns = names;
+      wide(f, cols);
+      f.setup = "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
+                xtics_of(names) + (log_y ? "set logscale y\n" : "");
+      f.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i, 1 with lines dt 2 lc rgb \"black\"";
+      page.figure(f);
+      page.table({"controller", "pairs", "p5", "median", "p95"}, table, m + " / " + cs.front() + " (paired)");
+    }
+  }
+
+  // Theorem checks: tightness (observed / bound) histograms.
+  if (!t.checks.empty()) {
+    page.heading("Theorem checks: tightness (observed / bound)");
+    for (const auto& ci : checks::check_catalogue()) {
+      std::vector<std::vector<double>> per;
+      std::vector<std::string> names;
+      double hi = 0.0;
+      for (const auto& c : cs) {
+        std::vector<double> v;
+        if (t.checks.count(c) && t.checks.at(c).count(ci.name))
+          for (const auto& x : t.checks.at(c).at(ci.name))
+            if (std::isfinite(x.tightness)) {
+              v.push_back(x.tightness);
+              hi = std::max(hi, x.tightness);
+            }
+        if (v.empty()) continue;
+        names.push_back(c);
+        per.push_back(std::move(v));
+      }
+      if (per.empty()) continue;
+      const int bins = 20;
+      const double top = std::max(hi, 1.0) * 1.0000001;
+      Figure f;
+      f.enhanced = false;  // metric and check names carry _
+      f.name = std::string("tightness_") + ci.name;
+      f.title = std::string("Tightness of ") + ci.name;
+      f.xlabel = "observed / bound";
+      f.ylabel = "runs";
+      f.caption = std::string("Histogram of the tightness observed/bound of check ") + ci.name + " (" + ci.source +
+                  ") per controller; above 1 the bound is exceeded; " + what + ".";
+      f.columns = {"bin_centre"};
+      for (const auto& n : names) f.columns.push_back(stem(n));
+      for (int b = 0; b < bins; ++b) {
+        std::vector<std::string> row{cell((b + 0.5) * top / bins)};
+        for (const auto& v : per) {
+          long k = 0;
+          for (double x : v) k += static_cast<int>(std::min<double>(bins - 1, std::floor(x / top * bins))) == b;
+          row.push_back(std::to_string(k));
+        }
+        f.rows.push_back(row);
+      }
+      f.setup = "set style fill solid 0.5 border -1\nset boxwidth " + cell(top / bins / static_cast<double>(names.size())) +
+                " absolute\nset xrange [0:" + cell(top) + "]\nset yrange [0:*]\n";
+      f.plot = "plot ";
+      for (std::size_t i = 0; i < names.size(); ++i)
+        f.plot += (i ? ", " : "") + std::string("@DATA@ using ($1 + ") + cell((static_cast<double>(i) - 0.5 * static_cast<double>(names.size() - 1)) * top / bins /
+                                                            static_cast<double>(names.size())) +
+                  "):" + std::to_string(i + 2) + " with boxes title " + text_cell(names[i]);
+      f.setup += "set arrow from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb \"black\"\n";
+      page.figure(f);
+    }
+  }
+
+  // Sensitivity: Spearman ρ of each metric with each varied parameter; scatter against the most influential.
+  if (!t.info.parameters.empty()) {
+    page.heading("Sensitivity");
+    const auto& ps = t.info.parameters;
+    for (const auto& m : metrics) {
+      Figure f;
+      f.enhanced = false;  // metric and check names carry _
+      f.name = "sensitivity_" + stem(m);
+      f.title = "Rank correlation of " + m + " with each parameter";
+      f.ylabel = "Spearman rho";
+      f.caption = "Spearman rank correlation between " + m + " and each varied parameter, per controller (NaN when "
+                  "constant or fewer than 10 runs); " + what + ".";
+      f.columns = {"parameter"};
+      for (const auto& c : cs) f.columns.push_back(stem(c));
+      double best = -1.0;
+      std::size_t best_p = 0;
+      for (std::size_t p = 0; p < ps.size(); ++p) {
+        std::vector<std::string> row{text_cell(ps[p])};
+        for (const auto& c : cs) {
+          double rho = std::nan("");
+          if (t.values.count(c) && t.values.at(c).count(m)) {
+            const auto& col = t.values.at(c).at(m);
+            std::vector<double> x, y;
+            for (const auto& s : t.samples)
+              if (col.count(s.index)) {
+                x.push_back(s.params[p]);
+                y.push_back(col.at(s.index));
+              }
+            if (x.size() >= 10) rho = stats::spearman(x, y);
+          }
+          if (std::isfinite(rho) && std::abs(rho) > best) {
+            best = std::abs(rho);
+            best_p = p;
+          }
+          row.push_back(cell(rho));
+        }
+        f.rows.push_back(row);
+      }
+      if (best < 0.0) {
+        page.paragraph("Sensitivity of " + html_escape(m) + ": not computable (fewer than 10 ok runs per controller, or "
+                       "constant values).");
+        continue;
+      }
+      f.setup = "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+                "set yrange [-1:1]\nset xtics rotate by -25\n";
+      f.plot = "plot ";
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(i + 2) +
+                  (i ? "" : ":xtic(1)") + " title " + text_cell(cs[i]);
+      page.figure(f);
+      // Scatter of the metric against the most influential parameter.
+      Figure s;
+      s.enhanced = false;  // metric and check names carry _
+      s.name = "scatter_" + stem(m);
+      s.title = m + " against " + ps[best_p];
+      s.xlabel = ps[best_p];
+      s.ylabel = m;
+      s.caption = m + " of every ok run against " + ps[best_p] + ", the parameter with the largest |Spearman rho| " +
+                  (best >= 0 ? "(" + g4(best) + ")" : "(none computable; the first)") + "; " + what + ".";
+      std::vector<std::vector<double>> sc;
+      for (const auto& c : cs) {
+        std::vector<double> x, y;
+        if (t.values.count(c) && t.values.at(c).count(m)) {
+          const auto& col = t.values.at(c).at(m);
+          for (const auto& smp : t.samples)
+            if (col.count(smp.index)) {
+              x.push_back(smp.params[best_p]);
+              y.push_back(col.at(smp.index));
+            }
+        }
+        sc.push_back(x);
+        sc.push_back(y);
+        s.columns.push_back(stem(c) + "_x");
+        s.columns.push_back(stem(c) + "_y");
+      }
+      wide(s, sc);
+      std::vector<std::vector<double>> ys;
+      for (std::size_t i = 1; i < sc.size(); i += 2) ys.push_back(sc[i]);
+      s.setup = all_positive(ys) ? "set logscale y\n" : "";
+      s.plot = "plot ";
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        s.plot += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) +
+                  " with points pt 7 ps 0.6 title " + text_cell(cs[i]);
+      page.figure(s);
+    }
+  }
+
+  // Nightly trend: the median and its interval per store, oldest first.
+  if (tables.size() >= 2) {
+    page.heading("Trend across runs");
+    std::vector<std::vector<std::string>> runs_table;
+    for (std::size_t k = tables.size(); k-- > 0;)
+      runs_table.push_back({std::to_string(tables.size() - k), stores[k], tables[k].info.sweep_hash, tables[k].info.started_at,
+                            std::to_string(tables[k].samples.size())});
+    page.table({"run", "store", "sweep", "started", "samples"}, runs_table, "The runs of the trend, oldest first");
+    for (const auto& m : metrics) {
+      Figure f;
+      f.enhanced = false;  // metric and check names carry _
+      f.name = "trend_" + stem(m);
+      f.title = "Median of " + m + " across runs";
+      f.xlabel = "run (oldest first)";
+      f.ylabel = m;
+      f.caption = "Per controller the median of " + m + " in each run, with its bootstrap " + g4(100 * o.level) +
+                  "% interval, oldest run first (the table above names them); newest: " + what + ".";
+      f.columns = {"run"};
+      for (const auto& c : cs) {
+        f.columns.push_back(stem(c) + "_median");
+        f.columns.push_back(stem(c) + "_lo");
+        f.columns.push_back(stem(c) + "_hi");
+      }
+      for (std::size_t k = tables.size(); k-- > 0;) {
+        std::vector<std::string> row{std::to_string(tables.size() - k)};
+        for (const auto& c : cs) {
+          const auto& tk = tables[k];
+          if (tk.values.count(c) && tk.values.at(c).count(m) && !tk.values.at(c).at(m).empty()) {
+            const auto sm = stats::summarize(column(tk.values.at(c).at(m)), o.level, o.bootstrap, tk.info.seed);
+            row.insert(row.end(), {cell(sm.p50), cell(sm.median_ci.lo), cell(sm.median_ci.hi)});
+          } else {
+            row.insert(row.end(), {"NaN", "NaN", "NaN"});
+          }
+        }
+        f.rows.push_back(row);
+      }
+      f.setup = "set xtics 1\nset xrange [0.5:" + std::to_string(tables.size()) + ".5]\n";
+      f.plot = "plot ";
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
+                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
+      page.figure(f);
+    }
+  }
+
+  page.heading("Summary (the numbers of `sasmc summary`)");
+  std::ostringstream sum;
+  SummaryOptions so;
+  so.metrics = metrics;
+  so.chatter_threshold = o.chatter_threshold;
+  so.level = o.level;
+  so.bootstrap = o.bootstrap;
+  summary_command(stores.front(), so, sum);
+  page.preformatted(sum.str());
+  return page.write();
+}
+
+}  // namespace sasmc::report
