@@ -43,8 +43,6 @@ if(SASMC_EIGEN_NO_MALLOC)
 endif()
 # ReleaseChecks: in a Release build the input checks must hold with NDEBUG defined.
 target_compile_definitions(sasmc_no_alloc_tests PRIVATE $<$<CONFIG:Release>:SASMC_RELEASE_BUILD>)
-# ReleaseChecks: in a Release build the input checks must hold with NDEBUG defined.
-target_compile_definitions(sasmc_no_alloc_tests PRIVATE $<$<CONFIG:Release>:SASMC_RELEASE_BUILD>)
 gtest_discover_tests(sasmc_no_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 include(scenario_tests.cmake)
@@ -166,3 +164,12 @@ sasmc_cli_test(latency_unknown_model 2 "--model = \"puma\": expected scara2 or d
 sasmc_cli_test(latency_bad_steps 2 "--steps = 0: expected an integer in \\[1, 100000000\\]" "latency|--preset|SASMC I|--steps|0")
 sasmc_cli_test(latency_bad_cpu 2 "--pin = 4096: expected a CPU this process may run on" "latency|--preset|SASMC I|--pin|4096")
 sasmc_cli_test(latency_dfki_preset 2 "--preset = \"AC\\(i\\)\": expected SASMC I \\(model dfki" "latency|--preset|AC(i)|--model|dfki")
+
+# Reports with plots (analysis/src/report_*.cpp): built and validated by report_check (libpng).
+find_package(PNG REQUIRED)
+add_executable(report_check report_check.cpp)
+target_link_libraries(report_check PRIVATE PNG::PNG)
+add_test(NAME report.reproduce_and_sweeps
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:sasmc> $<TARGET_FILE:report_check>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
+set_tests_properties(report.reproduce_and_sweeps PROPERTIES LABELS cli TIMEOUT 600)

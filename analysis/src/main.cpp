@@ -14,6 +14,7 @@
 #include "sasmc/analysis/merge.hpp"
 #include "sasmc/analysis/mpi_sweep.hpp"
 #include "sasmc/analysis/replay_cmd.hpp"
+#include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
@@ -31,6 +32,7 @@ namespace {
 void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
   app->add_option("--json", o.json_path, "Write {case: {index: value}} to this JSON file");
   app->add_option("--csv", o.csv_dir, "Write the time series of every case as CSV into this directory");
+  app->add_option("--report", o.report_dir, "Write a report (index.html, PNG/SVG figures by gnuplot) into this directory");
   app->add_flag("--verify-convergence", o.verify_convergence,
                 "Rerun every case at tenfold tighter tolerance (or half the step) and report the worst relative "
                 "difference of the indices");
@@ -104,6 +106,16 @@ int main(int argc, char** argv) {
   sum->add_option("db", sum_db, "Results store")->required();
   sum->add_option("--metrics", sumo.metrics, "Metrics to report")->delimiter(',');
   sum->add_option("--chatter-threshold", sumo.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
+      ->capture_default_str();
+
+  auto* rpt = app.add_subcommand("report", "A report (index.html, PNG/SVG figures by gnuplot) of sweep stores, newest first");
+  std::vector<std::string> rpt_dbs;
+  std::string rpt_out;
+  sasmc::report::SweepReportOptions rpto;
+  rpt->add_option("--db", rpt_dbs, "Results store; repeat for older runs (the nightly trend), newest first")->required();
+  rpt->add_option("--out", rpt_out, "Report directory")->required();
+  rpt->add_option("--metrics", rpto.metrics, "Metrics to plot")->delimiter(',');
+  rpt->add_option("--chatter-threshold", rpto.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
       ->capture_default_str();
 
   auto* cmp = app.add_subcommand("compare", "Compare two sweeps' stores; exit 1 on a regression");
@@ -248,6 +260,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (sum->parsed()) return sasmc::summary_command(sum_db, sumo, std::cout);
+    if (rpt->parsed()) {
+      std::cout << "report: " << sasmc::report::sweep_report(rpt_dbs, rpt_out, rpto) << "\n";
+      return 0;
+    }
     if (cmp->parsed()) return sasmc::compare_command(cmp_old, cmp_new, cmpo, std::cout);
     if (exp->parsed()) {
       if (exp_csv.empty() && exp_json.empty())
