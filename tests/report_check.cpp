@@ -3,6 +3,7 @@
 // blank (pixel variance); its SVG twin (NAME.svg) is an SVG of the same size with drawing
 // elements; at least --min-figures figures. Prints each problem and exits 1 when there is one.
 //   report_check DIR [--min-figures N]
+//   report_check --screenshot FILE.png     a browser's screenshot of a page: a PNG, not blank
 #include <png.h>
 
 #include <cmath>
@@ -56,6 +57,14 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: report_check DIR [--min-figures N]\n");
     return 2;
+  }
+  if (std::string(argv[1]) == "--screenshot" && argc == 3) {
+    unsigned w = 0, h = 0;
+    double var = 0;
+    if (!read_png(argv[2], w, h, var)) problem(std::string(argv[2]) + " is not a readable PNG");
+    else if (var < 50.0) problem(std::string(argv[2]) + " is blank (grey-level variance " + std::to_string(var) + ")");
+    std::printf("screenshot %s: %ux%u, variance %.1f, %d problem(s)\n", argv[2], w, h, var, problems);
+    return problems ? 1 : 0;
   }
   const std::string dir = argv[1];
   int min_figures = 1;

@@ -25,6 +25,16 @@ ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness 
 "$check" "$work/trend" --min-figures 30
 [ -f "$work/trend/trend_L2_e.png" ] || { echo "no trend figure"; exit 1; }
 grep -q "Per controller and metric" "$work/trend/index.html"   # the summary's tables
+# The page renders in headless Chromium (Debian's chromium, flags from the machine notes): a
+# screenshot that is not blank.
+if command -v chromium >/dev/null; then
+  timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking \
+    --disable-component-update --disable-sync --user-data-dir="$work/chromium" --window-size=1200,1600 \
+    --screenshot="$work/shot.png" "file://$work/repro/index.html" >/dev/null 2>&1 || { echo "chromium failed"; exit 1; }
+  "$check" --screenshot "$work/shot.png"
+else
+  echo "chromium not installed: no screenshot (.ci/setup installs it)"
+fi
 # The checker can fail: a blank figure and a broken link.
 cp -r "$work/trend" "$work/broken"
 gnuplot -e "set terminal pngcairo size 760,440; set output '$work/broken/rates.png'; unset border; unset tics; unset key; set yrange [0:1]; plot [0:1] -1"
