@@ -208,6 +208,53 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
 
   // Theorem checks: tightness (observed / bound) histograms.
   if (!t.checks.empty()) {
+    page.heading("Theorem checks: violation rates");
+    // verdict codes: 0 holds, 1 violated (applies), 2 n/a and the bound holds, 3 n/a and it fails.
+    for (const bool outside : {false, true}) {
+      Figure f;
+      f.enhanced = false;  // check names carry _
+      f.name = outside ? "check_fails_outside" : "check_violations";
+      f.title = outside ? "Bound fails where the check does not apply" : "Violations where the check applies";
+      f.ylabel = "rate";
+      f.caption = std::string(outside ? "Per check the fraction of runs outside its assumptions (sampled data, an assumption "
+                                        "broken) in which the bound fails anyway"
+                                      : "Per check the fraction of runs inside its assumptions in which it is violated") +
+                  ", per controller, with Clopper-Pearson " + g4(100 * o.level) + "% intervals (no bar: no such run); " +
+                  what + ".";
+      f.columns = {"check"};
+      for (const auto& c : cs) f.columns.insert(f.columns.end(), {stem(c), "lo", "hi"});
+      for (const auto& ci : checks::check_catalogue()) {
+        std::vector<std::string> row{text_cell(ci.name)};
+        bool any = false;
+        for (const auto& c : cs) {
+          std::size_t k = 0, n = 0;
+          if (t.checks.count(c) && t.checks.at(c).count(ci.name))
+            for (const auto& x : t.checks.at(c).at(ci.name)) {
+              const bool in = outside ? (x.verdict == 2 || x.verdict == 3) : (x.verdict == 0 || x.verdict == 1);
+              if (!in) continue;
+              ++n;
+              k += outside ? x.verdict == 3 : x.verdict == 1;
+            }
+          if (n == 0) {
+            row.insert(row.end(), {"NaN", "NaN", "NaN"});
+            continue;
+          }
+          any = true;
+          const auto iv = stats::clopper_pearson(k, n, o.level);
+          row.insert(row.end(), {cell(static_cast<double>(k) / static_cast<double>(n)), cell(iv.lo), cell(iv.hi)});
+        }
+        if (any) f.rows.push_back(row);
+      }
+      if (f.rows.empty()) continue;
+      f.width = 900;
+      f.setup = "set style data histograms\nset style histogram errorbars gap 1 lw 1\nset style fill solid 0.8 border -1\n"
+                "set yrange [0:1.05]\nset xtics rotate by -45 font \",8\"\n";
+      f.plot = "plot ";
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(3 * i + 2) + ":" +
+                  std::to_string(3 * i + 3) + ":" + std::to_string(3 * i + 4) + (i ? "" : ":xtic(1)") + " title " + text_cell(cs[i]);
+      page.figure(f);
+    }
     page.heading("Theorem checks: tightness (observed / bound)");
     for (const auto& ci : checks::check_catalogue()) {
       std::vector<std::vector<double>> per;
