@@ -50,6 +50,16 @@ void wide(Figure& f, const std::vector<std::vector<double>>& cols) {
   }
 }
 
+// "plot @DATA@ using 1:2 STYLE title "a", @DATA@ using 3:4 STYLE title "b", …": one (x, y) column
+// pair per name.
+std::string pair_plot(const std::vector<std::string>& names, const std::string& style) {
+  std::string p = "plot ";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    p += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) + " " +
+         style + " title " + text_cell(names[i]);
+  return p;
+}
+
 bool all_positive(const std::vector<std::vector<double>>& cols) {
   for (const auto& c : cols)
     for (double v : c)
@@ -160,10 +170,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     }
     wide(e, ecols);
     e.setup = std::string("set yrange [0:1.02]\nset key inside bottom right\n") + (log_y ? "set logscale x\n" : "");
-    e.plot = "plot ";
-    for (std::size_t i = 0; i < names.size(); ++i)
-      e.plot += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) +
-                " with steps lw 1.5 title " + text_cell(names[i]);
+    e.plot = pair_plot(names, "with steps lw 1.5");
     page.figure(e);
   }
 
@@ -385,10 +392,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       std::vector<std::vector<double>> ys;
       for (std::size_t i = 1; i < sc.size(); i += 2) ys.push_back(sc[i]);
       s.setup = all_positive(ys) ? "set logscale y\n" : "";
-      s.plot = "plot ";
-      for (std::size_t i = 0; i < cs.size(); ++i)
-        s.plot += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) +
-                  " with points pt 7 ps 0.6 title " + text_cell(cs[i]);
+      s.plot = pair_plot(cs, "with points pt 7 ps 0.6");
       page.figure(s);
     }
   }
