@@ -85,9 +85,10 @@ void refuse_other_sizes(const std::string& db, int size) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string f = e.path().filename().string();
     if (f.rfind(prefix, 0) != 0) continue;
-    if (f.size() >= 4 && (f.ends_with("-wal") || f.ends_with("-shm"))) continue;
     const auto of = f.rfind("-of-");
     if (of == std::string::npos || f.substr(of) == mine) continue;
+    const std::string n = f.substr(of + 4);  // not a rank store: PATH.rank-r-of-N.creating-PID
+    if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos) continue;
     throw InputError("--db " + db, "rank store " + q(e.path().string()) + " of an MPI run with " + f.substr(of + 4) +
                                        " ranks",
                      "the number of ranks the sweep was started with (mpirun -np " + f.substr(of + 4) +

@@ -43,6 +43,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "sasmc/core/errors.hpp"
@@ -470,23 +472,26 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
     }
   }
 
-  // Exclusive creation: fails if anything exists at the path, also when another process races us.
-  std::FILE* f = std::fopen(path.c_str(), "wx");
-  if (!f) {
-    const int e = errno;
-    throw InputError(store_field(path), e == EEXIST ? "a file that already exists" : std::strerror(e),
-                     "a path where no file exists yet, in an existing writable directory");
-  }
-  std::fclose(f);
-  std::error_code ec;  // a WAL or shm file without its database is stale: it must not be replayed
-  std::filesystem::remove(path + "-wal", ec);
-  std::filesystem::remove(path + "-shm", ec);
-
+  // Atomic, exclusive creation: the schema and the run go into a file of this process's own, which
+  // is then hard-linked to `path`; link() fails if anything exists there, also when another process
+  // races us. A process killed at any moment leaves no store at `path` or a whole one (never an
+  // empty file that a --resume could not open); at worst a stale PATH.creating-PID.
+  auto exists_error = [&](int e) {
+    return InputError(store_field(path), e == EEXIST ? "a file that already exists" : std::strerror(e),
+                      "a path where no file exists yet, in an existing writable directory");
+  };
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) throw exists_error(EEXIST);
+  const std::string tmp = path + ".creating-" + std::to_string(::getpid());
+  auto remove_tmp = [&] {
+    for (const char* ext : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(tmp + ext, ec);
+  };
+  remove_tmp();
   auto impl = std::make_unique<Impl>();
-  impl->path = path;
+  impl->path = path;  // for messages
   try {
-    if (sqlite3_open_v2(path.c_str(), &impl->db.p, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK)
-      impl->fail_sqlite("opening");
+    if (sqlite3_open_v2(tmp.c_str(), &impl->db.p, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+      impl->fail_sqlite("creating " + in_quotes(tmp));
     impl->configure();
     {
       Impl::Txn t(*impl, "BEGIN IMMEDIATE");
@@ -531,15 +536,22 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
       }
       t.commit();
     }
-    impl->load_run();
+    impl.reset();  // closed: the WAL is checkpointed into the file and removed
   } catch (...) {
     impl.reset();  // closes the connection before the files go
-    std::filesystem::remove(path, ec);
-    std::filesystem::remove(path + "-wal", ec);
-    std::filesystem::remove(path + "-shm", ec);
+    remove_tmp();
     throw;
   }
-  return ResultStore(std::move(impl));
+  if (::link(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    remove_tmp();
+    throw exists_error(e);
+  }
+  remove_tmp();
+  // A WAL or shm file without its database is stale: it must not be replayed.
+  std::filesystem::remove(path + "-wal", ec);
+  std::filesystem::remove(path + "-shm", ec);
+  return open(path);
 }
 
 ResultStore ResultStore::open(const std::string& path) {
