@@ -16,9 +16,12 @@ target_compile_definitions(sasmc_bench_record PRIVATE
   SASMC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   SASMC_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sasmc_bench_record PRIVATE nlohmann_json::nlohmann_json sasmc::warnings)
+set(SASMC_BENCH_RECORD_ARGS "" CACHE STRING
+    "Extra options of sasmc_bench_record for bench-record (e.g. --max-load 1.2 --wait 900 --repetitions 5 --reuse)")
+separate_arguments(_record_args UNIX_COMMAND "${SASMC_BENCH_RECORD_ARGS}")
 add_custom_target(bench-record
   COMMAND sasmc_bench_record --bench $<TARGET_FILE:sasmc_bench> --sasmc $<TARGET_FILE:sasmc>
-          --results ${CMAKE_CURRENT_SOURCE_DIR}/RESULTS.md --work-dir ${CMAKE_CURRENT_BINARY_DIR}
+          --results ${CMAKE_CURRENT_SOURCE_DIR}/RESULTS.md --work-dir ${CMAKE_CURRENT_BINARY_DIR} ${_record_args}
   DEPENDS sasmc_bench sasmc sasmc_bench_record
   USES_TERMINAL
   COMMENT "Running the benchmarks and sasmc latency; rewriting bench/RESULTS.md")

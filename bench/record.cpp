@@ -34,6 +34,7 @@ struct Args {
   int wait_seconds = 900;
   long latency_steps = 1000000;
   std::string filter;  // passed to --benchmark_filter when set
+  bool reuse = false;  // --reuse: take the benchmark JSON of the last run instead of running the suite
 };
 
 [[noreturn]] void usage(const std::string& why) {
@@ -163,15 +164,32 @@ constexpr double kClosedLoopFlopsPerSample = 411;
 
 struct Figure {
   std::string name;
-  double median = 0, cv = 0;  // in unit
+  double median = 0, cv = 0;  // wall time, in unit
+  double cpu = 0;             // CPU time median, in unit
   std::string unit;
   std::map<std::string, double> counters;
 };
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string g_bench_context;  // the benchmark run's own date and load averages (its JSON "context")
 
 std::vector<Figure> read_benchmarks(const std::string& path) {
   std::ifstream f(path);
   if (!f) usage("no benchmark output " + path);
   const auto j = nlohmann::json::parse(f);
+  if (j.contains("context")) {
+    const auto& c = j.at("context");
+    g_bench_context = "started " + c.value("date", std::string("?"));
+    if (c.contains("load_avg")) {
+      g_bench_context += ", load averages (1, 5, 15 min)";
+      for (const auto& v : c.at("load_avg")) g_bench_context += " " + fmt("%.2f", v.get<double>());
+    }
+  }
   std::map<std::string, Figure> m;
   std::vector<std::string> order;
   for (const auto& b : j.at("benchmarks")) {
@@ -183,6 +201,7 @@ std::vector<Figure> read_benchmarks(const std::string& path) {
     fig.name = name;
     if (agg == "median") {
       fig.median = b.at("real_time").get<double>();
+      fig.cpu = b.at("cpu_time").get<double>();
       fig.unit = b.value("time_unit", "ns");
       for (const char* c : {"rows/s", "samples/s", "items_per_second"})
         if (b.contains(c)) fig.counters[c] = b.at(c).get<double>();
@@ -200,12 +219,6 @@ double to_ns(double v, const std::string& unit) {
   if (unit == "ms") return v * 1e6;
   if (unit == "s") return v * 1e9;
   return v;
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 std::string time_text(double v, const std::string& unit) {
@@ -236,6 +249,7 @@ int main(int argc, char** argv) {
     else if (k == "--wait") a.wait_seconds = std::atoi(val().c_str());
     else if (k == "--latency-steps") a.latency_steps = std::atol(val().c_str());
     else if (k == "--filter") a.filter = val();
+    else if (k == "--reuse") a.reuse = true;
     else usage("unknown option " + k);
   }
   if (a.bench.empty() || a.sasmc.empty() || a.results.empty()) usage("--bench, --sasmc and --results are required");
@@ -260,7 +274,7 @@ int main(int argc, char** argv) {
                     " --benchmark_out_format=json --benchmark_out=" + quote(json);
   if (!a.filter.empty()) cmd += " --benchmark_filter=" + quote(a.filter);
   const std::string bench_cmd = cmd;
-  if (run(cmd + " > /dev/null") != 0) usage("the benchmark run failed");
+  if (!a.reuse && run(cmd + " > /dev/null") != 0) usage("the benchmark run failed");
   const auto figs = read_benchmarks(json);
 
   // Latency: every SCARA preset and the DFKI arm (simulated stream), precomputed and evaluated reference.
@@ -274,14 +288,15 @@ int main(int argc, char** argv) {
       {"scara2", "SASMC I"}, {"scara2", "SSMC I(i)"}, {"scara2", "SSMC I(ii)"}, {"scara2", "SASMC II"},
       {"scara2", "SSMC II"}, {"scara2", "AC(i)"},     {"scara2", "AC(ii)"},     {"scara2", "SMC"},
       {"dfki", "SASMC I"}};
-  const std::string lat_json = a.work_dir + "/sasmc-latency-record.json";
   std::string lat_cmd_example;
+  int lat_index = 0;
   for (const std::string ref : {"precomputed", "evaluate"})
     for (const auto& [model, preset] : lat_cases) {
+      const std::string lat_json = a.work_dir + "/sasmc-latency-record-" + std::to_string(lat_index++) + ".json";
       const std::string c = quote(a.sasmc) + " latency --preset " + quote(preset) + " --model " + model + " --steps " +
                             std::to_string(a.latency_steps) + " --pin 1 --reference " + ref + " --json " + quote(lat_json);
       if (lat_cmd_example.empty()) lat_cmd_example = c;
-      const int rc = run(c + " > /dev/null");
+      const int rc = a.reuse ? 0 : run(c + " > /dev/null");
       Lat x{(model == "dfki" ? "DFKI " : "") + preset, ref, nlohmann::json::parse(slurp(lat_json)), rc};
       lats.push_back(x);
     }
@@ -311,28 +326,33 @@ int main(int argc, char** argv) {
     << " MHz (/proc/cpuinfo, the TSC rate); core clock measured " << fmt("%.2f", f_meas)
     << " GHz (a chain of dependent integer adds, best of 8) |\n"
     << "| Load | 1-min load average " << fmt("%.2f", load_start) << " at the start, " << fmt("%.2f", load_end)
-    << " at the end (2 cores; another session may be compiling) |\n"
+    << " at the end (2 cores; another session may be compiling)"
+    << (a.reuse ? "; of this regeneration, the benchmark run's own is in the next row" : "") << " |\n"
     << "| Compiler | " << SASMC_CXX << " |\n"
     << "| Flags | `" << SASMC_CXX_FLAGS << "` (CMake " << SASMC_BUILD_TYPE << "); no `-march`: generic x86-64, SSE2, no FMA |\n"
-    << "| Benchmarks | `" << bench_cmd << "` |\n"
-    << "| Latency | `" << lat_cmd_example << "` and the same for every preset, also with `--reference evaluate` |\n\n"
-    << "Figures are medians of " << a.repetitions << " repetitions (wall time). **Limit** is the time the kernel's flop "
+    << "| Benchmarks | `" << bench_cmd << "` (" << g_bench_context << (a.reuse ? "; figures of that earlier run, `--reuse`" : "")
+    << ") |\n"
+    << "| Latency | `" << lat_cmd_example << "` and the same for every preset, also with `--reference evaluate`"
+    << (a.reuse ? " (figures of the earlier run, `--reuse`)" : "") << " |\n\n"
+    << "Figures are medians of " << a.repetitions << " repetitions: wall time (\"Median\", its coefficient of "
+       "variation \"CV\") and CPU time (\"CPU\"; under load the better figure, the wall time includes preemption). "
+       "Per-sample time and ratio use the wall-time median. **Limit** is the time the kernel's flop "
     << "count takes at one flop per cycle, at the measured core clock; **ratio** = median / limit (below 1: faster "
     << "than one flop per cycle, i.e. SIMD or superscalar; above 1: that far from it). Flops are counted by hand from "
     << "the code (+ − × ÷ √ one each; the libm calls listed are not counted, and most of the time above the "
     << "limit is theirs). The ratio at the nominal clock is the given one × " << fmt("%.2f", f_meas / f_nom) << ".\n\n";
 
-  o << "## Kernels\n\n| Benchmark | Median | CV | flops | libm calls | limit | ratio | what |\n|---|---:|---:|---:|---|---:|---:|---|\n";
+  o << "## Kernels\n\n| Benchmark | Median | CV | CPU | flops | libm calls | limit | ratio | what |\n|---|---:|---:|---:|---:|---|---:|---:|---|\n";
   for (const auto& fg : figs) {
     const auto it = flop_table().find(fg.name);
     if (it == flop_table().end()) continue;
     const double ns = to_ns(fg.median, fg.unit), limit = it->second.flops / f_meas;
     o << "| `" << fg.name << "` | " << time_text(fg.median, fg.unit) << " | " << fmt("%.2f %%", 100 * fg.cv) << " | "
-      << fmt("%.0f", it->second.flops) << " | " << it->second.calls << " | " << fmt("%.1f ns", limit) << " | "
+      << time_text(fg.cpu, fg.unit) << " | " << fmt("%.0f", it->second.flops) << " | " << it->second.calls << " | " << fmt("%.1f ns", limit) << " | "
       << fmt("%.2f", ns / limit) << " | " << it->second.note << " |\n";
   }
-  o << "\n## Closed loop, sweeps, logs\n\n| Benchmark | Median | CV | per sample | flops/sample | ratio | counters |\n"
-       "|---|---:|---:|---:|---:|---:|---|\n";
+  o << "\n## Closed loop, sweeps, logs\n\n| Benchmark | Median | CV | CPU | per sample | flops/sample | ratio | counters |\n"
+       "|---|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& fg : figs) {
     if (flop_table().count(fg.name)) continue;
     std::string per, ratio, fl, counters;
@@ -347,7 +367,7 @@ int main(int argc, char** argv) {
     for (const auto& [k, v] : fg.counters)
       if (k != "items_per_second") counters += k + " " + fmt("%.4g", v) + " ";
     o << "| `" << fg.name << "` | " << time_text(fg.median, fg.unit) << " | " << fmt("%.2f %%", 100 * fg.cv) << " | "
-      << per << " | " << fl << " | " << ratio << " | " << counters << " |\n";
+      << time_text(fg.cpu, fg.unit) << " | " << per << " | " << fl << " | " << ratio << " | " << counters << " |\n";
   }
   o << "\nClosed-loop flops per sample (SASMC I; the other presets differ by a few): (6-2) 26, step 119, Euler 6, four "
        "plant right-hand sides 184, the RK4 combinations 56, index accumulation about 20; with 7 sincos and 1 exp. "
