@@ -19,38 +19,40 @@ sed -e "s|^samples = .*|samples = $samples|" -e "s|^base = \"paper-experiment.to
 grep -q "^samples = $samples" "$work/sweep.toml" && grep -q "^base = \"$root/" "$work/sweep.toml" \
   || { echo "could not derive the bench sweep from scenarios/nightly.toml"; exit 1; }
 
-run() {  # run NAME CMD...: seconds of wall time
+run() {  # run NAME CMD...: "wall cpu" seconds (cpu: user + system of the command and its children)
   local name="$1"; shift
   rm -f "$work/$name.db"*
-  local t0 t1
-  t0=$(date +%s.%N)
-  "$@" >/dev/null
-  t1=$(date +%s.%N)
+  /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$@" >/dev/null
   "$sasmc" export "$work/$name.db" --csv "$work/$name.csv"
   if [ -f "$work/ref.csv" ]; then cmp -s "$work/ref.csv" "$work/$name.csv" || { echo "$name: rows differ" >&2; exit 1; }
   else cp "$work/$name.csv" "$work/ref.csv"; fi
-  awk -v a="$t0" -v b="$t1" 'BEGIN {print b - a}'
+  awk '{print $1, $2 + $3}' "$work/time.txt"
 }
 median() { sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
 declare -A t med lo label
+declare -A cpu
+add() {  # add KEY "wall cpu"
+  t[$1]+="${2% *} "
+  cpu[$1]+="${2#* } "
+}
 for ((r = 1; r <= reps; r++)); do
-  t[r1t1]+="$(run r1t1 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t1.db" --threads 1 --quiet) "
-  t[r2t1]+="$(run r2t1 "$mpirun" --allow-run-as-root -np 2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r2t1.db" --threads 1 --quiet) "
-  t[r1t2]+="$(run r1t2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t2.db" --threads 2 --quiet) "
+  add r1t1 "$(run r1t1 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t1.db" --threads 1 --quiet)"
+  add r2t1 "$(run r2t1 "$mpirun" --allow-run-as-root -np 2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r2t1.db" --threads 1 --quiet)"
+  add r1t2 "$(run r1t2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t2.db" --threads 2 --quiet)"
   echo "rep $r: ${t[r1t1]} / ${t[r2t1]} / ${t[r1t2]}" >&2
 done
 stat() { tr ' ' '\n' <<<"${t[$1]}" | grep . | $2; }
 minimum() { sort -g | head -1; }
 for k in r1t1 r2t1 r1t2; do med[$k]=$(stat $k median); lo[$k]=$(stat $k minimum); done
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.3f", a / b}'; }
-echo "| run | min of $reps | median | samples/s (min) | all runs [s] |"
-echo "|---|---:|---:|---:|---|"
+echo "| run | wall: min of $reps | median | samples/s (min) | all walls [s] | CPU (user + sys) [s] |"
+echo "|---|---:|---:|---:|---|---|"
 label=([r1t1]='1 rank x 1 thread (`sasmc sweep --threads 1`)' [r2t1]='2 ranks x 1 thread (`mpirun -np 2 sasmc sweep --threads 1`)'
        [r1t2]='1 rank x 2 threads (`sasmc sweep --threads 2`)')
 for k in r1t1 r2t1 r1t2; do
-  printf '| %s | %.2f s | %.2f s | %.2f | %s|\n' "${label[$k]}" "${lo[$k]}" "${med[$k]}" \
-    "$(awk -v n="$samples" -v x="${lo[$k]}" 'BEGIN {print n / x}')" "${t[$k]}"
+  printf '| %s | %.2f s | %.2f s | %.2f | %s| %s|\n' "${label[$k]}" "${lo[$k]}" "${med[$k]}" \
+    "$(awk -v n="$samples" -v x="${lo[$k]}" 'BEGIN {print n / x}')" "${t[$k]}" "${cpu[$k]}"
 done
 for s in lo med; do
   declare -n v=$s
