@@ -368,29 +368,11 @@ void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
   state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
 }
 
-// The DFKI arm tracking a swing (as tests/test_dfki_arm.cpp and `sasmc latency --model dfki` do).
-struct DfkiSwing {
-  Desired<2> operator()(double t) const noexcept {
-    constexpr double w = 2.0;
-    Desired<2> d;
-    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
-    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
-    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
-    return d;
-  }
-};
-
-// 1 ms without the sample of delay: with it, dfki_sasmc1 diverges on the swing at t = 0.94 s.
-SimOptions dfki_options() {
-  SimOptions opt;
-  opt.delay = 0;
-  return opt;
-}
 
 void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, const Controller<DfkiArm>* ctrl) {
   const DfkiSwing traj;
   const auto d0 = traj(0.0);
-  const SimOptions opt = dfki_options();
+  const SimOptions opt = dfki_swing_options();
   for (auto _ : state) {
     auto res = simulate(*plant, *ctrl, traj, d0.q_d, d0.q_d_dot, opt);
     benchmark::DoNotOptimize(res.indices);
@@ -454,7 +436,7 @@ int main(int argc, char** argv) {
   dfki_plant.model = dfki_truth;
   const Controller<DfkiArm> dfki_swing_ctrl(dfki_sasmc1(dfki_truth));
   const auto dfki_d0 = DfkiSwing{}(0.0);
-  const auto dfki_inputs = recorded_inputs(dfki_plant, DfkiSwing{}, dfki_d0.q_d, dfki_d0.q_d_dot, dfki_options(),
+  const auto dfki_inputs = recorded_inputs(dfki_plant, DfkiSwing{}, dfki_d0.q_d, dfki_d0.q_d_dot, dfki_swing_options(),
                                            dfki_sasmc1(dfki_truth));
 
   for (std::size_t p = 0; p < names.size(); ++p)

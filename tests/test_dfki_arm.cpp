@@ -117,16 +117,6 @@ TEST(DfkiArm, GravityIsThePotentialGradient) {
   }
 }
 
-struct SwingTrajectory {
-  Desired<2> operator()(double t) const noexcept {
-    const double w = 2.0;
-    Desired<2> d;
-    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
-    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
-    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
-    return d;
-  }
-};
 
 // The controller of the paper, unchanged, on the gravity arm: SASMC I with the box projection over
 // the six inertial and gravity parameters (β̂(0) 30% off, box ±50%), in the continuous-time loop;
@@ -140,7 +130,7 @@ TEST(DfkiArm, ControllerAndMonitorsTakeTheModel) {
   opt.mode = LoopMode::continuous;
   opt.T_f = 3.0;
   opt.integrator.substeps = 10;
-  const SwingTrajectory traj;
+  const DfkiSwing traj;
   const auto d0 = traj(0.0);
   RunStatus st{};
   const auto r = testing::run_and_check(plant, p, traj, d0.q_d, d0.q_d_dot, opt, inertia_bounds(truth), {},

@@ -35,25 +35,6 @@ constinit std::atomic<long> g_heap_allocations{0};
 
 namespace {
 
-// A swing for the DFKI arm's simulated stream (the one tests/test_dfki_arm.cpp tracks).
-struct DfkiSwing {
-  Desired<2> operator()(double t) const noexcept {
-    constexpr double w = 2.0;
-    Desired<2> d;
-    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
-    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
-    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
-    return d;
-  }
-};
-
-// The DFKI arm's sampled loop: 1 ms without the sample of delay (dfki_sasmc1 tracking the swing
-// with one sample of delay diverges at t = 0.94 s; regulation does not).
-SimOptions dfki_stream_options() {
-  SimOptions opt;
-  opt.delay = 0;
-  return opt;
-}
 
 // The measurements the controller sees, step by step (and the reference at those times).
 struct Stream {
@@ -435,7 +416,7 @@ int latency_command(const LatencyOptions& o, std::ostream& out) {
     const DfkiSwing traj;
     Plant<DfkiArm> plant;
     plant.model = truth;
-    SimOptions opt = dfki_stream_options();
+    SimOptions opt = dfki_swing_options();
     opt.record = true;
     const auto d0 = traj(0.0);
     const auto run = simulate(plant, ctrl, traj, d0.q_d, d0.q_d_dot, opt);
