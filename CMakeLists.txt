@@ -47,9 +47,31 @@ if(SASMC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# SASMC_FUZZ (clang only): every library is compiled with libFuzzer's coverage instrumentation
+# (-fsanitize=fuzzer-no-link) and the fuzz targets of tests/fuzz/ are built, linked with
+# -fsanitize=fuzzer. With SASMC_SANITIZE this is CI's one instrumented build (.ci/run step 2): the
+# unit tests and the fuzzers share its libraries, compiled once.
+option(SASMC_FUZZ "Instrument for libFuzzer and build the fuzz targets (clang++ only)" OFF)
+if(SASMC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SASMC_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(SASMC_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+
+# The warning set is tuned for g++, whose Release build (.ci/test) is the -Werror gate; under
+# clang the warnings stay on without -Werror, so a clang-only diagnostic does not stop the
+# sanitizer build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  get_target_property(sasmc_clang_warnings sasmc_warnings INTERFACE_COMPILE_OPTIONS)
+  list(REMOVE_ITEM sasmc_clang_warnings -Werror)
+  list(APPEND sasmc_clang_warnings -Wno-unknown-warning-option)
+  set_target_properties(sasmc_warnings PROPERTIES INTERFACE_COMPILE_OPTIONS "${sasmc_clang_warnings}")
 endif()
 
 add_subdirectory(core)

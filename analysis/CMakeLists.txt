@@ -6,7 +6,7 @@ target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(SQLite3 REQUIRED)
 target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_checks sasmc::hw_replay
-                      PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb tomlplusplus::tomlplusplus sasmc::warnings)
+                      PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb sasmc::toml sasmc::warnings)
 target_compile_definitions(sasmc_analysis PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 
 # latency_cmd.cpp finds the DFKI model file here by default.

@@ -1,7 +1,10 @@
 add_library(sasmc_core
   src/errors.cpp
   src/presets.cpp
-  src/closed_loop.cpp)
+  src/closed_loop.cpp
+  src/closed_loop_scara2.cpp
+  src/closed_loop_scara2_continuous.cpp
+  src/closed_loop_dfki.cpp)
 add_library(sasmc::core ALIAS sasmc_core)
 target_include_directories(sasmc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -6,12 +6,5 @@ add_library(sasmc::hw_replay ALIAS sasmc_hw_replay)
 target_include_directories(sasmc_hw_replay PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(sasmc_hw_replay PUBLIC sasmc::scenarios PRIVATE yaml-cpp sasmc::warnings)
-# The column-map files (src/column_map_toml.cpp) use toml++ like the scenario parser, header-only in
-# the fuzz build (scenarios/CMakeLists.txt).
-if(SASMC_TOML_HEADER_ONLY)
-  get_target_property(sasmc_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
-  target_include_directories(sasmc_hw_replay SYSTEM PRIVATE ${sasmc_toml_include})
-  target_compile_definitions(sasmc_hw_replay PRIVATE TOML_HEADER_ONLY=1)
-else()
-  target_link_libraries(sasmc_hw_replay PRIVATE tomlplusplus::tomlplusplus)
-endif()
+# The column-map files (src/column_map_toml.cpp) use toml++ like the scenario parser (scenarios/CMakeLists.txt).
+target_link_libraries(sasmc_hw_replay PRIVATE sasmc::toml)

@@ -6,4 +6,4 @@ add_library(sasmc_proofs_checks src/catalogue.cpp src/run_checks.cpp src/falsify
 add_library(sasmc::proofs_checks ALIAS sasmc_proofs_checks)
 target_include_directories(sasmc_proofs_checks PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(sasmc_proofs_checks PUBLIC sasmc::scenarios PRIVATE NLopt::nlopt tomlplusplus::tomlplusplus sasmc::warnings)
+target_link_libraries(sasmc_proofs_checks PUBLIC sasmc::scenarios PRIVATE NLopt::nlopt sasmc::toml sasmc::warnings)

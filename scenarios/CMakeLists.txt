@@ -4,16 +4,20 @@ target_include_directories(sasmc_scenarios PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(sasmc_scenarios PUBLIC sasmc::core PRIVATE sasmc::warnings)
 
-# The scenario parser (src/scenario_toml.cpp) uses toml++ 3. By default it links Debian's shared
-# libtomlplusplus; SASMC_TOML_HEADER_ONLY compiles toml++ into the parser instead (the fuzz build
-# uses it so that the TOML parser itself is instrumented, tests/fuzz/). GLOBAL: other directories
-# (analysis/) link tomlplusplus::tomlplusplus too.
+# The TOML files (scenarios, sweeps, column maps, falsify's output) are read with toml++ 3, through
+# sasmc::toml: by default Debian's shared libtomlplusplus; SASMC_TOML_HEADER_ONLY compiles toml++
+# into every library that uses it instead (CI's instrumented build, .ci/san-configure, so that the
+# fuzzers instrument the TOML parser itself). One choice for all, so no two translation units
+# see toml++ configured differently.
 find_package(tomlplusplus REQUIRED GLOBAL)
-option(SASMC_TOML_HEADER_ONLY "Compile toml++ header-only into sasmc_scenarios" OFF)
+option(SASMC_TOML_HEADER_ONLY "Compile toml++ header-only into the libraries that use it" OFF)
+add_library(sasmc_toml INTERFACE)
+add_library(sasmc::toml ALIAS sasmc_toml)
 if(SASMC_TOML_HEADER_ONLY)
   get_target_property(sasmc_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
-  target_include_directories(sasmc_scenarios SYSTEM PRIVATE ${sasmc_toml_include})
-  target_compile_definitions(sasmc_scenarios PRIVATE TOML_HEADER_ONLY=1)
+  target_include_directories(sasmc_toml SYSTEM INTERFACE ${sasmc_toml_include})
+  target_compile_definitions(sasmc_toml INTERFACE TOML_HEADER_ONLY=1)
 else()
-  target_link_libraries(sasmc_scenarios PRIVATE tomlplusplus::tomlplusplus)
+  target_link_libraries(sasmc_toml INTERFACE tomlplusplus::tomlplusplus)
 endif()
+target_link_libraries(sasmc_scenarios PRIVATE sasmc::toml)

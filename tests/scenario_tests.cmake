@@ -7,10 +7,7 @@ target_link_libraries(sasmc_scenario_tests PRIVATE sasmc::scenarios rapidcheck r
 target_compile_definitions(sasmc_scenario_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# The libFuzzer target (clang only). The reliable way is the separate tree that .ci/fuzz builds
-# (cmake -S tests/fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++), where every library is
-# instrumented; in this tree only the harness is (see tests/fuzz/CMakeLists.txt).
-option(SASMC_FUZZ "Build the libFuzzer target fuzz_scenario (needs clang++)" OFF)
+# The libFuzzer targets (tests/fuzz/): in a clang tree with -DSASMC_FUZZ=ON (top-level CMakeLists.txt).
 if(SASMC_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -312,3 +312,34 @@ RunResult<Model::n, Nc, Model::kE> simulate(const Plant<Model>& plant, const Con
 }
 
 }  // namespace sasmc
+
+// Instances compiled once (issue 14): the run loops of the paper's SCARA on its trajectory (6-2) and
+// of the DFKI arm on its swing and hanging references are explicitly instantiated in
+// core/src/closed_loop_*.cpp; every other translation unit only declares them. Each loop carries
+// the four odeint steppers, and compiling them again in every file that ran a simulation was most
+// of the build. A translation unit that must compile its own copy (other flags than the library)
+// defines SASMC_NO_EXTERN_INSTANCES before the include.
+#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/scara.hpp"
+#include "sasmc/core/trajectory.hpp"
+
+namespace sasmc {
+
+// One run loop: (extern) template RunResult<...> detail::run_LOOP<Model, n, Traj, FLEX>(...).
+#define SASMC_RUN_LOOP_INSTANCE(EXT, LOOP, MODEL, TRAJ, FLEX)                                          \
+  EXT template RunResult<MODEL::n, MODEL::n, MODEL::kE> detail::LOOP<MODEL, MODEL::n, TRAJ, FLEX>(       \
+      const Plant<MODEL>&, const Controller<MODEL, MODEL::n>&, const TRAJ&, const Vec<MODEL::n>&,        \
+      const Vec<MODEL::n>&, const SimOptions&);
+#define SASMC_RUN_LOOP_INSTANCES(EXT, MODEL, TRAJ)                \
+  SASMC_RUN_LOOP_INSTANCE(EXT, run_sampled, MODEL, TRAJ, false)    \
+  SASMC_RUN_LOOP_INSTANCE(EXT, run_sampled, MODEL, TRAJ, true)     \
+  SASMC_RUN_LOOP_INSTANCE(EXT, run_continuous, MODEL, TRAJ, false) \
+  SASMC_RUN_LOOP_INSTANCE(EXT, run_continuous, MODEL, TRAJ, true)
+
+#ifndef SASMC_NO_EXTERN_INSTANCES
+SASMC_RUN_LOOP_INSTANCES(extern, Scara2, PaperTrajectory)
+SASMC_RUN_LOOP_INSTANCES(extern, DfkiArm, DfkiSwing)
+SASMC_RUN_LOOP_INSTANCES(extern, DfkiArm, DfkiHanging)
+#endif
+
+}  // namespace sasmc

@@ -41,17 +41,7 @@ inline ControllerParams<DfkiArm> dfki_sasmc1(const DfkiArm& truth, double nomina
   return p;
 }
 
-// A swing for tracking: q_d = (0.5 sin 2t, 0.8 sin(2t + 0.5)) rad.
-struct DfkiSwing {
-  Desired<2> operator()(double t) const noexcept {
-    constexpr double w = 2.0;
-    Desired<2> d;
-    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
-    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
-    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
-    return d;
-  }
-};
+// DfkiSwing and DfkiHanging, the DFKI arm's references, are in trajectory.hpp.
 
 // The sampled loop the DFKI streams run in: 1 ms without the sample of delay (dfki_sasmc1
 // tracking DfkiSwing with one sample of delay diverges at t = 0.94 s; regulation does not).
@@ -60,10 +50,5 @@ inline SimOptions dfki_swing_options() {
   opt.delay = 0;
   return opt;
 }
-
-// q_d ≡ 0: the arm hanging still.
-struct DfkiHanging {
-  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
-};
 
 }  // namespace sasmc

@@ -34,4 +34,22 @@ struct PaperTrajectory {
   }
 };
 
+// The DFKI arm's references (core/dfki_presets.hpp).
+// A swing for tracking: q_d = (0.5 sin 2t, 0.8 sin(2t + 0.5)) rad.
+struct DfkiSwing {
+  Desired<2> operator()(double t) const noexcept {
+    constexpr double w = 2.0;
+    Desired<2> d;
+    d.q_d << 0.5 * std::sin(w * t), 0.8 * std::sin(w * t + 0.5);
+    d.q_d_dot << 0.5 * w * std::cos(w * t), 0.8 * w * std::cos(w * t + 0.5);
+    d.q_d_ddot << -0.5 * w * w * std::sin(w * t), -0.8 * w * w * std::sin(w * t + 0.5);
+    return d;
+  }
+};
+
+// q_d ≡ 0: the arm hanging still.
+struct DfkiHanging {
+  Desired<2> operator()(double) const noexcept { return {Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()}; }
+};
+
 }  // namespace sasmc

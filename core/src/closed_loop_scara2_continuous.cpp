@@ -1,0 +1,7 @@
+// The paper's SCARA on its trajectory (6-2), continuous loop: compiled once (closed_loop.hpp).
+#include "sasmc/core/closed_loop.hpp"
+
+namespace sasmc {
+SASMC_RUN_LOOP_INSTANCE(, run_continuous, Scara2, PaperTrajectory, false)
+SASMC_RUN_LOOP_INSTANCE(, run_continuous, Scara2, PaperTrajectory, true)
+}  // namespace sasmc
