@@ -85,6 +85,11 @@ sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMA
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
+# The nightly gate (issue 15): compare's status rates and sweep identity, the base scenario in the
+# store, Ctrl-C, command-line errors.
+add_test(NAME sweep.nightly_gate
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_gate.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
+set_tests_properties(sweep.nightly_gate PROPERTIES LABELS cli TIMEOUT 300)
 # Cluster runs: --shard i/N + merge give the single-process rows (and merge refuses what it must).
 add_test(NAME sweep.shard_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_shard.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)

@@ -21,7 +21,7 @@ done
 "$sasmc" report --db "$work/checks.db" --out "$work/checks" > /dev/null
 "$check" "$work/checks" --min-figures 20
 ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness figure"; exit 1; }
-"$sasmc" report --db "$work/b.db" --db "$work/a.db" --out "$work/trend" > /dev/null
+"$sasmc" report --db "$work/b.db" --db "$work/a.db" --out "$work/trend" --allow-different-sweeps > /dev/null   # two sweep files
 "$check" "$work/trend" --min-figures 30
 [ -f "$work/trend/trend_L2_e.png" ] || { echo "no trend figure"; exit 1; }
 grep -q "Per controller and metric" "$work/trend/index.html"   # the summary's tables

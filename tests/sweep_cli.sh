@@ -15,7 +15,7 @@ grep -q "spearman" "$work/summary.txt"
 "$sasmc" compare "$work/a.db" "$work/a.db" > "$work/same.txt"   # exit 0
 grep -q "no regression" "$work/same.txt"
 set +e
-"$sasmc" compare "$work/a.db" "$work/b.db" > "$work/worse.txt"; rc=$?
+"$sasmc" compare "$work/a.db" "$work/b.db" --allow-different-sweeps > "$work/worse.txt"; rc=$?   # small_worse.toml is another sweep
 set -e
 [ "$rc" -eq 1 ] || { echo "compare of a regressed sweep exited $rc, expected 1"; cat "$work/worse.txt"; exit 1; }
 grep -q "REGRESSION" "$work/worse.txt"

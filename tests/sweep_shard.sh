@@ -28,7 +28,7 @@ expect_fail() {  # expect_fail REGEX CMD...: exit 2 and REGEX in stderr
 }
 # Another sweep's shard.
 "$sasmc" sweep "$dir/small_worse.toml" --shard 1/3 --db "$work/worse_1_of_3.db" --quiet >/dev/null
-expect_fail "shard store \"$work/worse_1_of_3.db\" = sweep file hash [0-9a-f]+, seed 7: expected the sweep of the first shard.*different sweeps" \
+expect_fail "shard store \"$work/worse_1_of_3.db\" = sweep hash [0-9a-f]+, seed 7: expected the sweep of the first shard.*different sweeps" \
   "$sasmc" merge "$work/out.db" "$work/shard_0_of_3.db" "$work/worse_1_of_3.db" "$work/shard_2_of_3.db"
 # A missing shard.
 expect_fail "no shard store holds samples 1, 4, 7, 10, 13, 16, 19, 22 \(8 samples\) \(no store of shard 1/3 given\)" \

@@ -5,6 +5,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -136,6 +137,39 @@ RC_GTEST_PROP(LogWriter, RoundTripIsBitExact, ()) {
     ++i;
   }
   RC_ASSERT(i == rows.size());
+}
+
+// Issue 15, item 9: a reader whose constructor throws on a bad header closes its file (the FILE*
+// is owned by a member, destroyed on the exception path). 5,000 rejected logs in one process leave
+// the open-descriptor count of /proc/self/fd as it was; before the fix each one leaked a descriptor
+// and a long fuzzing run stopped at "Too many open files".
+std::size_t open_descriptors() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+TEST(LogReader, RejectedLogsLeakNoDescriptor) {
+  const std::string bad = src + "/tests/data/bad_logs/";
+  const std::vector<std::string> files = {"duplicate_column.csv", "empty.csv", "missing_time.csv", "unknown_column.csv",
+                                          "empty_header_name.csv"};
+  const std::vector<std::string> cols = {"q1", "q2"};
+  const std::size_t before = open_descriptors();
+  long rejected = 0;
+  for (int i = 0; i < 5000; ++i) {
+    try {
+      LogReader r(bad + files[static_cast<std::size_t>(i) % files.size()], cols);
+    } catch (const InputError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_EQ(rejected, 5000);
+  EXPECT_EQ(open_descriptors(), before);
+  // The writer too: a bad column name is rejected after the file was opened.
+  const std::string out = ::testing::TempDir() + "sasmc_fd_leak.csv";
+  for (int i = 0; i < 1000; ++i) EXPECT_THROW(LogWriter(out, {"q1", "bad,name"}), InputError);
+  EXPECT_EQ(open_descriptors(), before);
+  std::filesystem::remove(out);
 }
 
 TEST(LogWriter, RejectsNonFiniteValuesAndBadNames) {

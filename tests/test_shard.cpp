@@ -187,7 +187,7 @@ TEST(Shard, MergeRefusesShardsOfDifferentSweeps) {
   EXPECT_NE(e.find("seed " + std::to_string(reseeded.seed)), std::string::npos) << e;
   EXPECT_NE(e.find("shards of different sweeps cannot be merged"), std::string::npos) << e;
   e = merge_error(out, {a, c});
-  EXPECT_NE(e.find("shard store \"" + c + "\" = sweep file hash " + digest_hex(other.text)), std::string::npos) << e;
+  EXPECT_NE(e.find("shard store \"" + c + "\" = sweep hash " + sweep_hash(other)), std::string::npos) << e;
   // Not a store at all, and a missing file.
   const std::string junk = (d / "junk.db").string();
   { std::ofstream(junk) << "not sqlite"; }

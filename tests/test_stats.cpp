@@ -218,6 +218,37 @@ TEST(StatsClopperPearson, BadInput) {
 // ---------------------------------------------------------------------------------------------
 // wilcoxon_signed_rank
 
+// Fisher's exact test, one-sided (compare's status rates, issue 15 item 1).
+TEST(StatsFisherExact, TabulatedAndEnumerated) {
+  // Fisher's tea tasting: 3 of 4 against 1 of 4, one-sided p = 17/70.
+  EXPECT_NEAR(stats::fisher_exact_greater(1, 4, 3, 4), 17.0 / 70.0, 1e-12);
+  // Divergence in every new run (8/8) and in none of the old (0/8): p = 1/C(16, 8).
+  EXPECT_NEAR(stats::fisher_exact_greater(0, 8, 8, 8), 1.0 / 12870.0, 1e-15);
+  EXPECT_EQ(stats::fisher_exact_greater(3, 8, 0, 8), 1.0);
+  EXPECT_EQ(stats::fisher_exact_greater(8, 8, 3, 8), 1.0);  // at the bottom of the support
+  // Against the hypergeometric tail summed from binomial coefficients.
+  auto choose = [](int n, int k) {
+    long double c = 1;
+    for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+    return c;
+  };
+  for (int n_old : {1, 5, 12, 40})
+    for (int n_new : {1, 7, 30})
+      for (int k_old = 0; k_old <= n_old; k_old += std::max(1, n_old / 4))
+        for (int k_new = 0; k_new <= n_new; k_new += std::max(1, n_new / 5)) {
+          const int K = k_old + k_new, N = n_old + n_new;
+          long double tail = 0;
+          for (int x = k_new; x <= std::min(K, n_new); ++x)
+            if (K - x <= n_old) tail += choose(n_new, x) * choose(n_old, K - x) / choose(N, K);
+          EXPECT_NEAR(stats::fisher_exact_greater(static_cast<std::size_t>(k_old), static_cast<std::size_t>(n_old),
+                                                  static_cast<std::size_t>(k_new), static_cast<std::size_t>(n_new)),
+                      static_cast<double>(std::min<long double>(1, tail)), 1e-9)
+              << k_old << "/" << n_old << " vs " << k_new << "/" << n_new;
+        }
+  EXPECT_THROW(stats::fisher_exact_greater(0, 0, 1, 2), InputError);
+  EXPECT_THROW(stats::fisher_exact_greater(3, 2, 1, 2), InputError);
+}
+
 TEST(StatsWilcoxon, HollanderWolfeDepressionExact) {
   // Hollander & Wolfe (1973), Nonparametric Statistical Methods, p. 29f: Hamilton depression
   // scale, first (x) and second (y) visit, 9 patients; the example of R's ?wilcox.test, where

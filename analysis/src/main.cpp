@@ -1,5 +1,8 @@
 // The `sasmc` command: the top layer (DESIGN.md). Exit codes: 0 ok, 1 a claim or check failed,
 // 2 usage or input error.
+#include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -7,6 +10,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <signal.h>
+#include <unistd.h>
 
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
@@ -29,6 +34,95 @@
 #endif
 
 namespace {
+
+// Ctrl-C during a sweep (issue 15, item 6): the first SIGINT asks the engine to stop (the samples in
+// flight finish and are committed, the store is marked interrupted); a second one exits at once,
+// which leaves the store as consistent as a kill -9 does (every commit is one SQLite transaction).
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+extern "C" void on_sigint(int) {
+  if (g_stop.exchange(true)) _exit(130);
+  static const char msg[] = "\nsasmc: interrupted: finishing the samples in flight (Ctrl-C again to quit at once)\n";
+  [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
+}
+void stop_on_sigint() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+// Levenshtein distance, for "did you mean" (issue 15, item 7).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The candidate nearest to word, if it is near enough to be a typo of it; else "".
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+// The option names of a command, with its option groups' (CLI11 keeps those as unnamed subcommands).
+void option_names(const CLI::App* app, std::vector<std::string>& out) {
+  for (const CLI::Option* o : app->get_options()) {
+    for (const auto& l : o->get_lnames()) out.push_back("--" + l);
+    for (const auto& s : o->get_snames()) out.push_back("-" + s);
+  }
+  for (const CLI::App* g : app->get_subcommands([](const CLI::App* a) { return a->get_name().empty(); }))
+    option_names(g, out);
+}
+
+std::vector<std::string> command_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App* a) { return !a->get_name().empty(); }))
+    names.push_back(c->get_name());
+  return names;
+}
+
+// " (did you mean ...?)" for the first unknown command or option on the command line, or "".
+std::string suggestion(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return "";
+  const std::vector<std::string> commands = command_names(app);
+  const std::string first = argv[1];
+  const CLI::App* cmd = nullptr;
+  if (std::find(commands.begin(), commands.end(), first) != commands.end()) {
+    cmd = app.get_subcommand(first);
+  } else if (!first.empty() && first[0] != '-') {
+    const std::string n = nearest(first, commands);
+    return n.empty() ? "; the commands are: " + CLI::detail::join(commands, ", ") : " (did you mean " + n + "?)";
+  }
+  std::vector<std::string> known;
+  option_names(&app, known);
+  if (cmd) option_names(cmd, known);
+  for (int i = cmd ? 2 : 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--") break;
+    if (a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9') || a[1] == '.') continue;  // values, negative numbers
+    if (const auto eq = a.find('='); eq != std::string::npos) a.resize(eq);
+    if (std::find(known.begin(), known.end(), a) != known.end()) continue;
+    const std::string n = nearest(a, known);
+    return "; unknown option " + a + (n.empty() ? std::string() : " (did you mean " + n + "?)");
+  }
+  return "";
+}
+
 void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
   app->add_option("--json", o.json_path, "Write {case: {index: value}} to this JSON file");
   app->add_option("--csv", o.csv_dir, "Write the time series of every case as CSV into this directory");
@@ -117,6 +211,7 @@ int main(int argc, char** argv) {
   rpt->add_option("--metrics", rpto.metrics, "Metrics to plot")->delimiter(',');
   rpt->add_option("--chatter-threshold", rpto.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
       ->capture_default_str();
+  rpt->add_flag("--allow-different-sweeps", rpto.allow_different_sweeps, "A trend over stores of different sweeps");
 
   auto* cmp = app.add_subcommand("compare", "Compare two sweeps' stores; exit 1 on a regression");
   std::string cmp_old, cmp_new;
@@ -127,12 +222,16 @@ int main(int argc, char** argv) {
   cmp->add_option("--alpha", cmpo.alpha, "Significance level of the two-sample test")->capture_default_str();
   cmp->add_option("--threshold", cmpo.threshold, "Relative median increase that counts as a regression")
       ->capture_default_str();
+  cmp->add_flag("--allow-missing", cmpo.allow_missing, "Compare the common controllers when a store lacks some");
+  cmp->add_flag("--allow-different-sweeps", cmpo.allow_different_sweeps,
+                "Compare stores of different sweeps (sweep file, base scenario, seed, samples or parameters); "
+                "the differences are printed first");
 
   auto* exp = app.add_subcommand("export", "Export a results store as CSV or JSON");
   std::string exp_db, exp_csv, exp_json;
   exp->add_option("db", exp_db, "Results store")->required();
-  exp->add_option("--csv", exp_csv, "CSV file to write");
-  exp->add_option("--json", exp_json, "JSON file to write");
+  exp->add_option("--csv", exp_csv, "CSV file to write (- for standard output)");
+  exp->add_option("--json", exp_json, "JSON file to write (- for standard output)");
 
   auto* chk = app.add_subcommand("check", "Run every theorem check on a scenario; exit 1 when one that applies is violated");
   std::string chk_file;
@@ -216,13 +315,35 @@ int main(int argc, char** argv) {
   lat->add_option("--json", lo.json_path, "Write the figures as JSON");
   lat->add_flag("!--no-realtime", lo.realtime, "Do not try SCHED_FIFO and mlockall");
 
+  auto* hlp = app.add_subcommand("help", "Print the help of sasmc or of one command: sasmc help [COMMAND]");
+  std::string hlp_cmd;
+  hlp->add_option("command", hlp_cmd, "The command");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help, --version
+    // Every usage error through the same path as the others: "sasmc: error: ", with the nearest valid
+    // command or option (issue 15, item 7).
+    std::cerr << "sasmc: error: " << e.what() << suggestion(app, argc, argv) << "\n"
+              << "Run 'sasmc help' or 'sasmc help COMMAND' for the options.\n";
+    return 2;
   }
   try {
+    if (hlp->parsed()) {
+      if (hlp_cmd.empty()) {  // app.help() would print the selected command's (help's own)
+        std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
+        return 0;
+      }
+      const auto names = command_names(app);
+      if (std::find(names.begin(), names.end(), hlp_cmd) == names.end()) {
+        const std::string n = nearest(hlp_cmd, names);
+        throw sasmc::InputError("help", "\"" + hlp_cmd + "\"",
+                                n.empty() ? "one of " + CLI::detail::join(names, ", ") : "a command (did you mean " + n + "?)");
+      }
+      std::cout << app.get_subcommand(hlp_cmd)->help();
+      return 0;
+    }
     if (lat->parsed()) {
       if (lat_pin_opt->count() > 0) lo.pin = lat_pin;
       return sasmc::latency_command(lo, std::cout);
@@ -251,7 +372,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (sw->parsed()) {
+      so.stop = &g_stop;
+      stop_on_sigint();
       const auto r = sasmc::run_sweep(sasmc::load_sweep(sweep_file), so, std::cerr);
+      if (r.interrupted) {
+        std::cerr << "sasmc: sweep interrupted: " << r.samples_run << " samples run and committed, "
+                  << r.samples_skipped << " were in the store before; " << so.db_path
+                  << " is marked interrupted. Continue it with:\n  sasmc sweep " << sweep_file << " --db " << so.db_path
+                  << (sw_shard.empty() ? std::string() : " --shard " + sw_shard) << " --resume\n";
+        return 130;
+      }
       std::cout << "sweep " << sweep_file << " -> " << so.db_path << ": " << r.samples_run << " samples run, "
                 << r.samples_skipped << " already in the store; results ok " << r.ok << ", diverged "
                 << r.diverged << ", failed " << r.failed << "; " << r.wall_seconds << " s, "

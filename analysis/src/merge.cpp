@@ -69,8 +69,13 @@ MergeReport merge_stores(const std::string& out, const std::vector<std::string>&
     const RunInfo& r = in[k].info;
     const std::string field = "merge: shard store " + q(in[k].path);
     const std::string of_ref = " (of " + q(in[0].path) + ")";
+    if (r.sweep_text == ref.sweep_text && r.base_text != ref.base_text)
+      throw InputError(field, "base scenario " + (r.base_path.empty() ? std::string("(not recorded)") : r.base_path) +
+                                  " with hash " + (r.base_hash.empty() ? std::string("(not recorded)") : r.base_hash),
+                       "the base scenario of the first shard, " + ref.base_path + " with hash " + ref.base_hash + of_ref +
+                           ": the base scenario changed between the shards, so they are different sweeps");
     if (r.sweep_hash != ref.sweep_hash || r.seed != ref.seed)
-      throw InputError(field, "sweep file hash " + r.sweep_hash + ", seed " + std::to_string(r.seed),
+      throw InputError(field, "sweep hash " + r.sweep_hash + ", seed " + std::to_string(r.seed),
                        "the sweep of the first shard: hash " + ref.sweep_hash + ", seed " + std::to_string(ref.seed) +
                            of_ref + "; shards of different sweeps cannot be merged");
     if (r.sasmc_version != ref.sasmc_version)

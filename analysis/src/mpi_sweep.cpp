@@ -125,9 +125,9 @@ int mpi_sweep_command(const std::string& sweep_file, const SweepOptions& o, std:
                          "a path where no file exists yet (or --resume)");
       const auto st = ResultStore::open(o.db_path);
       const RunInfo r = st.run_info();
-      if (r.sweep_hash != digest_hex(s.text) || r.seed != s.seed)
+      if (r.sweep_hash != sweep_hash(s) || r.seed != s.seed)
         throw InputError("--resume " + o.db_path, "a store of sweep " + r.sweep_hash + " seed " + std::to_string(r.seed),
-                         "the store of this sweep file (hash " + digest_hex(s.text) + ", seed " + std::to_string(s.seed) + ")");
+                         "the store of this sweep file (hash " + sweep_hash(s) + ", seed " + std::to_string(s.seed) + ")");
       if (r.shard_count != 1 || static_cast<long>(st.completed_samples().size()) != s.samples)
         throw InputError("--resume " + o.db_path, "an incomplete single-process store",
                          "a store written by an MPI run (merged, complete), or no file: resume it without mpirun");

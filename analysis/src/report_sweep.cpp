@@ -73,6 +73,15 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   if (stores.empty()) throw InputError("--db", "(none)", "at least one results store");
   std::vector<SweepTable> tables;
   for (const auto& s : stores) tables.push_back(load_sweep_table(s));
+  // A trend is over runs of one sweep (issue 15, item 2).
+  for (std::size_t k = 1; k < tables.size(); ++k) {
+    const auto diffs = sweep_differences(tables[0].info, tables[k].info);
+    if (diffs.empty() || o.allow_different_sweeps) continue;
+    std::string all;
+    for (const auto& d : diffs) all += "\n  " + d;
+    throw InputError("report --db " + stores[k], "a store of another sweep than " + stores[0] + ":" + all,
+                     "runs of one sweep for a trend (or --allow-different-sweeps)");
+  }
   const SweepTable& t = tables.front();
   const auto& cs = t.info.controllers;
   // Metrics: those asked for that the store has.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
 
 #include "sasmc/core/errors.hpp"
@@ -183,6 +184,19 @@ Interval clopper_pearson(std::size_t k, std::size_t n, double level) {
   if (k < n)
     ci.hi = boost::math::quantile(boost::math::beta_distribution<double>(kd + 1.0, nd - kd), 1.0 - 0.5 * alpha);
   return ci;
+}
+
+double fisher_exact_greater(std::size_t k_old, std::size_t n_old, std::size_t k_new, std::size_t n_new) {
+  if (n_old == 0) throw InputError("n_old", "0", "at least one run");
+  if (n_new == 0) throw InputError("n_new", "0", "at least one run");
+  if (k_old > n_old) throw InputError("k_old", std::to_string(k_old), "k_old <= n_old (" + std::to_string(n_old) + ")");
+  if (k_new > n_new) throw InputError("k_new", std::to_string(k_new), "k_new <= n_new (" + std::to_string(n_new) + ")");
+  if (k_new == 0) return 1.0;
+  // The support of X starts at max(0, k_old + k_new - n_old): at or below it P(X >= k_new) = 1.
+  if (k_old + k_new > n_old && k_new - 1 < k_old + k_new - n_old) return 1.0;
+  const boost::math::hypergeometric_distribution<double> h(static_cast<unsigned>(k_old + k_new), static_cast<unsigned>(n_new),
+                                                           static_cast<unsigned>(n_old + n_new));
+  return std::min(1.0, boost::math::cdf(boost::math::complement(h, static_cast<unsigned>(k_new - 1))));
 }
 
 WilcoxonResult wilcoxon_signed_rank(const std::vector<double>& x, const std::vector<double>& y) {

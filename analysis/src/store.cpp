@@ -36,6 +36,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -213,7 +214,14 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+// "-" is standard output (issue 15, item 7: `export --csv -`).
 void write_file(const std::string& path, const std::string& what, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    std::cout.flush();
+    if (!std::cout) throw InputError(what, "\"-\" (standard output)", "a standard output that can be written");
+    return;
+  }
   std::ofstream f(path, std::ios::binary);
   if (!f) throw InputError(what, in_quotes(path), "a writable file path (" + std::string(std::strerror(errno)) + ")");
   f << text;
@@ -229,6 +237,7 @@ struct ResultStore::Impl {
   std::vector<std::string> controllers, parameters;
   long n_samples = 0;
   long shard_index = 0, shard_count = 1;
+  std::string base_path, base_text;  // meta keys base_path, base_text (issue 15; absent in older stores)
   // Reused by every write_batch (prepared on the first one).
   Stmt has_sample, ins_sample, ins_param, ins_result, ins_metric;
 
@@ -433,6 +442,9 @@ struct ResultStore::Impl {
     info.parameters = parameters;
     info.shard_index = shard_index;
     info.shard_count = shard_count;
+    info.base_path = base_path;
+    info.base_text = base_text;
+    info.base_hash = base_text.empty() && base_path.empty() ? std::string() : digest_hex(base_text);
     return info;
   }
 
@@ -502,7 +514,9 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
         const std::string shard = std::to_string(info.shard_index) + "/" + std::to_string(info.shard_count);
         for (const auto& [k, v] : {std::pair<std::string, std::string>{"format", kFormat},
                                    std::pair<std::string, std::string>{"schema_version", kSchemaVersion},
-                                   std::pair<std::string, std::string>{"shard", shard}}) {
+                                   std::pair<std::string, std::string>{"shard", shard},
+                                   std::pair<std::string, std::string>{"base_path", info.base_path},
+                                   std::pair<std::string, std::string>{"base_text", info.base_text}}) {
           const Use u(s);
           impl->bind(*u, 1, k, what);
           impl->bind(*u, 2, v, what);
@@ -588,6 +602,8 @@ ResultStore ResultStore::open(const std::string& path) {
   if (meta["schema_version"] != kSchemaVersion)
     impl->fail("schema version " + in_quotes(meta["schema_version"]),
                "schema version " + std::string(kSchemaVersion) + " (a store written by this sasmc version)");
+  impl->base_path = meta["base_path"];
+  impl->base_text = meta["base_text"];
   impl->configure();
   impl->load_run();
   return ResultStore(std::move(impl));
@@ -799,6 +815,7 @@ void ResultStore::export_json(const std::string& path) const {
   const RunInfo& info = snap.info;
   json j = json::object();
   j["run"] = {{"sweep_text", info.sweep_text},   {"sweep_hash", info.sweep_hash},
+              {"base_path", info.base_path},     {"base_text", info.base_text},
               {"seed", info.seed},               {"sasmc_version", info.sasmc_version},
               {"n_samples", info.n_samples},     {"controllers", info.controllers},
               {"parameters", info.parameters},   {"started_at", info.started_at},

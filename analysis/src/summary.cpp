@@ -167,28 +167,126 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
   return 0;
 }
 
+// What makes two stores the same sweep (issue 15, item 2): the hash of the sweep file and its base
+// scenario, the seed, the sample count and the varied parameters. One line per difference.
+std::vector<std::string> sweep_differences(const RunInfo& a, const RunInfo& b) {
+  std::vector<std::string> d;
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return "[" + s + "]";
+  };
+  if (a.sweep_hash != b.sweep_hash) d.push_back("sweep hash (sweep file and base scenario): " + a.sweep_hash + " vs " + b.sweep_hash);
+  if (a.base_hash != b.base_hash)
+    d.push_back("base scenario " + (a.base_path.empty() ? std::string("(not recorded)") : a.base_path) + " hash " +
+                (a.base_hash.empty() ? std::string("(not recorded)") : a.base_hash) + " vs " +
+                (b.base_path.empty() ? std::string("(not recorded)") : b.base_path) + " hash " +
+                (b.base_hash.empty() ? std::string("(not recorded)") : b.base_hash));
+  if (a.seed != b.seed) d.push_back("seed: " + std::to_string(a.seed) + " vs " + std::to_string(b.seed));
+  if (a.n_samples != b.n_samples) d.push_back("samples: " + std::to_string(a.n_samples) + " vs " + std::to_string(b.n_samples));
+  if (a.parameters != b.parameters) d.push_back("parameters: " + join(a.parameters) + " vs " + join(b.parameters));
+  return d;
+}
+
 int compare_command(const std::string& old_db, const std::string& new_db, const CompareOptions& o, std::ostream& out) {
-  require_positive("--alpha", o.alpha);
+  if (!(o.alpha > 0.0 && o.alpha <= 0.5)) throw InputError("--alpha", format_value(o.alpha), "a significance level in (0, 0.5]");
   require_nonnegative("--threshold", o.threshold);
   const SweepTable a = load_sweep_table(old_db), b = load_sweep_table(new_db);
   check_metrics(a, o.metrics, old_db);
   check_metrics(b, o.metrics, new_db);
   char line[512];
-  out << "sasmc compare " << old_db << " -> " << new_db << " (Mann-Whitney two-sided, alpha " << g(o.alpha)
-      << "; regression: median up by > " << g(100 * o.threshold) << "% and significant)\n";
+  out << "sasmc compare " << old_db << " -> " << new_db << "\n";
+
+  // The same sweep, or said so first.
+  const auto diffs = sweep_differences(a.info, b.info);
+  if (!diffs.empty()) {
+    std::string all;
+    for (const auto& d : diffs) all += "\n  " + d;
+    if (!o.allow_different_sweeps)
+      throw InputError("compare " + old_db + " " + new_db, "stores of different sweeps:" + all,
+                       "two runs of one sweep (or --allow-different-sweeps to compare them anyway)");
+    out << "different sweeps (--allow-different-sweeps):" << all << "\n";
+  }
+  // Every controller in both stores.
+  std::vector<std::string> controllers, missing;
+  for (const auto& c : b.info.controllers) {
+    if (std::find(a.info.controllers.begin(), a.info.controllers.end(), c) != a.info.controllers.end())
+      controllers.push_back(c);
+    else
+      missing.push_back(c + " (not in " + old_db + ")");
+  }
+  for (const auto& c : a.info.controllers)
+    if (std::find(b.info.controllers.begin(), b.info.controllers.end(), c) == b.info.controllers.end())
+      missing.push_back(c + " (not in " + new_db + ")");
+  if (!missing.empty()) {
+    std::string all;
+    for (const auto& m : missing) all += (all.empty() ? "" : ", ") + m;
+    if (!o.allow_missing)
+      throw InputError("compare " + old_db + " " + new_db, "controllers not in both stores: " + all,
+                       "the same controllers in both (or --allow-missing to compare the common ones)");
+    out << "not compared (--allow-missing): " << all << "\n";
+  }
+  if (controllers.empty()) throw InputError("compare " + old_db + " " + new_db, "no controller in both stores", "a common controller");
+
+  int regressions = 0;
+  // 1. Status rates: every status other than ok (diverged, step_budget, failed, inadmissible,
+  // failed_limit), one-sided Fisher exact test that the new rate is higher; no ok run left in the
+  // new store is a regression by itself.
+  out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
+  std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
+  out << line;
+  auto count_of = [](const SweepTable& t, const std::string& c) {
+    auto it = t.runs.find(c);
+    return it == t.runs.end() ? 0L : it->second;
+  };
+  for (const auto& c : controllers) {
+    const long n_old = count_of(a, c), n_new = count_of(b, c);
+    if (n_old == 0 || n_new == 0) {
+      out << c << ": no runs in " << (n_old == 0 ? old_db : new_db) << "\n";
+      continue;
+    }
+    std::set<std::string> statuses;
+    for (const auto* t : {&a, &b})
+      if (t->status.count(c))
+        for (const auto& [st, k] : t->status.at(c))
+          if (st != "ok") statuses.insert(st);
+    for (const auto& st : statuses) {
+      const long k_old = status_count(a, c, st), k_new = status_count(b, c, st);
+      const double p = stats::fisher_exact_greater(static_cast<std::size_t>(k_old), static_cast<std::size_t>(n_old),
+                                                   static_cast<std::size_t>(k_new), static_cast<std::size_t>(n_new));
+      const bool regression = p < o.alpha;
+      regressions += regression;
+      char ko[32], kn[32];
+      std::snprintf(ko, sizeof ko, "%ld/%ld", k_old, n_old);
+      std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
+      std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), st.c_str(), ko, kn, p,
+                    regression ? "REGRESSION" : "same");
+      out << line;
+    }
+    if (status_count(b, c, "ok") == 0) {
+      ++regressions;
+      out << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
+          << status_count(a, c, "ok") << "/" << n_old << ")\n";
+    }
+  }
+  // 2. The metrics of the ok runs.
+  out << "metrics of the ok runs (Mann-Whitney two-sided, alpha " << g(o.alpha) << "; regression: median up by > "
+      << g(100 * o.threshold) << "% and significant)\n";
   std::snprintf(line, sizeof line, "%-12s %-8s %7s %7s %11s %11s %9s %8s %10s  %s\n", "controller", "metric", "n_old",
                 "n_new", "med_old", "med_new", "shift", "delta", "p", "verdict");
   out << line;
-  int regressions = 0;
-  for (const auto& c : b.info.controllers) {
+  for (const auto& c : controllers) {
     if (!a.values.count(c) || !b.values.count(c)) {
-      out << c << ": not in both stores\n";
+      out << c << ": fewer than 2 ok runs in " << (!a.values.count(c) ? old_db : new_db) << ", metrics not compared\n";
       continue;
     }
     for (const auto& m : o.metrics) {
       if (!a.values.at(c).count(m) || !b.values.at(c).count(m)) continue;
       const auto x = column(a.values.at(c).at(m)), y = column(b.values.at(c).at(m));
-      if (x.size() < 2 || y.size() < 2) continue;
+      if (x.size() < 2 || y.size() < 2) {
+        out << c << " " << m << ": fewer than 2 ok runs (" << x.size() << " old, " << y.size() << " new), not compared\n";
+        continue;
+      }
       const auto r = stats::mann_whitney(x, y);
       const bool regression = r.p_value < o.alpha && r.relative_shift > o.threshold;
       const bool improvement = r.p_value < o.alpha && r.relative_shift < -o.threshold;

@@ -1,6 +1,7 @@
 // The sweep engine (sweep.hpp): oneTBB-parallel over the samples of a block, then one store
 // transaction per block in sample order, so the store's rows do not depend on the thread count;
 // a resumed run skips the samples the store already holds.
+#include <filesystem>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -166,7 +167,9 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
   RunInfo info;
   info.sweep_text = s.text;
-  info.sweep_hash = digest_hex(s.text);
+  info.sweep_hash = sweep_hash(s);
+  info.base_path = s.base_path;
+  info.base_text = s.base_text;
   info.seed = s.seed;
   info.sasmc_version = SASMC_VERSION;
   info.n_samples = s.samples;
@@ -175,9 +178,19 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   info.shard_index = o.shard_index;
   info.shard_count = o.shard_count;
 
+  if (!o.resume && std::filesystem::exists(o.db_path))
+    throw InputError("--db " + o.db_path, "a file that already exists",
+                     "a path where no file exists yet; to continue the sweep in it: sasmc sweep " + s.path + " --db " +
+                         o.db_path + " --resume");
   ResultStore store = o.resume ? ResultStore::open(o.db_path) : ResultStore::create(o.db_path, info);
   if (o.resume) {
     const RunInfo old = store.run_info();
+    if (old.sweep_text == info.sweep_text && old.base_text != info.base_text)
+      throw InputError("--resume " + o.db_path,
+                       "the base scenario " + info.base_path + " changed since the store was created (hash " +
+                           (old.base_hash.empty() ? std::string("not recorded") : old.base_hash) + ", now " +
+                           digest_hex(info.base_text) + ")",
+                       "the base scenario the store was started with (its text is in the store: sasmc export --json)");
     if (old.sweep_hash != info.sweep_hash || old.seed != info.seed)
       throw InputError("--resume " + o.db_path, "a store of sweep " + old.sweep_hash + " seed " + std::to_string(old.seed),
                        "the store of this sweep file (hash " + info.sweep_hash + ", seed " + std::to_string(info.seed) + ")");
@@ -211,6 +224,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   std::vector<std::atomic<bool>> ready(todo.size());
   for (auto& r : ready) r.store(false, std::memory_order_relaxed);
   std::atomic<bool> abort{false};
+  std::atomic<bool> draining{false};  // stop requested and every started sample finished
   std::mutex m;
   std::condition_variable cv;
   std::exception_ptr writer_error;
@@ -222,16 +236,23 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
         {
           std::unique_lock<std::mutex> lk(m);
           cv.wait(lk, [&] {
-            if (abort.load()) return true;
+            if (abort.load() || draining.load()) return true;
             for (std::size_t j = next; j < end; ++j)
               if (!ready[j].load(std::memory_order_acquire)) return false;
             return true;
           });
         }
         if (abort.load()) return;
+        // Interrupted: commit the finished samples that follow the committed ones, then stop (the
+        // rest, and any finished sample after a gap, is run again by --resume).
+        std::size_t stop_at = end;
+        if (draining.load()) {
+          stop_at = next;
+          while (stop_at < end && ready[stop_at].load(std::memory_order_acquire)) ++stop_at;
+        }
         std::vector<SampleRow> samples;
         std::vector<ResultRow> results;
-        for (std::size_t j = next; j < end; ++j) {
+        for (std::size_t j = next; j < stop_at; ++j) {
           samples.push_back(std::move(out[j].sample));
           for (auto& r : out[j].results) {
             rep.ok += r.status == "ok";
@@ -244,9 +265,10 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
         const auto ts = std::chrono::steady_clock::now();
         store.write_batch(samples, results);
         rep.store_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
-        rep.samples_run += static_cast<long>(end - next);
+        rep.samples_run += static_cast<long>(stop_at - next);
         bar.update(skipped + rep.samples_run);
-        next = end;
+        next = stop_at;
+        if (stop_at < end) return;  // interrupted inside this block
       }
     } catch (...) {
       writer_error = std::current_exception();
@@ -262,15 +284,30 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
     (void)published.load(std::memory_order_acquire);
     for (std::size_t j = r.begin(); j < r.end(); ++j) {
       if (abort.load(std::memory_order_relaxed)) return;
+      if (o.stop && o.stop->load(std::memory_order_relaxed)) return;
       out[j] = run_sample(s, todo[j]);
       ready[j].store(true, std::memory_order_release);
       { std::lock_guard<std::mutex> lk(m); }
       cv.notify_one();
     }
   }, tbb::simple_partitioner());
+  if (o.stop && o.stop->load()) {
+    {
+      std::lock_guard<std::mutex> lk(m);
+      draining.store(true);
+    }
+    cv.notify_one();
+  }
   writer.join();
   if (writer_error) std::rethrow_exception(writer_error);
   const long finished = skipped + rep.samples_run;
+  if (finished < shard_size(s.samples, o.shard_index, o.shard_count)) {
+    rep.interrupted = true;
+    store.set_status("interrupted");
+    bar.update(finished, true);
+    rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return rep;
+  }
   store.set_status("complete");
   bar.update(finished, true);
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -13,6 +13,7 @@
 #include <boost/random/sobol.hpp>
 #include <toml++/toml.h>
 
+#include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
 #include "sasmc/core/errors.hpp"
@@ -202,6 +203,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   s.base_path = (std::filesystem::path(path).parent_path() / base).lexically_normal().string();
   try {
     s.base = load_scenario(s.base_path);
+    std::ifstream bf(s.base_path, std::ios::binary);
+    s.base_text.assign(std::istreambuf_iterator<char>(bf), std::istreambuf_iterator<char>());
+    if (!bf && !bf.eof()) throw InputError(s.base_path, "(unreadable)", "a readable scenario file");
   } catch (const InputError& e) {
     throw InputError(path + ":" + std::to_string(line_of(*t.get("base"))) + ": sweep.base", "\"" + base + "\"",
                      std::string("a valid scenario file (") + e.what() + ")");
@@ -295,6 +299,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
 }
 
 Sweep load_sweep(const std::string& path) { return parse_sweep(read_file(path), path); }
+
+std::string sweep_hash(const Sweep& s) { return digest_hex(s.text + std::string("\0base scenario\0", 15) + s.base_text); }
 
 namespace {
 

@@ -48,7 +48,7 @@ ColumnMap ColumnMap::dfki() {
 LogReader::LogReader(const std::string& path, const std::vector<std::string>& columns, const ColumnMap& map,
                      bool skip_bad_rows)
     : path_(path), buf_(kBuffer), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), step_q_(std::make_unique<LogQuantiles>(1e-9, 1e5)) {
-  f_ = std::fopen(path.c_str(), "rb");
+  f_ = open_file(path.c_str(), "rb");
   if (!f_) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string_view head;
   if (!read_line(head)) fail(1, "", "empty file (expected a header row with a time column)");
@@ -103,9 +103,7 @@ LogReader::LogReader(const std::string& path, const std::vector<std::string>& co
       fail(1, source[i], "missing column" + (source[i] != columns[i] ? " (for " + columns[i] + ")" : std::string()));
 }
 
-LogReader::~LogReader() {
-  if (f_) std::fclose(f_);
-}
+LogReader::~LogReader() = default;
 
 void LogReader::fail(long line, const std::string& column, const std::string& problem) const {
   throw LogError(path_ + ":" + std::to_string(line) + (column.empty() ? "" : ": column " + column), problem);
@@ -135,10 +133,10 @@ bool LogReader::read_line(std::string_view& out) {
       if (carry_.empty()) return false;
       fail(line_ + 1, "", "truncated last line (no newline at the end of the file): " + show(carry_));
     }
-    end_ = std::fread(buf_.data(), 1, buf_.size(), f_);
+    end_ = std::fread(buf_.data(), 1, buf_.size(), f_.get());
     begin_ = 0;
     if (end_ < buf_.size()) {
-      if (std::ferror(f_)) fail(line_ + 1, "", "read error");
+      if (std::ferror(f_.get())) fail(line_ + 1, "", "read error");
       eof_ = true;
     }
   }
@@ -227,12 +225,11 @@ JitterStats LogReader::jitter() const {
 }
 
 std::vector<std::string> log_header(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
+  const File f = open_file(path.c_str(), "rb");
   if (!f) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string line;
   int c = 0;
-  while ((c = std::fgetc(f)) != EOF && c != '\n') line += static_cast<char>(c);
-  std::fclose(f);
+  while ((c = std::fgetc(f.get())) != EOF && c != '\n') line += static_cast<char>(c);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> h;
   std::size_t pos = 0;
@@ -246,7 +243,7 @@ std::vector<std::string> log_header(const std::string& path) {
 }
 
 LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& columns) : path_(path), n_(columns.size()) {
-  f_ = std::fopen(path.c_str(), "wb");
+  f_ = open_file(path.c_str(), "wb");
   if (!f_) throw LogError(path, "cannot be opened for writing (" + std::string(std::strerror(errno)) + ")");
   std::string h = "time";
   for (const auto& c : columns) {
@@ -255,11 +252,7 @@ LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& co
     h += "," + c;
   }
   h += "\n";
-  std::fwrite(h.data(), 1, h.size(), f_);
-}
-
-LogWriter::~LogWriter() {
-  if (f_) std::fclose(f_);
+  std::fwrite(h.data(), 1, h.size(), f_.get());
 }
 
 void LogWriter::row(double time, const std::vector<double>& values) {
@@ -280,14 +273,14 @@ void LogWriter::row(double time, const std::vector<double>& values) {
     put(v);
   }
   line_ += '\n';
-  if (std::fwrite(line_.data(), 1, line_.size(), f_) != line_.size()) throw LogError(path_, "write failed");
+  if (std::fwrite(line_.data(), 1, line_.size(), f_.get()) != line_.size()) throw LogError(path_, "write failed");
 }
 
 void LogWriter::close() {
   if (!f_) return;
-  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
-  std::fclose(f_);
-  f_ = nullptr;
+  const bool ok = std::fflush(f_.get()) == 0 && !std::ferror(f_.get());
+  const bool closed = std::fclose(f_.release()) == 0;
+  if (!closed) throw LogError(path_, "write failed (close)");
   if (!ok) throw LogError(path_, "write failed");
 }
 

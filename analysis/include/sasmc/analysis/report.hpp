@@ -61,6 +61,7 @@ struct SweepReportOptions {
   double chatter_threshold = 1.0;
   double level = 0.95;
   int bootstrap = 2000;
+  bool allow_different_sweeps = false;  // a trend over stores of different sweeps (refused by default)
 };
 std::string sweep_report(const std::vector<std::string>& stores, const std::string& dir, const SweepReportOptions& o);
 

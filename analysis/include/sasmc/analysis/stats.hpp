@@ -33,6 +33,12 @@ Summary summarize(const std::vector<double>& x, double level = 0.95, int n_boot 
 // n = 0 (no trials) gives [0, 1].
 Interval clopper_pearson(std::size_t k, std::size_t n, double level = 0.95);
 
+// One-sided Fisher exact test that a rate rose: k_new events in n_new runs against k_old in n_old.
+// p = P(X >= k_new) for X hypergeometric (k_old + k_new events among n_old + n_new runs, n_new of
+// them drawn), Boost.Math's distribution; 1 when k_new = 0. Conservative for small counts (the
+// exact conditional test). Both n must be >= 1 and k <= n.
+double fisher_exact_greater(std::size_t k_old, std::size_t n_old, std::size_t k_new, std::size_t n_new);
+
 // Wilcoxon signed-rank test of the paired differences d = x − y, two-sided. Zero differences are
 // dropped (Wilcoxon's method), ties get mid-ranks. Exact null distribution when the remaining
 // n <= 25 and there are no ties; otherwise the normal approximation with tie and continuity

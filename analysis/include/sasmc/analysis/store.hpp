@@ -20,7 +20,10 @@ namespace sasmc {
 
 struct RunInfo {
   std::string sweep_text;        // the sweep file, verbatim
-  std::string sweep_hash;        // hex digest of sweep_text
+  std::string sweep_hash;        // hex digest of sweep_text and base_text (sweep_hash(Sweep), sweep.hpp)
+  // The base scenario, verbatim, and where the sweep file named it (meta keys base_path and
+  // base_text; empty in stores written before issue 15). base_hash: digest_hex(base_text), or empty.
+  std::string base_path, base_text, base_hash;
   std::uint64_t seed = 0;
   std::string sasmc_version;
   long n_samples = 0;            // total samples of the sweep

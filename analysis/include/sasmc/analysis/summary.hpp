@@ -18,11 +18,17 @@ struct CompareOptions {
   std::vector<std::string> metrics = {"L2_e", "eM[1]", "eM[2]", "Lef[1]", "Lef[2]", "Ldu[1]", "Ldu[2]"};
   double alpha = 0.01;      // significance of the two-sample test
   double threshold = 0.10;  // a regression: the median grows by more than this fraction, significantly
+  bool allow_missing = false;           // compare the common controllers when one store lacks some
+  bool allow_different_sweeps = false;  // compare stores of different sweeps (the differences printed first)
 };
 
 // Each prints to out and returns the exit code (0 ok; compare: 1 when a regression passes the
 // threshold).
 int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out);
+struct RunInfo;
+// The differences that make two stores different sweeps (hash of sweep file + base scenario, seed,
+// samples, parameters), one line each; empty when they are runs of one sweep.
+std::vector<std::string> sweep_differences(const RunInfo& a, const RunInfo& b);
 int compare_command(const std::string& old_db, const std::string& new_db, const CompareOptions& o, std::ostream& out);
 
 }  // namespace sasmc

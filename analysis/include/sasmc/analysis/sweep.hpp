@@ -9,6 +9,7 @@
 // disturbance realisation (common random numbers).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -36,6 +37,7 @@ struct Sweep {
   std::string path, text;      // the file and its verbatim text
   std::string name;
   std::string base_path;       // the base scenario (resolved against the sweep file's folder)
+  std::string base_text;       // its verbatim text (kept in the store; the sweep's hash covers it)
   Scenario base;
   long samples = 0;            // for grid: the product of the grid sizes
   Design design = Design::random;
@@ -66,6 +68,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path);
 
 // Parameter values of sample i (in Sweep::parameters order).
 std::vector<double> sample_point(const Sweep& s, long i);
+// The identity of a sweep in its stores: the digest of the sweep file's text and of its base
+// scenario's text, so editing either makes another sweep (resume and merge refuse it).
+std::string sweep_hash(const Sweep& s);
+
 // The run set-up of sample i: the base scenario with the values applied; throws InputError when a
 // value is not admissible (the engine records that sample as "failed").
 RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values);
@@ -79,6 +85,10 @@ struct SweepOptions {
   // Run only shard i of N (--shard i/N): the samples k with k mod N == i, into a store of its own
   // that records the shard; `sasmc merge` joins the shards. 0/1: the whole sweep.
   long shard_index = 0, shard_count = 1;
+  // Set (by the command's SIGINT handler, or a caller) to stop: no new sample is started, the
+  // samples in flight finish and are committed, and the store is marked "interrupted" (issue 15,
+  // item 6). Null: runs to the end.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // "i/N" (--shard) -> {i, N}; InputError naming `field` unless 0 <= i < N are integers.
@@ -91,6 +101,7 @@ struct SweepReport {
   double wall_seconds = 0;
   double store_seconds = 0;  // time spent in the store's transactions
   long ok = 0, diverged = 0, failed = 0;  // results (sample × controller)
+  bool interrupted = false;  // stopped through SweepOptions::stop; the store says "interrupted"
 };
 
 // Runs the sweep into the store (creates it, or resumes it), with progress on `progress`.

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "sasmc/core/file.hpp"
+
 namespace sasmc {
 
 struct ColumnMap {
@@ -49,7 +51,7 @@ class LogReader {
   // `columns` are the logical names wanted besides time, in the order next() fills them.
   LogReader(const std::string& path, const std::vector<std::string>& columns, const ColumnMap& map = {},
             bool skip_bad_rows = false);
-  ~LogReader();
+  ~LogReader();  // defined where LogQuantiles is complete
   LogReader(const LogReader&) = delete;
   LogReader& operator=(const LogReader&) = delete;
 
@@ -67,7 +69,7 @@ class LogReader {
   [[noreturn]] void fail(long line, const std::string& column, const std::string& problem) const;
 
   std::string path_;
-  std::FILE* f_ = nullptr;
+  File f_;  // owned: closed on every path, also when the constructor throws
   std::vector<char> buf_;
   std::size_t begin_ = 0, end_ = 0;
   bool eof_ = false;
@@ -90,7 +92,6 @@ class LogReader {
 class LogWriter {
  public:
   LogWriter(const std::string& path, const std::vector<std::string>& columns);  // columns after "time"
-  ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
   void row(double time, const std::vector<double>& values);
@@ -98,7 +99,7 @@ class LogWriter {
 
  private:
   std::string path_;
-  std::FILE* f_ = nullptr;
+  File f_;
   std::size_t n_ = 0;
   std::string line_;
 };

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# The nightly gate (issue 15): compare catches a divergence-rate rise and refuses what it cannot
+# compare (items 1, 2); merge and --resume refuse a changed base scenario (item 2); Ctrl-C stops a
+# sweep with a resumable store (item 6); command-line errors name the nearest option or command,
+# `help` and `-` for standard output work (item 7).
+set -uo pipefail
+sasmc="$1"; dir="$2"; work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+expect_rc() {  # expect_rc RC FILE REGEX COMMAND...: exit code and a line of the output
+  local want="$1" out="$2" regex="$3"; shift 3
+  "$@" > "$out" 2>&1; local rc=$?
+  [ "$rc" -eq "$want" ] || { cat "$out"; fail "$* exited $rc, expected $want"; }
+  grep -Eq -- "$regex" "$out" || { cat "$out"; fail "$*: no line matching '$regex'"; }
+}
+
+# Item 1: a divergence-rate rise is a regression.
+"$sasmc" sweep "$dir/gate_base.toml" --db "$work/base.db" --quiet >/dev/null || fail "sweep gate_base"
+"$sasmc" sweep "$dir/gate_delay2.toml" --db "$work/delay2.db" --quiet >/dev/null || fail "sweep gate_delay2"
+expect_rc 0 "$work/same.txt" "no regression" "$sasmc" compare "$work/base.db" "$work/base.db"
+expect_rc 2 "$work/diff.txt" "sasmc: error: .*stores of different sweeps" "$sasmc" compare "$work/base.db" "$work/delay2.db"
+grep -q "sweep hash" "$work/diff.txt" || fail "the differences are not named"
+expect_rc 1 "$work/delay2.txt" "SASMC II +diverged +0/8 +8/8 .*REGRESSION" \
+  "$sasmc" compare "$work/base.db" "$work/delay2.db" --allow-different-sweeps
+grep -q "different sweeps (--allow-different-sweeps)" "$work/delay2.txt" || fail "the differences are not printed first"
+grep -q "SASMC II: REGRESSION: no run with status ok" "$work/delay2.txt" || fail "no ok runs is not a regression"
+expect_rc 2 "$work/alpha.txt" "sasmc: error: --alpha = 2: expected a significance level in \(0, 0.5\]" \
+  "$sasmc" compare "$work/base.db" "$work/base.db" --alpha 2
+"$sasmc" sweep "$dir/gate_one.toml" --db "$work/one.db" --quiet >/dev/null || fail "sweep gate_one"
+expect_rc 2 "$work/missing.txt" "controllers not in both stores: SSMC II \(not in .*one.db\)" \
+  "$sasmc" compare "$work/base.db" "$work/one.db" --allow-different-sweeps
+expect_rc 0 "$work/missing_ok.txt" "not compared \(--allow-missing\): SSMC II" \
+  "$sasmc" compare "$work/base.db" "$work/one.db" --allow-different-sweeps --allow-missing
+expect_rc 2 "$work/trend.txt" "sasmc: error: report --db .*a store of another sweep" \
+  "$sasmc" report --db "$work/delay2.db" --db "$work/base.db" --out "$work/trend"
+
+# Item 2: the store keeps the base scenario; a changed base is another sweep.
+mkdir -p "$work/edit"
+cp "$dir/../../scenarios/paper-sim.toml" "$work/edit/base.toml"
+sed 's#^base = .*#base = "base.toml"#' "$dir/gate_base.toml" > "$work/edit/sweep.toml"
+"$sasmc" sweep "$work/edit/sweep.toml" --shard 0/2 --db "$work/s0.db" --quiet >/dev/null || fail "shard 0"
+"$sasmc" export "$work/s0.db" --json "$work/s0.json"
+grep -q '"base_text": "# The simulation of section 6-4' "$work/s0.json" || fail "the store does not keep the base scenario's text"
+sed -i 's/^payload = 0.0 /payload = 0.5 /' "$work/edit/base.toml"
+"$sasmc" sweep "$work/edit/sweep.toml" --shard 1/2 --db "$work/s1.db" --quiet >/dev/null || fail "shard 1"
+expect_rc 2 "$work/merge.txt" "sasmc: error: merge: shard store .*s1.db.*base scenario .*changed between the shards" \
+  "$sasmc" merge "$work/merged.db" "$work/s0.db" "$work/s1.db"
+[ ! -e "$work/merged.db" ] || fail "merge wrote an output after refusing"
+expect_rc 2 "$work/resume.txt" "sasmc: error: --resume .*s0.db.*the base scenario .*base.toml changed since the store was created" \
+  "$sasmc" sweep "$work/edit/sweep.toml" --shard 0/2 --db "$work/s0.db" --resume --quiet
+
+# Item 6: Ctrl-C finishes the samples in flight, marks the store and prints the --resume command.
+resume="$dir/resume.toml"
+"$sasmc" sweep "$resume" --db "$work/full.db" --quiet --threads 2 >/dev/null || fail "full sweep"
+"$sasmc" export "$work/full.db" --csv "$work/full.csv"
+for presses in 1 2; do
+  rm -f "$work/int.db"*
+  "$sasmc" sweep "$resume" --db "$work/int.db" --quiet --threads 2 --batch 4 >"$work/int.out" 2>"$work/int.err" &
+  pid=$!
+  sleep 0.8
+  for ((k = 0; k < presses; ++k)); do kill -INT "$pid" 2>/dev/null; sleep 0.01; done
+  wait "$pid"; rc=$?
+  [ "$rc" -eq 130 ] || { cat "$work/int.err"; fail "Ctrl-C x$presses: exit $rc, expected 130 (the sweep may have ended first)"; }
+  if [ "$presses" -eq 1 ]; then
+    grep -q "sweep interrupted: .* is marked interrupted. Continue it with:" "$work/int.err" || { cat "$work/int.err"; fail "no resume hint"; }
+    grep -q -- "sasmc sweep $resume --db $work/int.db --resume" "$work/int.err" || { cat "$work/int.err"; fail "not the exact --resume command"; }
+    "$sasmc" export "$work/int.db" --json "$work/int.json"
+    grep -q '"status": "interrupted"' "$work/int.json" || fail "the store is not marked interrupted"
+  fi
+  "$sasmc" sweep "$resume" --db "$work/int.db" --resume --quiet --threads 1 >/dev/null || fail "resume after Ctrl-C x$presses"
+  "$sasmc" export "$work/int.db" --csv "$work/int.csv"
+  cmp -s "$work/full.csv" "$work/int.csv" || fail "Ctrl-C x$presses: resumed rows differ from the uninterrupted run"
+  echo "Ctrl-C x$presses: exit 130, resumed store equals the uninterrupted run"
+done
+expect_rc 2 "$work/exists.txt" "sasmc: error: --db .*full.db = a file that already exists: expected .*--resume" \
+  "$sasmc" sweep "$resume" --db "$work/full.db" --quiet
+
+# Item 7: errors through sasmc: error:, with the nearest valid option or command.
+expect_rc 2 "$work/typo1.txt" "^sasmc: error: .*--thread.*\(did you mean --threads\?\)" \
+  "$sasmc" sweep "$resume" --db "$work/x.db" --thread 1
+expect_rc 2 "$work/typo2.txt" "^sasmc: error: .*--dbb.*\(did you mean --db\?\)" "$sasmc" sweep "$resume" --dbb "$work/x.db"
+expect_rc 2 "$work/typo3.txt" "^sasmc: error: .*\(did you mean run\?\)" "$sasmc" runn "$resume"
+expect_rc 0 "$work/help.txt" "--resume" "$sasmc" help sweep
+expect_rc 0 "$work/help_all.txt" "reproduce" "$sasmc" help
+expect_rc 2 "$work/help_bad.txt" "^sasmc: error: help = \"sweeep\": expected a command \(did you mean sweep\?\)" "$sasmc" help sweeep
+(cd "$work" && "$sasmc" export base.db --csv - > stdout.csv) || fail "export --csv -"
+head -1 "$work/stdout.csv" | grep -q "^sample,m_p_hat0,controller,status" || fail "export --csv - did not write the CSV to standard output"
+[ ! -e "$work/-" ] || fail "export --csv - wrote a file named -"
+echo "nightly gate: ok"
