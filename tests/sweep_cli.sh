@@ -5,7 +5,7 @@ sasmc="$1"; dir="$2"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$sasmc" sweep "$dir/small.toml" --db "$work/a.db" --quiet >/dev/null
 "$sasmc" sweep "$dir/small_worse.toml" --db "$work/b.db" --quiet >/dev/null
-"$sasmc" summary "$work/a.db" > "$work/summary.txt"
+"$sasmc" summary "$work/a.db" --full > "$work/summary.txt"   # --full: every pair and the sensitivity from 10 samples
 grep -q "Per controller and metric" "$work/summary.txt"
 grep -q "Clopper-Pearson" "$work/summary.txt"
 grep -q "Wilcoxon" "$work/summary.txt"

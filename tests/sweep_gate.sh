@@ -86,4 +86,33 @@ expect_rc 2 "$work/help_bad.txt" "^sasmc: error: help = \"sweeep\": expected a c
 (cd "$work" && "$sasmc" export base.db --csv - > stdout.csv) || fail "export --csv -"
 head -1 "$work/stdout.csv" | grep -q "^sample,m_p_hat0,controller,status" || fail "export --csv - did not write the CSV to standard output"
 [ ! -e "$work/-" ] || fail "export --csv - wrote a file named -"
+# Item 3: failure limits mark runs failed_limit; summary and compare count the status.
+"$sasmc" sweep "$dir/gate_limits.toml" --db "$work/limits.db" --quiet > "$work/limits_run.txt" || fail "sweep gate_limits"
+grep -q "above a limit 16" "$work/limits_run.txt" || { cat "$work/limits_run.txt"; fail "the sweep does not count the runs above a limit"; }
+"$sasmc" export "$work/limits.db" --csv "$work/limits.csv"
+grep -q 'SASMC II,failed_limit,10,above its limit: eM\[2\] = [0-9.e-]* > 0.0001 (limits.eM\[2\])' "$work/limits.csv" \
+  || { head -3 "$work/limits.csv"; fail "no failed_limit row naming the index, value and limit"; }
+expect_rc 0 "$work/limits_sum.txt" "SASMC II +above limit +8/8 " "$sasmc" summary "$work/limits.db"
+expect_rc 1 "$work/limits_cmp.txt" "SASMC II +failed_limit +0/8 +8/8 .*REGRESSION" \
+  "$sasmc" compare "$work/base.db" "$work/limits.db" --allow-different-sweeps
+expect_rc 2 "$work/bad_limit.txt" "^sasmc: error: .*unknown_limit.toml:9: limits.eX = \(unknown index\): expected an index of the store: L2_e, eM\[1\]" \
+  "$sasmc" sweep "$dir/../sweeps_bad/unknown_limit.toml" --db "$work/never.db"
+expect_rc 2 "$work/neg_limit.txt" "^sasmc: error: .*negative_limit.toml:9: limits.eM = -1.0" \
+  "$sasmc" sweep "$dir/../sweeps_bad/negative_limit.toml" --db "$work/never.db"
+[ ! -e "$work/never.db" ] || fail "a store was written for a bad sweep file"
+
+# Item 4: summary's defaults: the paper's six indices and the estimate, with units, compact.
+"$sasmc" summary "$work/base.db" > "$work/sum.txt" || fail "summary"
+for m in "L2_e \[rad\]" "eM\[2\] \[rad\]" "eF\[1\] \[rad\]" "Lef\[2\] \[rad\]" "Lu\[1\] \[N\*m\]" "Ldu\[2\] \[N\*m\]" "mp_hat_final \[kg\]"; do
+  grep -Eq "^SASMC II +$m " "$work/sum.txt" || { cat "$work/sum.txt"; fail "summary lacks $m"; }
+done
+grep -Eq "SASMC II +vs SSMC II " "$work/sum.txt" || fail "no SASMC II vs SSMC II pair"
+! grep -Eq "^SSMC II +vs " "$work/sum.txt" || fail "pairs other than the SASMC/SSMC counterparts by default"
+grep -q "Sensitivity: omitted below 100 samples (8 here)" "$work/sum.txt" || fail "sensitivity on 8 samples without a word"
+grep -q "chatter: max_i L\[du_i\] > 5 x the nominal run's" "$work/sum.txt" || fail "the chatter threshold is not the nominal run's"
+[ "$(wc -l < "$work/sum.txt")" -le 60 ] || fail "summary of 8 samples x 2 controllers has $(wc -l < "$work/sum.txt") lines (compact: 2 x 12 metric rows, 12 paired rows, 6 rates and headings: <= 60)"
+expect_rc 2 "$work/chat.txt" "^sasmc: error: --chatter-threshold = -1: expected a threshold > 0" \
+  "$sasmc" summary "$work/base.db" --chatter-threshold -1
+
+# Item 9 is tests/test_log_csv.cpp (LogReader.RejectedLogsLeakNoDescriptor).
 echo "nightly gate: ok"

@@ -199,8 +199,9 @@ int main(int argc, char** argv) {
   sasmc::SummaryOptions sumo;
   sum->add_option("db", sum_db, "Results store")->required();
   sum->add_option("--metrics", sumo.metrics, "Metrics to report")->delimiter(',');
-  sum->add_option("--chatter-threshold", sumo.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
-      ->capture_default_str();
+  auto* sum_chatter = sum->add_option("--chatter-threshold", sumo.chatter_threshold,
+                                      "max_i L[du_i] above which a run chatters [N*m] (default: 5 x the nominal run's)");
+  sum->add_flag("--full", sumo.full, "Every statistic (mean, sd, quantiles), every controller pair, sensitivity from 10 samples");
 
   auto* rpt = app.add_subcommand("report", "A report (index.html, PNG/SVG figures by gnuplot) of sweep stores, newest first");
   std::vector<std::string> rpt_dbs;
@@ -384,12 +385,15 @@ int main(int argc, char** argv) {
       }
       std::cout << "sweep " << sweep_file << " -> " << so.db_path << ": " << r.samples_run << " samples run, "
                 << r.samples_skipped << " already in the store; results ok " << r.ok << ", diverged "
-                << r.diverged << ", failed " << r.failed << "; " << r.wall_seconds << " s, "
+                << r.diverged << ", failed " << r.failed << ", above a limit " << r.failed_limit << "; " << r.wall_seconds << " s, "
                 << (r.wall_seconds > 0 ? static_cast<double>(r.samples_run) / r.wall_seconds : 0.0)
                 << " samples/s; store " << r.store_seconds << " s\n";
       return 0;
     }
-    if (sum->parsed()) return sasmc::summary_command(sum_db, sumo, std::cout);
+    if (sum->parsed()) {
+      sumo.chatter_given = sum_chatter->count() > 0;
+      return sasmc::summary_command(sum_db, sumo, std::cout);
+    }
     if (rpt->parsed()) {
       std::cout << "report: " << sasmc::report::sweep_report(rpt_dbs, rpt_out, rpto) << "\n";
       return 0;

@@ -456,6 +456,8 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   SummaryOptions so;
   so.metrics = metrics;
   so.chatter_threshold = o.chatter_threshold;
+  so.chatter_given = true;  // the report's threshold, as its rate figure uses it
+  so.full = true;
   so.level = o.level;
   so.bootstrap = o.bootstrap;
   summary_command(stores.front(), so, sum);

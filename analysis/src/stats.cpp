@@ -186,6 +186,15 @@ Interval clopper_pearson(std::size_t k, std::size_t n, double level) {
   return ci;
 }
 
+Interval spearman_interval(double rho, std::size_t n, double level) {
+  require_level(level);
+  if (n < 4) throw InputError("n", std::to_string(n), "at least 4 pairs for an interval of a rank correlation");
+  if (!(rho >= -1.0 && rho <= 1.0)) throw InputError("rho", format_value(rho), "a correlation in [-1, 1]");
+  const double z = std::atanh(rho), se = std::sqrt(1.06 / (to_d(n) - 3.0));
+  const double q = boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 * (1.0 + level));
+  return {std::tanh(z - q * se), std::tanh(z + q * se)};
+}
+
 double fisher_exact_greater(std::size_t k_old, std::size_t n_old, std::size_t k_new, std::size_t n_new) {
   if (n_old == 0) throw InputError("n_old", "0", "at least one run");
   if (n_new == 0) throw InputError("n_new", "0", "at least one run");

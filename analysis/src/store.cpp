@@ -56,7 +56,9 @@ namespace sasmc {
 namespace {
 
 constexpr const char* kFormat = "sasmc results store";
-constexpr const char* kSchemaVersion = "1";
+// 2: results.status may be 'failed_limit' ([limits], issue 15). Version 1 stores open as well
+// (they hold no such row); new stores are written as version 2.
+constexpr const char* kSchemaVersion = "2";
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (
@@ -94,7 +96,7 @@ CREATE TABLE sample_params (
 CREATE TABLE results (
   sample     INTEGER NOT NULL REFERENCES samples (idx),
   controller TEXT NOT NULL REFERENCES controllers (name),
-  status     TEXT NOT NULL CHECK (status IN ('ok', 'diverged', 'failed')),
+  status     TEXT NOT NULL CHECK (status IN ('ok', 'diverged', 'failed', 'failed_limit')),
   t_end      CHECK (typeof(t_end) IN ('real', 'null')),
   reason     TEXT NOT NULL,
   PRIMARY KEY (sample, controller)
@@ -599,7 +601,7 @@ ResultStore ResultStore::open(const std::string& path) {
   if (meta["format"] != kFormat)
     impl->fail("not a sasmc results store (meta.format = " + in_quotes(meta["format"]) + ")",
                "a results store written by sasmc");
-  if (meta["schema_version"] != kSchemaVersion)
+  if (meta["schema_version"] != kSchemaVersion && meta["schema_version"] != "1")
     impl->fail("schema version " + in_quotes(meta["schema_version"]),
                "schema version " + std::string(kSchemaVersion) + " (a store written by this sasmc version)");
   impl->base_path = meta["base_path"];
@@ -668,8 +670,8 @@ void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::
     if (std::find(s.controllers.begin(), s.controllers.end(), r.controller) == s.controllers.end())
       throw InputError(result_name(r) + " controller", in_quotes(r.controller),
                        "one of the run's controllers (" + join(s.controllers) + ")");
-    if (!one_of(r.status, {"ok", "diverged", "failed"}))
-      throw InputError(result_name(r) + " status", in_quotes(r.status), "ok, diverged or failed");
+    if (!one_of(r.status, {"ok", "diverged", "failed", "failed_limit"}))
+      throw InputError(result_name(r) + " status", in_quotes(r.status), "ok, diverged, failed or failed_limit");
     if (!keys.emplace(r.sample, r.controller).second)
       throw InputError(result_name(r), "listed twice", "one result per (sample, controller) in a batch");
     for (std::size_t i = 0; i < r.metrics.size(); ++i)

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <set>
 
+#include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep_table.hpp"
@@ -34,45 +35,123 @@ std::string g(double v) {
   return b;
 }
 
+// The unit of a store metric (the indices of 6-2).
+std::string metric_unit(const std::string& m) {
+  const std::string base = m.substr(0, m.find('['));
+  if (base == "L2_e" || base == "eM" || base == "eF" || base == "Lef") return "rad";
+  if (base == "Lu" || base == "Ldu") return "N*m";
+  if (base == "mp_hat_final") return "kg";
+  if (base == "xi_max") return "rad/s";
+  if (m.rfind("check.", 0) == 0) return m.size() > 7 && m.substr(m.rfind('.')) == ".verdict" ? "code" : "bound units";
+  return "-";
+}
+
+// b is a's SSMC counterpart: the same law without adaptation (6-4: SSMC I(i) of SASMC I, SSMC II of SASMC II).
+bool is_counterpart(const std::string& a, const std::string& b) {
+  if (a.rfind("SASMC ", 0) != 0) return false;
+  const std::string rest = a.substr(6);
+  return b == "SSMC " + rest || b == "SSMC " + rest + "(i)";
+}
+
+struct ChatterThresholds {
+  std::map<std::string, double> per_controller;
+  std::string how;
+};
+
+// --chatter-threshold when given; else 5 x max_i L[du_i] of each controller's nominal run (the base
+// scenario kept in the store, run unchanged); else (a store without its base) 1 N*m, said so.
+ChatterThresholds chatter_thresholds(const SweepTable& t, const SummaryOptions& o) {
+  ChatterThresholds r;
+  if (o.chatter_given) {
+    r.how = g(o.chatter_threshold) + " N*m (--chatter-threshold)";
+    for (const auto& c : t.info.controllers) r.per_controller[c] = o.chatter_threshold;
+    return r;
+  }
+  try {
+    if (t.info.base_text.empty()) throw InputError("base scenario", "(not in the store)", "a store written by this sasmc");
+    const RunSetup setup = make_setup(parse_scenario(t.info.base_text, t.info.base_path));
+    for (const auto& rc : setup.cases) {
+      if (std::find(t.info.controllers.begin(), t.info.controllers.end(), rc.name) == t.info.controllers.end()) continue;
+      const auto run = run_case(setup, rc, setup.options);
+      const double ldu = run.indices.Ldu.maxCoeff();
+      if (run.status == RunStatus::ok && std::isfinite(ldu) && ldu > 0.0) r.per_controller[rc.name] = 5.0 * ldu;
+    }
+    r.how = "5 x the nominal run's (the base scenario, per controller)";
+  } catch (const std::exception& e) {
+    r.per_controller.clear();
+    r.how = g(o.chatter_threshold > 0 ? o.chatter_threshold : 1.0) + " N*m (no nominal run: " + e.what() + ")";
+  }
+  for (const auto& c : t.info.controllers)
+    if (!r.per_controller.count(c)) r.per_controller[c] = o.chatter_threshold > 0 ? o.chatter_threshold : 1.0;
+  return r;
+}
+
 }  // namespace
 
 int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out) {
+  if (o.chatter_threshold < 0.0 || !std::isfinite(o.chatter_threshold) || (o.chatter_threshold == 0.0 && o.chatter_given))
+    throw InputError("--chatter-threshold", format_value(o.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the nominal run's)");
   const SweepTable t = load_sweep_table(db);
   check_metrics(t, o.metrics, db);
   char line[512];
   out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "
       << t.samples.size() << "/" << t.info.n_samples << " samples, status " << t.info.status << "\n";
+  if (!t.info.base_path.empty()) out << "base scenario " << t.info.base_path << " (hash " << t.info.base_hash << ")\n";
 
-  out << "\nPer controller and metric (runs with status ok):\n";
-  std::snprintf(line, sizeof line, "%-12s %-8s %6s %10s %10s %10s %10s %10s %10s %10s  %s\n", "controller", "metric", "n",
-                "mean", "sd", "p5", "p50", "p95", "p99", "max", "median CI");
+  if (o.full) {
+    out << "\nPer controller and metric (runs that ran to the end: ok and failed_limit):\n";
+    std::snprintf(line, sizeof line, "%-12s %-14s %6s %10s %10s %10s %10s %10s %10s %10s  %s\n", "controller", "metric", "n",
+                  "mean", "sd", "p5", "p50", "p95", "p99", "max", "median CI");
+  } else {
+    out << "\nPer controller and metric (runs that ran to the end: ok and failed_limit; median with its "
+        << g(100 * o.level) << "% bootstrap interval):\n";
+    std::snprintf(line, sizeof line, "%-12s %-20s %6s %11s %25s %11s %11s\n", "controller", "metric [unit]", "n", "median",
+                  "interval", "p95", "max");
+  }
   out << line;
   for (const auto& c : t.info.controllers) {
     auto it = t.values.find(c);
-    if (it == t.values.end()) continue;
+    if (it == t.values.end()) {
+      out << c << ": no run ran to the end\n";
+      continue;
+    }
     for (const auto& m : o.metrics) {
       auto jt = it->second.find(m);
       if (jt == it->second.end() || jt->second.empty()) continue;
       const auto s = stats::summarize(column(jt->second), o.level, o.bootstrap, t.info.seed);
-      std::snprintf(line, sizeof line, "%-12s %-8s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  [%.4g, %.4g]\n",
-                    c.c_str(), m.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, s.median_ci.lo,
-                    s.median_ci.hi);
+      const std::string label = m + " [" + metric_unit(m) + "]";
+      if (o.full)
+        std::snprintf(line, sizeof line, "%-12s %-14s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  [%.4g, %.4g]\n",
+                      c.c_str(), label.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, s.median_ci.lo,
+                      s.median_ci.hi);
+      else {
+        char ci[64];
+        std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
+        std::snprintf(line, sizeof line, "%-12s %-20s %6zu %11.4g %25s %11.4g %11.4g\n", c.c_str(), label.c_str(), s.n,
+                      s.p50, ci, s.p95, s.max);
+      }
       out << line;
     }
   }
 
-  out << "\nRates (Clopper-Pearson " << g(100 * o.level) << "% intervals; chatter: max_i L[du_i] > "
-      << g(o.chatter_threshold) << " N*m):\n";
+  // Chatter: max_i L[du_i] above a threshold; by default 5 x the nominal run's (the base scenario,
+  // per controller), since a fixed 1 N*m calls every run of a realistic plant chattering.
+  const auto thresholds = chatter_thresholds(t, o);
+  out << "\nRates (Clopper-Pearson " << g(100 * o.level) << "% intervals; chatter: max_i L[du_i] > " << thresholds.how
+      << "):\n";
   for (const auto& c : t.info.controllers) {
     const long n = t.runs.count(c) ? t.runs.at(c) : 0;
     if (n == 0) continue;
     auto count = [&](const char* st) { return status_count(t, c, st); };
-    const long chatter = chatter_count(t, c, o.chatter_threshold);
+    const double thr = thresholds.per_controller.count(c) ? thresholds.per_controller.at(c) : o.chatter_threshold;
+    const long chatter = chatter_count(t, c, thr);
     const auto un = static_cast<std::size_t>(n);
-    for (const auto& [label, k] : {std::pair<const char*, long>{"diverged", count("diverged")},
-                                   {"failed", count("failed")}, {"chatter", chatter}}) {
+    std::vector<std::pair<std::string, long>> rows = {{"diverged", count("diverged")}, {"failed", count("failed")}};
+    if (count("failed_limit") > 0 || o.full) rows.emplace_back("above limit", count("failed_limit"));
+    rows.emplace_back("chatter > " + g(thr), chatter);
+    for (const auto& [label, k] : rows) {
       const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), un, o.level);
-      std::snprintf(line, sizeof line, "%-12s %-9s %6ld/%-6ld = %7.4f  [%.4f, %.4f]\n", c.c_str(), label, k, n,
+      std::snprintf(line, sizeof line, "%-12s %-16s %6ld/%-6ld = %7.4f  [%.4f, %.4f]\n", c.c_str(), label.c_str(), k, n,
                     static_cast<double>(k) / static_cast<double>(n), ci.lo, ci.hi);
       out << line;
     }
@@ -121,10 +200,18 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
     }
   }
 
-  out << "\nPaired comparisons on common samples (win: smaller; Wilcoxon signed-rank, two-sided):\n";
   const auto& cs = t.info.controllers;
+  // Compact: each SASMC against its SSMC counterpart (SASMC I vs SSMC I(i), SASMC II vs SSMC II: the
+  // same law without adaptation); --full: every pair.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (std::size_t a = 0; a < cs.size(); ++a)
-    for (std::size_t b = a + 1; b < cs.size(); ++b)
+    for (std::size_t b = 0; b < cs.size(); ++b) {
+      if (o.full ? b > a : is_counterpart(cs[a], cs[b])) pairs.emplace_back(a, b);
+    }
+  out << "\nPaired comparisons on common samples (" << (o.full ? "every pair" : "each SASMC against its SSMC counterpart")
+      << "; win: smaller; Wilcoxon signed-rank, two-sided):\n";
+  if (pairs.empty()) out << "(no pair" << (o.full ? "" : ": no SASMC with its SSMC counterpart in the store; --full for every pair") << ")\n";
+  for (const auto& [a, b] : pairs)
       for (const auto& m : o.metrics) {
         if (!t.values.count(cs[a]) || !t.values.count(cs[b])) continue;
         const auto& A = t.values.at(cs[a]);
@@ -144,22 +231,37 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
       }
 
   if (!t.info.parameters.empty()) {
-    out << "\nSensitivity (Spearman rank correlation; first-order Sobol index by binning):\n";
-    for (const auto& c : cs) {
-      if (!t.values.count(c)) continue;
-      for (const auto& m : o.metrics) {
-        if (!t.values.at(c).count(m)) continue;
-        const auto& col = t.values.at(c).at(m);
-        for (std::size_t p = 0; p < t.info.parameters.size(); ++p) {
-          std::vector<double> x, y;
-          for (const auto& s : t.samples)
-            if (col.count(s.index)) { x.push_back(s.params[p]); y.push_back(col.at(s.index)); }
-          if (x.size() < 10) continue;
-          const double rho = stats::spearman(x, y);
-          const double s1 = stats::sobol_first_order(x, y);
-          std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman %+.3f  S1 %.3f\n", c.c_str(), m.c_str(),
-                        t.info.parameters[p].c_str(), rho, s1);
-          out << line;
+    const std::size_t n_min = o.full ? 10 : 100;
+    if (t.samples.size() < n_min) {
+      out << "\nSensitivity: omitted below " << n_min << " samples (" << t.samples.size()
+          << " here): a rank correlation of so few samples has an interval too wide to rank the parameters"
+          << (o.full ? "" : "; --full prints it from 10 samples") << "\n";
+    } else {
+      out << "\nSensitivity (Spearman rank correlation with its " << g(100 * o.level)
+          << "% interval, Fisher z with Fieller's variance 1.06/(n-3); first-order Sobol index by binning):\n";
+      for (const auto& c : cs) {
+        if (!t.values.count(c)) continue;
+        for (const auto& m : o.metrics) {
+          if (!t.values.at(c).count(m)) continue;
+          const auto& col = t.values.at(c).at(m);
+          for (std::size_t p = 0; p < t.info.parameters.size(); ++p) {
+            std::vector<double> x, y;
+            for (const auto& s : t.samples)
+              if (col.count(s.index)) { x.push_back(s.params[p]); y.push_back(col.at(s.index)); }
+            if (x.size() < n_min) continue;
+            const double rho = stats::spearman(x, y);
+            if (!std::isfinite(rho)) {  // a constant column (e.g. an estimate at its bound in every run)
+              std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman n/a (a constant column)\n", c.c_str(), m.c_str(),
+                            t.info.parameters[p].c_str());
+              out << line;
+              continue;
+            }
+            const auto ci = stats::spearman_interval(rho, x.size(), o.level);
+            const double s1 = stats::sobol_first_order(x, y);
+            std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman %+.3f [%+.3f, %+.3f]  S1 %.3f\n", c.c_str(), m.c_str(),
+                          t.info.parameters[p].c_str(), rho, ci.lo, ci.hi, s1);
+            out << line;
+          }
         }
       }
     }
@@ -269,8 +371,8 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
           << status_count(a, c, "ok") << "/" << n_old << ")\n";
     }
   }
-  // 2. The metrics of the ok runs.
-  out << "metrics of the ok runs (Mann-Whitney two-sided, alpha " << g(o.alpha) << "; regression: median up by > "
+  // 2. The metrics of the runs that ran to the end (ok, failed_limit).
+  out << "metrics of the runs that ran to the end (ok, failed_limit; Mann-Whitney two-sided, alpha " << g(o.alpha) << "; regression: median up by > "
       << g(100 * o.threshold) << "% and significant)\n";
   std::snprintf(line, sizeof line, "%-12s %-8s %7s %7s %11s %11s %9s %8s %10s  %s\n", "controller", "metric", "n_old",
                 "n_new", "med_old", "med_new", "shift", "delta", "p", "verdict");

@@ -50,6 +50,15 @@ void add_check_metrics(const checks::CaseCheck& cc, const std::vector<std::strin
   }
 }
 
+// [limits]: an ok run above a limit is "failed_limit", its reason naming the indices (issue 15, item 3).
+void mark_limits(const Sweep& s, ResultRow& r) {
+  if (r.status != "ok" || s.limits.empty()) return;
+  const std::string why = limits_exceeded(s, r.metrics);
+  if (why.empty()) return;
+  r.status = "failed_limit";
+  r.reason = "above its limit: " + why;
+}
+
 SampleOutcome run_sample(const Sweep& s, long i) {
   SampleOutcome out;
   out.sample.index = i;
@@ -86,6 +95,7 @@ SampleOutcome run_sample(const Sweep& s, long i) {
         r.t_end = cc.t_end;
         r.reason = cc.run_reason;
         for (const auto& [k, v] : flatten(cc.indices)) r.metrics.emplace_back(k, v);
+        mark_limits(s, r);
         add_check_metrics(cc, s.checks, r.metrics);
         out.results.push_back(std::move(r));
         continue;
@@ -95,6 +105,7 @@ SampleOutcome run_sample(const Sweep& s, long i) {
       r.t_end = run.t_end;
       r.reason = run.reason;
       for (const auto& [k, v] : flatten(run.indices)) r.metrics.emplace_back(k, v);
+      mark_limits(s, r);
     } catch (const std::exception& e) {
       r.status = "failed";
       r.reason = e.what();
@@ -258,6 +269,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
             rep.ok += r.status == "ok";
             rep.diverged += r.status == "diverged";
             rep.failed += r.status == "failed";
+            rep.failed_limit += r.status == "failed_limit";
             results.push_back(std::move(r));
           }
           out[j] = SampleOutcome{};

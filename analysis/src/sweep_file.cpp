@@ -13,6 +13,7 @@
 #include <boost/random/sobol.hpp>
 #include <toml++/toml.h>
 
+#include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
@@ -180,7 +181,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(text)",
                      std::string(e.description()));
   }
-  check_keys(L, root, "", {"sweep", "parameter"});
+  check_keys(L, root, "", {"sweep", "parameter", "limits"});
   const auto* sw = root.get("sweep");
   if (!sw || !sw->is_table()) throw L.error(1, "sweep", "(missing)", "a [sweep] table");
   const auto& t = *sw->as_table();
@@ -261,6 +262,32 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
       throw L.error(line_of(*c), "sweep.checks", show(*c), "\"all\" or a non-empty array of check names");
     }
   }
+  // Failure limits on the indices.
+  if (const auto* lt = root.get("limits")) {
+    if (!lt->is_table()) throw L.error(line_of(*lt), "limits", show(*lt), "a [limits] table of index = limit");
+    std::vector<std::string> names;
+    for (const auto& [k, v] : flatten(ScaraIndices::nan())) names.push_back(k);
+    std::string all;
+    for (const auto& k : names) all += (all.empty() ? "" : ", ") + k;
+    for (const auto& [key, node] : *lt->as_table()) {
+      const std::string k(key.str());
+      const std::string field = "limits." + (k.find('[') == std::string::npos ? k : "\"" + k + "\"");
+      const auto v = node.value<double>();
+      if (!v || !std::isfinite(*v) || *v < 0.0 || node.is_boolean())
+        throw L.error(line_of(node), field, show(node), "a finite limit >= 0 (the index's unit)");
+      std::vector<std::string> metrics;
+      if (std::find(names.begin(), names.end(), k) != names.end()) metrics.push_back(k);
+      for (const auto& n : names)  // an index without [j]: every joint
+        if (n.rfind(k + "[", 0) == 0) metrics.push_back(n);
+      if (metrics.empty()) throw L.error(line_of(node), field, "(unknown index)", "an index of the store: " + all);
+      for (const auto& m : metrics) {
+        for (const auto& l : s.limits)
+          if (l.metric == m)
+            throw L.error(line_of(node), field, format_value(*v), "one limit per index (" + m + " has limits." + l.key + ")");
+        s.limits.push_back({m, *v, k, line_of(node)});
+      }
+    }
+  }
   // Parameters.
   if (const auto* ps = root.get("parameter")) {
     const auto* arr = ps->as_array();
@@ -299,6 +326,15 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
 }
 
 Sweep load_sweep(const std::string& path) { return parse_sweep(read_file(path), path); }
+
+std::string limits_exceeded(const Sweep& s, const std::vector<std::pair<std::string, double>>& metrics) {
+  std::string out;
+  for (const auto& l : s.limits)
+    for (const auto& [k, v] : metrics)
+      if (k == l.metric && std::isfinite(v) && v > l.above)
+        out += (out.empty() ? "" : "; ") + k + " = " + format_value(v) + " > " + format_value(l.above) + " (limits." + l.key + ")";
+  return out;
+}
 
 std::string sweep_hash(const Sweep& s) { return digest_hex(s.text + std::string("\0base scenario\0", 15) + s.base_text); }
 

@@ -33,6 +33,10 @@ Summary summarize(const std::vector<double>& x, double level = 0.95, int n_boot 
 // n = 0 (no trials) gives [0, 1].
 Interval clopper_pearson(std::size_t k, std::size_t n, double level = 0.95);
 
+// Approximate interval of a Spearman correlation rho of n pairs: Fisher's z = atanh(rho) with
+// Fieller, Hartley & Pearson's variance 1.06 / (n − 3), back through tanh. Needs n >= 4.
+Interval spearman_interval(double rho, std::size_t n, double level = 0.95);
+
 // One-sided Fisher exact test that a rate rose: k_new events in n_new runs against k_old in n_old.
 // p = P(X >= k_new) for X hypergeometric (k_old + k_new events among n_old + n_new runs, n_new of
 // them drawn), Boost.Math's distribution; 1 when k_new = 0. Conservative for small counts (the

@@ -48,6 +48,16 @@ struct Sweep {
   // the metrics check.<name>.margin, check.<name>.tightness and check.<name>.verdict (0 holds,
   // 1 violated, 2 not applicable with the bound holding, 3 not applicable with it failing).
   std::vector<std::string> checks;
+  // Failure thresholds ([limits]: `eM = 0.05` for every joint, `"eM[2]" = 2e-3` for one, any index
+  // of the store): an ok run with a metric above its limit is stored as "failed_limit", the reason
+  // naming each index, value and limit (issue 15, item 3). The divergence guard stays as it is.
+  struct Limit {
+    std::string metric;  // a store metric name, e.g. "eM[2]"
+    double above = 0;
+    std::string key;     // as the file spells it, for the reason
+    int line = 0;
+  };
+  std::vector<Limit> limits;
 };
 
 // The parameters a sweep may vary, with what each sets:
@@ -68,6 +78,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path);
 
 // Parameter values of sample i (in Sweep::parameters order).
 std::vector<double> sample_point(const Sweep& s, long i);
+// The limits an ok run's metrics exceed ([limits]), as "eM[1] = 0.07 > 0.05 (limits.eM)"; empty
+// when it is within every limit.
+std::string limits_exceeded(const Sweep& s, const std::vector<std::pair<std::string, double>>& metrics);
+
 // The identity of a sweep in its stores: the digest of the sweep file's text and of its base
 // scenario's text, so editing either makes another sweep (resume and merge refuse it).
 std::string sweep_hash(const Sweep& s);
@@ -100,7 +114,7 @@ struct SweepReport {
   long samples_run = 0, samples_skipped = 0;
   double wall_seconds = 0;
   double store_seconds = 0;  // time spent in the store's transactions
-  long ok = 0, diverged = 0, failed = 0;  // results (sample × controller)
+  long ok = 0, diverged = 0, failed = 0, failed_limit = 0;  // results (sample × controller)
   bool interrupted = false;  // stopped through SweepOptions::stop; the store says "interrupted"
 };
 

@@ -12,7 +12,8 @@
 
 namespace sasmc {
 
-// controller → metric → (sample → value), ok runs only; plus status counts.
+// controller → metric → (sample → value) of the runs that ran to the end (ok, failed_limit); plus
+// status counts.
 struct SweepTable {
   RunInfo info;
   std::vector<SampleRow> samples;
@@ -47,7 +48,9 @@ inline SweepTable load_sweep_table(const std::string& db) {
       else if (field == "margin") c.margin = v;
     }
     for (const auto& [name, c] : ck) t.checks[r.controller][name].push_back(c);
-    if (r.status != "ok") continue;
+    // Metrics of the runs that ran to the end: ok, and failed_limit (finite indices above a
+    // [limits] threshold; leaving them out would bias every distribution low).
+    if (r.status != "ok" && r.status != "failed_limit") continue;
     for (const auto& [k, v] : r.metrics)
       if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
   }
