@@ -156,6 +156,13 @@ sasmc_cli_test(replay_map_file 0 "rows 4993.*quantiles"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|${CMAKE_CURRENT_SOURCE_DIR}/data/dfki_map.toml|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|residual")
 sasmc_cli_test(replay_bad_map_name 2 "--map = \"dfky\": expected sasmc, dfki or a column-map file"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfky|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
+# Issue 15, item 8: where the controller's q_d comes from, said next to the torques.
+sasmc_cli_test(replay_dfki_says_q_d_zero 0 "controller replay through SASMC I \\(DFKI\\) \\(q_d = 0: the log has no q_d columns"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
+sasmc_cli_test(replay_dfki_reference_log_needs_q_d 2 "--reference = \"log\": expected a log with columns q_d1, q_d2"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--reference|log")
+sasmc_cli_test(replay_bad_reference 2 "--reference = \"sine\": expected auto, log, scenario or zero"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--reference|sine")
 sasmc_cli_test(replay_bad_log 2 "non_numeric.csv:1: column q_dot1: missing column"
                "replay|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_logs/non_numeric.csv|--scenario|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC I")
 

@@ -25,6 +25,23 @@ ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness 
 "$check" "$work/trend" --min-figures 30
 [ -f "$work/trend/trend_L2_e.png" ] || { echo "no trend figure"; exit 1; }
 grep -q "Per controller and metric" "$work/trend/index.html"   # the summary's tables
+# Issue 15, item 5: the sweep's definition heads the page; axes carry units; the palette is
+# colour-blind safe with distinct markers; an empty box says why.
+grep -q 'Sweep &quot;ci-small-worse&quot;\|Sweep "ci-small-worse"' "$work/trend/index.html" || { echo "no sweep name in the header"; exit 1; }
+grep -q "base scenario .*paper-sim.toml" "$work/trend/index.html" || { echo "no base scenario in the header"; exit 1; }
+grep -q "The sweep's parameters" "$work/trend/index.html" || { echo "no parameter table"; exit 1; }
+grep -q "\[0, 6\]" "$work/trend/index.html" || { echo "no payload range in the parameter table"; exit 1; }
+grep -q 'set ylabel "L2_e \[rad\]"' "$work/trend/data/box_L2_e.gp" || { echo "no unit on the box plot axis"; exit 1; }
+grep -q '#0072B2' "$work/trend/data/box_L2_e.gp" || { echo "not the colour-blind-safe palette"; exit 1; }
+"$sasmc" sweep "$dir/gate_delay2_ac.toml" --db "$work/d2.db" --quiet >/dev/null
+"$sasmc" report --db "$work/d2.db" --out "$work/d2" > /dev/null
+grep -q "SASMC II (none: diverged 8/8, failed 0/8)" "$work/d2/data/box_L2_e.gp" || { echo "an empty box does not say why"; exit 1; }
+# Time series of every controller: the reproduction's runs, and a sweep's nominal run.
+for f in series_e1 series_e2 series_u1 series_u2; do
+  [ -f "$work/repro/$f.png" ] || { echo "no $f figure in the reproduction report"; exit 1; }
+  [ -f "$work/trend/nominal_$f.png" ] || { echo "no nominal_$f figure in the sweep report"; exit 1; }
+done
+grep -q '"SSMC I(ii)"' "$work/repro/data/series_u1.gp" || { echo "the time series lack a controller"; exit 1; }
 # The page renders in headless Chromium (Debian's chromium, flags from the machine notes): a
 # screenshot that is not blank.
 if command -v chromium >/dev/null; then

@@ -300,6 +300,10 @@ int main(int argc, char** argv) {
   rpl->add_option("--window", rpo.window, "residual: least-squares window [s]")->capture_default_str();
   rpl->add_option("--horizon", rpo.horizon, "resim: window length [s]")->capture_default_str();
   rpl->add_option("--stride", rpo.stride, "resim: time between window starts [s] (0: the horizon)")->capture_default_str();
+  rpl->add_option("--reference", rpo.reference,
+                  "The controller's q_d: log (q_d1.. columns; derivatives by Savitzky-Golay when absent), scenario, zero, "
+                  "or auto (scara2: the scenario; dfki: the log's q_d when it has them, else zero)")
+      ->capture_default_str();
 
   auto* lat = app.add_subcommand("latency", "Time every control step of a preset (percentiles, histogram, heap allocations)");
   sasmc::LatencyOptions lo;

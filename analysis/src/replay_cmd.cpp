@@ -10,6 +10,7 @@
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/column_map_toml.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/hw_replay/log_trajectory.hpp"
 #include "sasmc/hw_replay/log_indices.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/hw_replay/resim.hpp"
@@ -196,6 +197,26 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
   else if (o.map.size() > 5 && o.map.compare(o.map.size() - 5, 5, ".toml") == 0) map = load_column_map(o.map);
   else throw InputError("--map", "\"" + o.map + "\"", "sasmc, dfki or a column-map file NAME.toml");
   const LogColumns cols{log_header(log), &map};
+  const std::string ref = o.reference;
+  if (ref != "auto" && ref != "log" && ref != "scenario" && ref != "zero")
+    throw InputError("--reference", "\"" + ref + "\"", "auto, log, scenario or zero");
+  bool log_has_q_d = true;
+  for (int i = 1; i <= 2; ++i) log_has_q_d = log_has_q_d && cols.has("q_d" + std::to_string(i));
+  SgOptions ref_sg;
+  ref_sg.half_width = o.sg_half_width;
+  ref_sg.degree = o.sg_degree;
+  auto load_log_reference = [&] {
+    if (!log_has_q_d)
+      throw InputError("--reference", "\"log\"", "a log with columns q_d1, q_d2 (after the column map " + map_name + ")");
+    return LogTrajectory<2>::load(log, map, [&](const std::string& c) { return cols.has(c); }, o.skip_bad_rows, ref_sg);
+  };
+  auto describe = [&](const LogTrajectory<2>& tr) {
+    return std::string("from the log's q_d columns, ") +
+           (tr.derivatives_from_log() ? "q_d_dot and q_d_ddot logged"
+            : tr.velocity_from_log()  ? "q_d_dot logged, q_d_ddot by Savitzky-Golay"
+                                      : "q_d_dot and q_d_ddot by Savitzky-Golay (half-width " + std::to_string(ref_sg.half_width) +
+                                            ", degree " + std::to_string(ref_sg.degree) + ")");
+  };
   out << "sasmc replay " << log << " (model " << o.model << ", map " << map_name << ")\n";
   if (o.model == "scara2") {
     if (o.scenario.empty()) throw InputError("--scenario", "(none)", "the scenario file (plant, controller, q_d) for --model scara2");
@@ -210,19 +231,36 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
     if (!c && (modes.count("controller") || !o.controller.empty()))
       throw InputError("--controller", "\"" + o.controller + "\"", "a controller of " + o.scenario + " (" + names + ")");
     const Controller<Scara2> ctrl(c ? c->controller : s.cases.front().controller);
-    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, (c ? c->name : "") + " of " + o.scenario, s.trajectory, out);
+    const std::string name = (c ? c->name : "") + " of " + o.scenario;
+    if (ref == "log") {
+      const auto tr = load_log_reference();
+      return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + describe(tr) + ")", tr, out);
+    }
+    if (ref == "zero") return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d = 0: --reference zero)", DfkiHanging{}, out);
+    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d of the scenario)", s.trajectory, out);
   }
   if (o.model == "dfki") {
     if (o.params.empty())
       throw InputError("--params", "(none)", "upstream's model_parameters.yml of the DFKI arm for --model dfki");
     if (!o.scenario.empty())
-      throw InputError("--scenario", o.scenario, "no scenario with --model dfki (its controller is the built-in SASMC I (DFKI), q_d = 0)");
+      throw InputError("--scenario", o.scenario,
+                       "no scenario with --model dfki (the scenario schema's only trajectory is the SCARA's of 6-2, the "
+                       "controller is the built-in SASMC I (DFKI)); q_d comes from the log's q_d columns (--reference log)");
+    if (ref == "scenario")
+      throw InputError("--reference", "\"scenario\"", "log, zero or auto with --model dfki (no scenario gives its q_d)");
     const DfkiArm arm = load_dfki_arm(o.params);
     const auto p = dfki_sasmc1(arm);
     if (!o.controller.empty() && o.controller != p.name)
       throw InputError("--controller", "\"" + o.controller + "\"", "\"" + p.name + "\" (the DFKI arm's only preset)");
     const Controller<DfkiArm> ctrl(p);
-    return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d = 0, parameters of " + o.params + ")", DfkiHanging{}, out);
+    const std::string of = ", parameters of " + o.params + ")";
+    if (ref == "log" || (ref == "auto" && log_has_q_d)) {
+      const auto tr = load_log_reference();
+      return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + describe(tr) + of, tr, out);
+    }
+    return run_modes(log, o, modes, map, cols, arm, ctrl,
+                     p.name + " (q_d = 0: " + (ref == "zero" ? std::string("--reference zero") : std::string("the log has no q_d columns")) + of,
+                     DfkiHanging{}, out);
   }
   throw InputError("--model", "\"" + o.model + "\"", "scara2 or dfki");
 }

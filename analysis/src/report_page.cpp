@@ -120,6 +120,17 @@ void Page::figure(const Figure& f) {
     << "set xlabel " << gp_string(f.xlabel) << "\n"
     << "set ylabel " << gp_string(f.ylabel) << "\n"
     << "set grid\nset key outside right top\n"
+    // A colour-blind-safe palette (Okabe & Ito 2008) with a distinct marker per line type, so
+    // controllers stay apart in grey print too (issue 15, item 5).
+    << "set linetype 1 lc rgb \"#0072B2\" lw 1.5 pt 7\n"
+    << "set linetype 2 lc rgb \"#D55E00\" lw 1.5 pt 5\n"
+    << "set linetype 3 lc rgb \"#009E73\" lw 1.5 pt 9\n"
+    << "set linetype 4 lc rgb \"#CC79A7\" lw 1.5 pt 11\n"
+    << "set linetype 5 lc rgb \"#E69F00\" lw 1.5 pt 13\n"
+    << "set linetype 6 lc rgb \"#56B4E9\" lw 1.5 pt 3\n"
+    << "set linetype 7 lc rgb \"#000000\" lw 1.5 pt 1\n"
+    << "set linetype 8 lc rgb \"#F0E442\" lw 1.5 pt 2\n"
+    << "set linetype cycle 8\n"
     << f.setup << "\n"
     << "set terminal pngcairo size " << size << " font \"DejaVu Sans,10\"\n"
     << "set output " << gp_string(f.name + ".png") << "\n"

@@ -45,6 +45,52 @@ bool adaptive(const RunSetup& s, const std::string& name) {
 
 }  // namespace
 
+void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const std::string& what, const std::string& prefix,
+                         std::size_t stride) {
+  std::vector<const NamedRun*> with;
+  for (const auto& nr : runs)
+    if (!nr.second.series.empty()) with.push_back(&nr);
+  if (with.empty()) return;
+  struct Quantity {
+    const char* name;
+    const char* label;
+    const char* unit;
+    int joint;
+    bool error;
+  };
+  for (const Quantity q : {Quantity{"e1", "tracking error e_1", "rad", 0, true}, Quantity{"e2", "tracking error e_2", "rad", 1, true},
+                           Quantity{"u1", "applied torque u_1", "N m", 0, false}, Quantity{"u2", "applied torque u_2", "N m", 1, false}}) {
+    Figure f;
+    f.enhanced = false;
+    f.name = prefix + "series_" + q.name;
+    f.title = std::string(q.label) + " of every controller";
+    f.xlabel = "t [s]";
+    f.ylabel = std::string(q.label) + " [" + q.unit + "]";
+    f.caption = std::string("The ") + q.label + " against time, every controller (" + std::to_string(with.size()) + "), " +
+                what + ", every " + std::to_string(stride) + "th sample; a run that diverged ends where it stopped.";
+    f.columns = {"t"};
+    for (const auto* nr : with) f.columns.push_back(file_stem(nr->first));
+    std::size_t n = 0;
+    for (const auto* nr : with) n = std::max(n, nr->second.series.size());
+    const auto* longest = *std::max_element(with.begin(), with.end(), [](const NamedRun* a, const NamedRun* b) {
+      return a->second.series.size() < b->second.series.size();
+    });
+    for (std::size_t k = 0; k < n; k += stride) {
+      std::vector<std::string> row{cell(longest->second.series[k].t)};
+      for (const auto* nr : with) {
+        const auto& se = nr->second.series;
+        row.push_back(k < se.size() ? cell(q.error ? se[k].e[q.joint] : se[k].u[q.joint]) : "NaN");
+      }
+      f.rows.push_back(row);
+    }
+    f.plot = "plot ";
+    for (std::size_t j = 0; j < with.size(); ++j)
+      f.plot += (j ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(j + 2) + " with lines lt " +
+                std::to_string(j + 1) + " title " + text_cell(with[j]->first);
+    page.figure(f);
+  }
+}
+
 std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
   Page page(dir, "sasmc: " + r.scenario);
   page.paragraph("Yao &amp; Tomizuka (1996), <i>Smooth Robust Adaptive Sliding Mode Control of Manipulators With "
@@ -122,6 +168,8 @@ std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
     page.heading("Control input (Fig. 9)");
     page.figure(f);
   }
+  page.heading("Time series of every controller");
+  time_series_figures(page, r.runs, "scenario " + sc + ", one run per controller", "");
   // Figs. 11–12: SASMC II from q(0) = q_d(0) + e0, ξ(0) = 0 by (17).
   for (const auto& c : r.setup->cases) {
     if (c.name != "SASMC II") continue;

@@ -8,7 +8,10 @@
 #include <set>
 #include <sstream>
 
+#include <toml++/toml.h>
+
 #include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/summary.hpp"
 #include "sasmc/analysis/sweep_table.hpp"
@@ -31,6 +34,55 @@ std::string stem(const std::string& m) {
   for (char c : m) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   while (!s.empty() && s.back() == '_') s.pop_back();
   return s;
+}
+
+// The sweep's definition at the top of the page (issue 15, item 5): name, base scenario, design,
+// seed, samples, and a table of the parameters and their ranges, read from the sweep file's text
+// kept in the store.
+void sweep_header(Page& page, const SweepTable& t, const std::string& store) {
+  std::string name = "(unnamed)", design = "random";
+  std::vector<std::vector<std::string>> rows;
+  try {
+    const toml::table root = toml::parse(t.info.sweep_text, store);
+    if (const auto v = root["sweep"]["name"].value<std::string>()) name = *v;
+    if (const auto v = root["sweep"]["design"].value<std::string>()) design = *v;
+    if (const auto* ps = root["parameter"].as_array())
+      for (const auto& e : *ps) {
+        const auto* p = e.as_table();
+        if (!p) continue;
+        auto num = [&](const char* k) {
+          const auto v = (*p)[k].value<double>();
+          return v ? g4(*v) : std::string();
+        };
+        const std::string dist = (*p)["distribution"].value<std::string>().value_or("fixed");
+        std::string range;
+        if (const auto* vs = (*p)["values"].as_array()) {
+          for (const auto& x : *vs) range += (range.empty() ? "" : ", ") + (x.value<double>() ? g4(*x.value<double>()) : std::string("?"));
+          range = "{" + range + "}";
+        } else if (dist == "fixed") {
+          range = num("value");
+        } else if (dist == "normal") {
+          range = "mean " + num("mean") + ", sd " + num("sd");
+        } else if (dist == "truncated_normal") {
+          range = "mean " + num("mean") + ", sd " + num("sd") + ", in [" + num("low") + ", " + num("high") + "]";
+        } else {
+          range = "[" + num("low") + ", " + num("high") + "]";
+        }
+        rows.push_back({(*p)["name"].value<std::string>().value_or("?"), dist, range});
+      }
+  } catch (const std::exception&) {
+    // The store's sweep text was valid when the sweep ran; a header we cannot parse stays short.
+  }
+  page.paragraph("Sweep \"" + html_escape(name) + "\" (store " + html_escape(store) + "): base scenario " +
+                 html_escape(t.info.base_path.empty() ? std::string("(not recorded in this store)") : t.info.base_path) +
+                 ", design " + html_escape(design) + ", seed " + std::to_string(t.info.seed) + ", " +
+                 std::to_string(t.samples.size()) + "/" + std::to_string(t.info.n_samples) + " samples, controllers " +
+                 html_escape([&] {
+                   std::string c;
+                   for (const auto& x : t.info.controllers) c += (c.empty() ? "" : ", ") + x;
+                   return c;
+                 }()) + ", sweep hash " + t.info.sweep_hash + ".");
+  if (!rows.empty()) page.table({"parameter", "distribution", "range"}, rows, "The sweep's parameters");
 }
 
 std::string xtics_of(const std::vector<std::string>& names) {
@@ -102,8 +154,9 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   const std::string what = "sweep " + t.info.sweep_hash + " (" + stores.front() + "), " + std::to_string(t.samples.size()) +
                            "/" + std::to_string(t.info.n_samples) + " samples, seed " + std::to_string(t.info.seed);
   Page page(dir, "sasmc sweep report: " + stores.front());
+  sweep_header(page, t, stores.front());
   page.paragraph("The " + html_escape(what) + ", status " + html_escape(t.info.status) + ", controllers " +
-                 std::to_string(cs.size()) + ". Distributions are over the runs with status ok; rates over every run.");
+                 std::to_string(cs.size()) + ". Distributions are over the runs that ran to the end (ok, failed_limit); rates over every run.");
 
   // Rates with Clopper–Pearson intervals.
   {
@@ -141,29 +194,35 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   for (const auto& m : metrics) {
     std::vector<std::vector<double>> cols;
     std::vector<std::string> names;
+    std::vector<std::string> tick;  // an empty box says why: the runs that did not run to the end
     for (const auto& c : cs) {
       names.push_back(c);
       cols.push_back(t.values.count(c) && t.values.at(c).count(m) ? column(t.values.at(c).at(m)) : std::vector<double>{});
+      const long n = t.runs.count(c) ? t.runs.at(c) : 0;
+      tick.push_back(cols.back().empty() ? c + " (none: diverged " + std::to_string(status_count(t, c, "diverged")) + "/" +
+                                               std::to_string(n) + ", failed " + std::to_string(status_count(t, c, "failed")) +
+                                               "/" + std::to_string(n) + ")"
+                                         : c);
     }
     const bool log_y = all_positive(cols);
     Figure b;
     b.enhanced = false;  // metric and check names carry _
     b.name = "box_" + stem(m);
     b.title = m + " per controller";
-    b.ylabel = m;
+    b.ylabel = m + " [" + metric_unit(m) + "]";
     b.caption = "Box plots of " + m + " per controller (box: quartiles, whiskers: 1.5 IQR, points: outliers); " + what + "." +
                 (log_y ? " Logarithmic axis." : "");
     b.columns = names;
     wide(b, cols);
     b.setup = "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
-              xtics_of(names) + (log_y ? "set logscale y\n" : "");
+              xtics_of(tick) + (log_y ? "set logscale y\n" : "");
     b.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i";
     page.figure(b);
     Figure e;
     e.enhanced = false;  // metric and check names carry _
     e.name = "ecdf_" + stem(m);
     e.title = "ECDF of " + m;
-    e.xlabel = m;
+    e.xlabel = m + " [" + metric_unit(m) + "]";
     e.ylabel = "fraction of runs <= x";
     e.caption = "Empirical distribution functions of " + m + " per controller; " + what + "." + (log_y ? " Logarithmic axis." : "");
     std::vector<std::vector<double>> ecols;
@@ -448,6 +507,22 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
                   ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
       page.figure(f);
+    }
+  }
+
+  // The nominal run (the base scenario, unchanged) of every controller, as time series.
+  if (!t.info.base_text.empty()) {
+    try {
+      const RunSetup setup = make_setup(parse_scenario(t.info.base_text, t.info.base_path));
+      SimOptions opt = setup.options;
+      opt.record = true;
+      std::vector<NamedRun> runs;
+      for (const auto& rc : setup.cases)
+        if (std::find(cs.begin(), cs.end(), rc.name) != cs.end()) runs.emplace_back(rc.name, run_case(setup, rc, opt));
+      page.heading("The nominal run of every controller");
+      time_series_figures(page, runs, "the nominal run (the base scenario " + t.info.base_path + " unchanged)", "nominal_");
+    } catch (const std::exception& e) {
+      page.paragraph("No nominal run: the base scenario kept in the store does not load here (" + html_escape(e.what()) + ").");
     }
   }
 

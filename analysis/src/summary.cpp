@@ -35,17 +35,6 @@ std::string g(double v) {
   return b;
 }
 
-// The unit of a store metric (the indices of 6-2).
-std::string metric_unit(const std::string& m) {
-  const std::string base = m.substr(0, m.find('['));
-  if (base == "L2_e" || base == "eM" || base == "eF" || base == "Lef") return "rad";
-  if (base == "Lu" || base == "Ldu") return "N*m";
-  if (base == "mp_hat_final") return "kg";
-  if (base == "xi_max") return "rad/s";
-  if (m.rfind("check.", 0) == 0) return m.size() > 7 && m.substr(m.rfind('.')) == ".verdict" ? "code" : "bound units";
-  return "-";
-}
-
 // b is a's SSMC counterpart: the same law without adaptation (6-4: SSMC I(i) of SASMC I, SSMC II of SASMC II).
 bool is_counterpart(const std::string& a, const std::string& b) {
   if (a.rfind("SASMC ", 0) != 0) return false;

@@ -14,7 +14,7 @@ namespace {
 
 bool logical_name(const std::string& k) {
   if (k == "dt_ctrl") return true;
-  for (const char* base : {"q_dot", "q_d", "q", "tau_meas", "tau", "u", "xi", "beta_hat_E", "z"}) {
+  for (const char* base : {"q_dot", "q_d_ddot", "q_d_dot", "q_d", "q", "tau_meas", "tau", "u", "xi", "beta_hat_E", "z"}) {
     const std::string b = base;
     if (k.size() > b.size() && k.compare(0, b.size(), b) == 0) {
       const std::string idx = k.substr(b.size());
@@ -64,7 +64,7 @@ ColumnMap load_column_map(const std::string& path) {
     }
     if (!logical_name(key))
       throw InputError(at(path, v, "columns." + key), "(unknown logical name)",
-                       "one of q, q_dot, tau, u, tau_meas, q_d, xi, beta_hat_E, z followed by 1, 2, ... or dt_ctrl, or ignored");
+                       "one of q, q_dot, tau, u, tau_meas, q_d, q_d_dot, q_d_ddot, xi, beta_hat_E, z followed by 1, 2, ... or dt_ctrl, or ignored");
     const auto s = v.value<std::string>();
     if (!s || s->empty()) throw InputError(at(path, v, "columns." + key), "(not a string)", "the log's header name as a string");
     if (!headers.insert(*s).second) throw InputError(at(path, v, "columns." + key), "\"" + *s + "\"", "each header once in the map");

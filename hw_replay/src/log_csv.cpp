@@ -47,7 +47,7 @@ ColumnMap ColumnMap::dfki() {
 
 LogReader::LogReader(const std::string& path, const std::vector<std::string>& columns, const ColumnMap& map,
                      bool skip_bad_rows)
-    : path_(path), buf_(kBuffer), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), step_q_(std::make_unique<LogQuantiles>(1e-9, 1e5)) {
+    : path_(path), buf_(std::make_unique_for_overwrite<char[]>(kBuffer)), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), step_q_(std::make_unique<LogQuantiles>(1e-9, 1e5)) {
   f_ = open_file(path.c_str(), "rb");
   if (!f_) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string_view head;
@@ -113,7 +113,7 @@ bool LogReader::read_line(std::string_view& out) {
   carry_.clear();
   while (true) {
     if (begin_ < end_) {
-      const char* p = buf_.data() + begin_;
+      const char* p = buf_.get() + begin_;
       const void* nl = std::memchr(p, '\n', end_ - begin_);
       if (nl) {
         const std::size_t len = static_cast<const char*>(nl) - p;
@@ -133,9 +133,9 @@ bool LogReader::read_line(std::string_view& out) {
       if (carry_.empty()) return false;
       fail(line_ + 1, "", "truncated last line (no newline at the end of the file): " + show(carry_));
     }
-    end_ = std::fread(buf_.data(), 1, buf_.size(), f_.get());
+    end_ = std::fread(buf_.get(), 1, kBuffer, f_.get());
     begin_ = 0;
-    if (end_ < buf_.size()) {
+    if (end_ < kBuffer) {
       if (std::ferror(f_.get())) fail(line_ + 1, "", "read error");
       eof_ = true;
     }

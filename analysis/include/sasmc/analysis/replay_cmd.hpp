@@ -35,6 +35,11 @@ struct ReplayCommandOptions {
   double window = 1.0;           // residual: LS window [s]
   double horizon = 1.0;          // resim: window length [s]
   double stride = 0.0;           // resim: between window starts (0: the horizon)
+  // Where the controller's q_d, q̇_d, q̈_d come from: log (columns q_d1.., q_d_dot1.., q_d_ddot1..;
+  // the derivatives by the Savitzky-Golay fit when absent), scenario (scara2: its [trajectory]),
+  // zero (q_d = 0), or auto: scara2 the scenario, dfki the log when it has q_d columns, else zero
+  // (said next to the torques). Issue 15, item 8.
+  std::string reference = "auto";
 };
 
 // 0 ok; 1 when Ω_β invariance fails or the replayed torques are not finite.

@@ -78,4 +78,11 @@ struct ReproduceReport {
 };
 std::string reproduce_report(const ReproduceReport& r, const std::string& dir);
 
+// Time series of one run per controller (runs with their series): e_1, e_2 and u_1, u_2 against
+// time, every controller in each figure (every `stride`-th sample). Used by the reproduction report
+// and, on the nominal run of the base scenario, by the sweep report (issue 15, item 5). `what`
+// names the run in the captions; `prefix` keeps the figure names apart.
+void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const std::string& what, const std::string& prefix,
+                         std::size_t stride = 10);
+
 }  // namespace sasmc::report

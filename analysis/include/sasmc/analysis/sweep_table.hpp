@@ -78,6 +78,20 @@ inline long chatter_count(const SweepTable& t, const std::string& controller, do
   return chatter;
 }
 
+// The unit of a store metric (the indices of 6-2, the estimate, the checks' fields).
+inline std::string metric_unit(const std::string& m) {
+  const std::string base = m.substr(0, m.find('['));
+  if (base == "L2_e" || base == "eM" || base == "eF" || base == "Lef") return "rad";
+  if (base == "Lu" || base == "Ldu") return "N*m";
+  if (base == "mp_hat_final") return "kg";
+  if (base == "xi_max") return "rad/s";
+  if (m.rfind("check.", 0) == 0) {
+    const std::string field = m.substr(m.rfind('.') + 1);
+    return field == "verdict" ? "code" : field == "tightness" ? "observed/bound" : "the bound's unit";
+  }
+  return "-";
+}
+
 inline std::vector<double> column(const std::map<long, double>& m) {
   std::vector<double> v;
   for (const auto& [i, x] : m) v.push_back(x);

@@ -70,7 +70,7 @@ class LogReader {
 
   std::string path_;
   File f_;  // owned: closed on every path, also when the constructor throws
-  std::vector<char> buf_;
+  std::unique_ptr<char[]> buf_;  // kBuffer bytes, not zeroed (fread fills what is read)
   std::size_t begin_ = 0, end_ = 0;
   bool eof_ = false;
   std::string carry_;  // a line that straddles two buffer fills
