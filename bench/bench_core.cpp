@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/source_dir.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/controller.hpp"
@@ -430,7 +431,7 @@ int main(int argc, char** argv) {
   };
 
   // The DFKI arm (model 3.0 file) with dfki_sasmc1, tracking a swing.
-  const DfkiArm dfki_truth = load_dfki_arm(std::string(SASMC_SOURCE_DIR) +
+  const DfkiArm dfki_truth = load_dfki_arm(sasmc::test::source_dir() +
                                            "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml");
   Plant<DfkiArm> dfki_plant;
   dfki_plant.model = dfki_truth;
@@ -519,7 +520,7 @@ int main(int argc, char** argv) {
 
   // scenarios/paper-experiment.toml: friction, 100 Hz torque-path mode, resolver, filtered
   // velocity, 12-bit DAC, saturation, noise; the scenario's own integrator (dopri5, 1e-9).
-  const RunSetup exp = make_setup(load_scenario(std::string(SASMC_SOURCE_DIR) + "/scenarios/paper-experiment.toml"));
+  const RunSetup exp = make_setup(load_scenario(sasmc::test::source_dir() + "/scenarios/paper-experiment.toml"));
   std::vector<Ctrl> exp_controllers;
   exp_controllers.reserve(exp.cases.size());
   for (const auto& c : exp.cases) exp_controllers.emplace_back(c.controller);
@@ -530,7 +531,39 @@ int main(int argc, char** argv) {
   // The experiment scenario's sensor model (noise, resolver, filtered velocity) at SASMC I's samples.
   benchmark::RegisterBenchmark("BM_Sensor", BM_Sensor, &exp.plant.effects.sensor, &inputs[p1], dt);
 
-  Sweep sweep = load_sweep(std::string(SASMC_SOURCE_DIR) + "/tests/sweeps/small.toml");
+  // Issue 16: a worst-case disturbance (rho = 1) asks q_d at every RK4 stage; with the shared
+  // reference table (the sweep's path) and with the trajectory evaluated at each call.
+  PaperSim worst = sim;
+  {
+    Disturbance<2> w;
+    w.kind = DisturbanceKind::worst_case;
+    w.rho = 1.0;
+    worst.plant.effects.disturbances = {w};
+    worst.trajectory.table = paper_reference(worst.options, true);
+  }
+  PaperSim worst_plain = worst;
+  worst_plain.trajectory.table.reset();
+  PaperSim sim_plain = sim;
+  sim_plain.trajectory.table.reset();
+  const std::size_t p2 = preset_index("SASMC II");
+  benchmark::RegisterBenchmark("BM_ClosedLoop10sWorstCase/SASMC II/table", BM_ClosedLoop10s, &worst, &controllers[p2])
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ClosedLoop10sWorstCase/SASMC II/no table", BM_ClosedLoop10s, &worst_plain,
+                               &controllers[p2])
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ClosedLoop10s/SASMC II/no table", BM_ClosedLoop10s, &sim_plain, &controllers[p2])
+      ->Unit(benchmark::kMillisecond);
+  // The issue's throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
+  // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
+  Sweep paper_sweep = load_sweep(sasmc::test::source_dir() + "/bench/sweeps/paper_sim_sasmc2.toml");
+  benchmark::RegisterBenchmark("BM_SweepPaperSimSasmc2", BM_SweepThroughput, &paper_sweep)
+      ->Arg(1)
+      ->Arg(2)
+      ->ArgName("threads")
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+
+  Sweep sweep = load_sweep(sasmc::test::source_dir() + "/tests/sweeps/small.toml");
   sweep.samples = 96;
   benchmark::RegisterBenchmark("BM_SweepThroughput", BM_SweepThroughput, &sweep)
       ->Arg(1)
@@ -551,7 +584,7 @@ int main(int argc, char** argv) {
 
   // Logs (hw_replay).
   const Controller<DfkiArm> dfki_ctrl(dfki_sasmc1(
-      load_dfki_arm(std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml"), 0.0));
+      load_dfki_arm(sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml"), 0.0));
   benchmark::RegisterBenchmark("BM_ReadLog", BM_ReadLog)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReplayLog", BM_ReplayLog, &dfki_ctrl)->Unit(benchmark::kMillisecond);
 

@@ -3,7 +3,12 @@ find_package(rapidcheck REQUIRED)
 find_package(SQLite3 REQUIRED)
 include(GoogleTest)
 
+# Only source_dir.cpp sees the absolute source path (source_dir.hpp), so that no other test file's
+# compile command depends on where the clone is: ccache hits in a clone at another path (issue 14).
+set_source_files_properties(source_dir.cpp PROPERTIES COMPILE_DEFINITIONS "SASMC_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+
 add_executable(sasmc_tests
+  source_dir.cpp
   test_scara.cpp
   test_compensator.cpp
   test_robust_term.cpp
@@ -23,17 +28,16 @@ add_executable(sasmc_tests
   test_dfki_arm.cpp
   test_log_csv.cpp
   test_replay.cpp
-  test_replay_model.cpp)
+  test_replay_model.cpp
+  test_reference_table.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
-target_compile_definitions(sasmc_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The sweep engine's tests alone: the ThreadSanitizer step of .ci/run builds only this binary
 # (the whole sasmc_tests under TSan took most of CI's time), not registered with ctest.
-add_executable(sasmc_sweep_tests test_sweep.cpp)
+add_executable(sasmc_sweep_tests test_sweep.cpp source_dir.cpp)
 target_link_libraries(sasmc_sweep_tests PRIVATE sasmc::analysis SQLite::SQLite3 GTest::gtest GTest::gtest_main sasmc::warnings)
-target_compile_definitions(sasmc_sweep_tests PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # A binary of its own: it replaces the global operator new to count allocations.
 add_executable(sasmc_no_alloc_tests test_no_alloc.cpp)

@@ -32,6 +32,12 @@ grep -q "base scenario .*paper-sim.toml" "$work/trend/index.html" || { echo "no 
 grep -q "The sweep's parameters" "$work/trend/index.html" || { echo "no parameter table"; exit 1; }
 grep -q "\[0, 6\]" "$work/trend/index.html" || { echo "no payload range in the parameter table"; exit 1; }
 grep -q 'set ylabel "L2_e \[rad\]"' "$work/trend/data/box_L2_e.gp" || { echo "no unit on the box plot axis"; exit 1; }
+# Every numeric axis of every figure names its unit in brackets (categorical axes have no label).
+for gp in "$work"/trend/data/*.gp "$work"/repro/data/*.gp; do
+  if grep -E '^set [xy]label "[^"]' "$gp" | grep -vq '\['; then
+    echo "an axis without a unit in $gp:"; grep -E '^set [xy]label' "$gp"; exit 1
+  fi
+done
 grep -q '#0072B2' "$work/trend/data/box_L2_e.gp" || { echo "not the colour-blind-safe palette"; exit 1; }
 "$sasmc" sweep "$dir/gate_delay2_ac.toml" --db "$work/d2.db" --quiet >/dev/null
 "$sasmc" report --db "$work/d2.db" --out "$work/d2" > /dev/null

@@ -10,6 +10,7 @@
 
 #include "check_helpers.hpp"
 #include "generators.hpp"
+#include "source_dir.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/inertia_bounds.hpp"
@@ -21,7 +22,7 @@ namespace {
 using sasmc::testing::real_in;
 using sasmc::testing::vec_in;
 
-const std::string data_dir = std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/";
+const std::string data_dir = sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/";
 
 DfkiArm model_30() { return load_dfki_arm(data_dir + "design_C.0_model_3.0_parameters.yml"); }
 DfkiArm model_31() { return load_dfki_arm(data_dir + "design_C.0_model_3.1_parameters.yml"); }

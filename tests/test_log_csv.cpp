@@ -9,13 +9,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "source_dir.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/log_csv.hpp"
 
 namespace sasmc {
 namespace {
 
-const std::string src = SASMC_SOURCE_DIR;
+const std::string src = sasmc::test::source_dir();
 const std::string dfki = src + "/../shared/data/dfki_double_pendulum_sysid/";
 const std::vector<std::string> dfki_columns = {"q1", "q2", "q_dot1", "q_dot2", "tau1", "tau2", "tau_meas1", "tau_meas2"};
 

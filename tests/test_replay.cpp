@@ -3,6 +3,7 @@
 // projected estimate inside its box.
 #include <gtest/gtest.h>
 
+#include "source_dir.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/hw_replay/dfki_params.hpp"
@@ -15,7 +16,7 @@
 namespace sasmc {
 namespace {
 
-const std::string dfki = std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/";
+const std::string dfki = sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/";
 
 TEST(Replay, SimLogReplayIsBitExact) {
   const RunSetup s = paper_sim();

@@ -8,6 +8,7 @@
 #include <random>
 
 
+#include "source_dir.hpp"
 #include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/hw_replay/column_map_toml.hpp"
@@ -21,7 +22,7 @@
 namespace sasmc {
 namespace {
 
-const std::string dfki = std::string(SASMC_SOURCE_DIR) + "/../shared/data/dfki_double_pendulum_sysid/";
+const std::string dfki = sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/";
 
 // A degree-p polynomial is reproduced exactly (value, first and second derivative) by the
 // degree-p fit, on timestamps with ±40% jitter: the fit uses the true times.

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path source_dir{SASMC_SOURCE_DIR};
+const fs::path source_dir{sasmc::test::source_dir()};
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -5,13 +5,14 @@
 #include <cstring>
 #include <sstream>
 
+#include "source_dir.hpp"
 #include "sasmc/analysis/claims.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 
 using namespace sasmc;
 
 namespace {
-const std::string src = SASMC_SOURCE_DIR;
+const std::string src = sasmc::test::source_dir();
 CaseResults results(const std::vector<NamedRun>& runs) {
   CaseResults r;
   for (const auto& [name, run] : runs) r[name] = run.indices;

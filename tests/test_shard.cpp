@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "sasmc/analysis/merge.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -21,7 +22,7 @@ using namespace sasmc;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string src = SASMC_SOURCE_DIR;
+const std::string src = sasmc::test::source_dir();
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sasmc_test_shard_" + name);

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "source_dir.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
@@ -16,7 +17,7 @@ using namespace sasmc;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string src = SASMC_SOURCE_DIR;
+const std::string src = sasmc::test::source_dir();
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sasmc_test_sweep_" + name);

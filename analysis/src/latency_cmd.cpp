@@ -1,4 +1,5 @@
 #include "sasmc/analysis/latency_cmd.hpp"
+#include "sasmc/analysis/source_paths.hpp"
 
 #include <sched.h>
 #include <sys/mman.h>
@@ -24,10 +25,6 @@
 #include "sasmc/hw_replay/log_csv.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
-
-#ifndef SASMC_DFKI_DIR
-#define SASMC_DFKI_DIR "../shared/data/dfki_double_pendulum_sysid"
-#endif
 
 namespace sasmc {
 
@@ -409,7 +406,7 @@ int latency_command(const LatencyOptions& o, std::ostream& out) {
   }
   if (o.preset != "SASMC I" && o.preset != "SASMC I (DFKI)")
     throw InputError("--preset", "\"" + o.preset + "\"", "SASMC I (model dfki: dfki_sasmc1, the DFKI arm's SASMC I)");
-  const std::string params = o.dfki_params.empty() ? std::string(SASMC_DFKI_DIR) + "/design_C.0_model_3.0_parameters.yml" : o.dfki_params;
+  const std::string params = o.dfki_params.empty() ? default_dfki_dir() + "/design_C.0_model_3.0_parameters.yml" : o.dfki_params;
   const DfkiArm truth = load_dfki_arm(params);
   const Controller<DfkiArm> ctrl(dfki_sasmc1(truth));
   if (o.log.empty()) {

@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "sasmc/analysis/source_paths.hpp"
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
 #include "sasmc/analysis/latency_cmd.hpp"
@@ -28,9 +29,6 @@
 
 #ifndef SASMC_VERSION
 #define SASMC_VERSION "unknown"
-#endif
-#ifndef SASMC_SCENARIO_DIR
-#define SASMC_SCENARIO_DIR "scenarios"
 #endif
 
 namespace {
@@ -146,7 +144,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper-sim", "paper-experiment"}));
   sasmc::ReproduceOptions o;
   std::string stepper = "rk4", mode = "sampled";
-  std::string experiment_file = std::string(SASMC_SCENARIO_DIR) + "/paper-experiment.toml";
+  std::string experiment_file = sasmc::default_scenario_dir() + "/paper-experiment.toml";
   add_output_options(rep, o);
   rep->add_option("--scenario", experiment_file, "paper-experiment: the scenario file")->capture_default_str();
   auto* g = rep->add_option_group("paper-sim conventions", "Change one convention of 6-4 at a time (paper-sim only)");

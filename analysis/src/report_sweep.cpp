@@ -164,7 +164,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     f.enhanced = false;  // metric and check names carry _
     f.name = "rates";
     f.title = "Divergence, failure and chattering rates";
-    f.ylabel = "rate";
+    f.ylabel = "rate [fraction of runs]";
     f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " +
                 g4(o.chatter_threshold) + " N m), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
     f.columns = {"controller", "diverged", "lo", "hi", "failed", "lo", "hi", "chatter", "lo", "hi", "runs"};
@@ -223,7 +223,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     e.name = "ecdf_" + stem(m);
     e.title = "ECDF of " + m;
     e.xlabel = m + " [" + metric_unit(m) + "]";
-    e.ylabel = "fraction of runs <= x";
+    e.ylabel = "fraction of runs <= x [1]";
     e.caption = "Empirical distribution functions of " + m + " per controller; " + what + "." + (log_y ? " Logarithmic axis." : "");
     std::vector<std::vector<double>> ecols;
     for (std::size_t i = 0; i < cols.size(); ++i) {
@@ -268,7 +268,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.enhanced = false;  // metric and check names carry _
       f.name = "ratio_" + stem(m);
       f.title = m + " of each controller / " + cs.front() + ", paired by sample";
-      f.ylabel = "ratio";
+      f.ylabel = "ratio [1]";
       f.caption = "Distribution of the paired ratio " + m + "(controller) / " + m + "(" + cs.front() +
                   ") over the samples both ran ok (the line: 1, equal); " + what + ".";
       f.columns = names;
@@ -290,7 +290,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.enhanced = false;  // check names carry _
       f.name = outside ? "check_fails_outside" : "check_violations";
       f.title = outside ? "Bound fails where the check does not apply" : "Violations where the check applies";
-      f.ylabel = "rate";
+      f.ylabel = "rate [fraction of runs]";
       f.caption = std::string(outside ? "Per check the fraction of runs outside its assumptions (sampled data, an assumption "
                                         "broken) in which the bound fails anyway"
                                       : "Per check the fraction of runs inside its assumptions in which it is violated") +
@@ -354,8 +354,8 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.enhanced = false;  // metric and check names carry _
       f.name = std::string("tightness_") + ci.name;
       f.title = std::string("Tightness of ") + ci.name;
-      f.xlabel = "observed / bound";
-      f.ylabel = "runs";
+      f.xlabel = "observed / bound [1]";
+      f.ylabel = "runs [count]";
       f.caption = std::string("Histogram of the tightness observed/bound of check ") + ci.name + " (" + ci.source +
                   ") per controller; above 1 the bound is exceeded; " + what + ".";
       f.columns = {"bin_centre"};
@@ -390,7 +390,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.enhanced = false;  // metric and check names carry _
       f.name = "sensitivity_" + stem(m);
       f.title = "Rank correlation of " + m + " with each parameter";
-      f.ylabel = "Spearman rho";
+      f.ylabel = "Spearman rho [1]";
       f.caption = "Spearman rank correlation between " + m + " and each varied parameter, per controller (NaN when "
                   "constant or fewer than 10 runs); " + what + ".";
       f.columns = {"parameter"};
@@ -436,8 +436,8 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       s.enhanced = false;  // metric and check names carry _
       s.name = "scatter_" + stem(m);
       s.title = m + " against " + ps[best_p];
-      s.xlabel = ps[best_p];
-      s.ylabel = m;
+      s.xlabel = ps[best_p] + " [" + parameter_unit(ps[best_p]) + "]";
+      s.ylabel = m + " [" + metric_unit(m) + "]";
       s.caption = m + " of every ok run against " + ps[best_p] + ", the parameter with the largest |Spearman rho| " +
                   (best >= 0 ? "(" + g4(best) + ")" : "(none computable; the first)") + "; " + what + ".";
       std::vector<std::vector<double>> sc;
@@ -478,8 +478,8 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.enhanced = false;  // metric and check names carry _
       f.name = "trend_" + stem(m);
       f.title = "Median of " + m + " across runs";
-      f.xlabel = "run (oldest first)";
-      f.ylabel = m;
+      f.xlabel = "run (oldest first) [index]";
+      f.ylabel = "median " + m + " [" + metric_unit(m) + "]";
       f.caption = "Per controller the median of " + m + " in each run, with its bootstrap " + g4(100 * o.level) +
                   "% interval, oldest run first (the table above names them); newest: " + what + ".";
       f.columns = {"run"};

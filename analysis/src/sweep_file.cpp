@@ -211,6 +211,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     throw InputError(path + ":" + std::to_string(line_of(*t.get("base"))) + ": sweep.base", "\"" + base + "\"",
                      std::string("a valid scenario file (") + e.what() + ")");
   }
+  // The reference on the base grid, once for every sample (issue 16); with the RK4 stage times, as
+  // a swept rho adds a worst-case term.
+  s.reference = paper_reference(s.base.sim, s.base.sim.integrator.stepper == StepperKind::rk4);
   if (const auto* d = t.get("design")) {
     static const std::map<std::string, Design> m = {{"random", Design::random}, {"lhs", Design::lhs},
                                                     {"sobol", Design::sobol}, {"grid", Design::grid}};
@@ -443,7 +446,7 @@ RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values)
     else if (k == "friction_scale") { require_nonnegative(field, v); sc.effects.friction.F_v *= v; sc.effects.friction.F_c *= v; }
     else if (k == "velocity_cutoff_hz") { require_positive(field, v); sc.effects.sensor.velocity_cutoff_hz = v; }
   }
-  RunSetup setup = make_setup(sc);
+  RunSetup setup = make_setup(sc, s.reference);
   // Design changes reach the controllers: rebuild each from its preset with the sample's design,
   // keeping the scenario's overrides of h_f and of the initial estimate only when not swept.
   if (redo_controllers) {

@@ -12,11 +12,30 @@ RunSetup paper_sim(const ScaraDesign& design, double true_payload) {
   s.q0 = d0.q_d;          // zero initial error (6-2)
   s.q0_dot = d0.q_d_dot;
   s.options = SimOptions{};  // ΔT = 1 ms, T_f = 10 s, delay 1, rk4 one step per sample
+  s.trajectory.table = paper_reference(s.options, reference_needs_stages(s.plant.effects, s.options));
   for (const auto& name : paper_sim_cases()) s.cases.push_back({name, scara_preset(name, GainSet::simulation, design)});
   return s;
 }
 
-RunSetup make_setup(const Scenario& sc) {
+std::shared_ptr<const PaperReference> paper_reference(const SimOptions& o, bool stages) {
+  // No table for a grid the loop will refuse (simulate() says why) or one too large to keep: at
+  // most 2^18 slots (about 31 MB; the paper's 10 s at 1 ms with stages take 20,002).
+  if (!(o.dt > 0.0 && o.T_f > 0.0 && o.integrator.substeps >= 1)) return nullptr;
+  const double slots = 2.0 * o.integrator.substeps * (o.T_f / o.dt) + 2.0;
+  if (!(slots <= 262144.0)) return nullptr;
+  const auto exact = [](double t) { return PaperTrajectory::exact(t); };
+  return std::make_shared<const PaperReference>(exact, o.dt, o.samples(), o.integrator.substeps, stages);
+}
+
+bool reference_needs_stages(const PlantEffects<2>& fx, const SimOptions& o) {
+  if (o.integrator.stepper != StepperKind::rk4) return false;  // adaptive steps: other times each run
+  if (o.mode == LoopMode::continuous) return true;              // the controller runs in every stage
+  for (const auto& d : fx.disturbances)
+    if (d.kind == DisturbanceKind::worst_case) return true;    // ξ(t) in every stage
+  return false;
+}
+
+RunSetup make_setup(const Scenario& sc, std::shared_ptr<const PaperReference> shared) {
   RunSetup s;
   s.name = sc.name;
   s.design = sc.design;
@@ -27,6 +46,10 @@ RunSetup make_setup(const Scenario& sc) {
   s.q0 = d0.q_d + sc.e0;
   s.q0_dot = d0.q_d_dot + sc.e0_dot;
   s.options = sc.sim;
+  const bool stages = reference_needs_stages(s.plant.effects, s.options);
+  const bool fits = shared && shared->dt() == s.options.dt && shared->samples() == s.options.samples() &&
+                    shared->substeps() == s.options.integrator.substeps && (shared->stages() || !stages);
+  s.trajectory.table = fits ? std::move(shared) : paper_reference(s.options, stages);
   for (const auto& c : sc.controllers) s.cases.push_back({c.name, c.params});
   return s;
 }

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,6 +59,8 @@ struct Sweep {
     int line = 0;
   };
   std::vector<Limit> limits;
+  // q_d on the base scenario's grid, shared read-only by every sample (paper_sim.hpp).
+  std::shared_ptr<const PaperReference> reference;
 };
 
 // The parameters a sweep may vary, with what each sets:

@@ -92,6 +92,16 @@ inline std::string metric_unit(const std::string& m) {
   return "-";
 }
 
+// The unit of a sweep parameter (sweep_parameter_names()), for axis labels.
+inline std::string parameter_unit(const std::string& p) {
+  if (p == "payload" || p == "m_p_hat0") return "kg";
+  if (p == "h_f") return "N*m";
+  if (p == "noise_std") return "rad";
+  if (p == "omega_f") return "rad/s";
+  if (p == "velocity_cutoff_hz") return "Hz";
+  return "1";  // rho, zeta_f, friction_scale: dimensionless
+}
+
 inline std::vector<double> column(const std::map<long, double>& m) {
   std::vector<double> v;
   for (const auto& [i, x] : m) v.push_back(x);

@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
+#include "sasmc/core/reference_table.hpp"
 #include "sasmc/core/types.hpp"
 
 namespace sasmc {
@@ -19,7 +21,17 @@ struct Desired {
 //        q_d2 = 1.2716 − 0.4851 e^{−5t} − cos(1.25 π t − 0.666)   [rad], t in [0, 10] s.
 struct PaperTrajectory {
   static constexpr int n = 2;
+  // Optional: the values on a run's time grid, computed once by exact() and shared by the runs of
+  // a sweep (reference_table.hpp); a time not in it is computed. The same bits either way.
+  std::shared_ptr<const ReferenceTable<Desired<2>>> table;
+
   Desired<2> operator()(double t) const noexcept {
+    if (table)
+      if (const Desired<2>* d = table->find(t)) return *d;
+    return exact(t);
+  }
+
+  static Desired<2> exact(double t) noexcept {
     constexpr double pi = std::numbers::pi;
     constexpr double w1 = pi, w2 = 1.25 * pi;
     const double ex = std::exp(-5.0 * t);

@@ -6,6 +6,7 @@
 // the same code.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ using PaperSim = RunSetup;
 using PaperSimCase = RunCase;
 
 RunSetup paper_sim(const ScaraDesign& design = {}, double true_payload = 0.0);
-RunSetup make_setup(const Scenario& s);
+
+// The paper trajectory's values on the grid of `o` (issue 16): the sample times, and the RK4 stage
+// times when `stages` (a worst-case disturbance or the continuous loop asks for them). Shared
+// read-only by the runs on that grid; a run gives the same bits with it as without it.
+using PaperReference = ReferenceTable<Desired<2>>;
+std::shared_ptr<const PaperReference> paper_reference(const SimOptions& o, bool stages);
+// Whether runs of `s` on options `o` ask for q_d at the RK4 stage times.
+bool reference_needs_stages(const PlantEffects<2>& fx, const SimOptions& o);
+
+// A scenario's set-up. `shared` (a sweep's table for its base grid) is used when it fits the
+// scenario's grid; otherwise the set-up gets its own table.
+RunSetup make_setup(const Scenario& s, std::shared_ptr<const PaperReference> shared = nullptr);
 
 }  // namespace sasmc
