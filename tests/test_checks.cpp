@@ -290,6 +290,65 @@ TEST(Checks, ContinuousModificationConditions) {
   const auto w = b.run(p);
   expect_fails_outside(get(w, "condition_iv_37"), "outside Ω_βE");
   expect_fails_outside(get(w, "condition_ii"), "outside Ω_βE");
+  // (41) outside its assumptions (issue 17, a finding rather than a failure): ξ(0) ≠ 0 puts
+  // V_s(0) = ½ ξ(0)ᵀ M ξ(0) into V_a, which the bound's V_a0 = ½ β̃(0)ᵀ Γ⁻¹ β̃(0) leaves out, yet the
+  // bound cannot fail on these runs: V_amax = max{V_a0, α5/λ_Va} is set by α5/λ_Va, and with
+  // ξ(0) = (3, −3) the margin is still 122 kg (75 kg at ξ(0) = (20, −20), where the run diverges;
+  // with α5 stated as 0 it still holds, as m̂_p only falls towards the true 0). Recorded so that a
+  // sharper (41) shows here.
+  auto q = p;
+  const auto d0 = b.traj(0.0);
+  q.z0 = Vec<2>(-d0.q_d_dot[0] + 3.0, -d0.q_d_dot[1] - 3.0);  // ξ(0) = (3, −3)
+  const auto loose = Base().run(q);
+  EXPECT_EQ(get(loose, "bound_41").verdict, Verdict::not_applicable);
+  EXPECT_NE(get(loose, "bound_41").reason.find("ξ(0) ≠ 0"), std::string::npos);
+  EXPECT_GT(get(loose, "bound_41").min_margin, 100.0);
+}
+
+// (37)'s constants are Appendix 2's, (50)-(52): k'_β = (γ_β − α6) λmin²(Γ_w) and
+// k''_β = max{γ_β² δ_β² / (4 α6), (γ_β − α6)(2 δ_β + ε3)²} for any 0 < α6 < γ_β; the checks use the
+// member α6 = 3 γ_β / 4 (tests/test_adaptation.cpp, ConditionIvAppendix2, checks (37) for all of them).
+TEST(Checks, ConditionIvConstantsAreAppendix2sFamily) {
+  for (const double gamma_beta : {0.5, 10.0, 300.0}) {
+    auto p = preset("SASMC I");
+    use_continuous_modification(p, ScaraDesign{}, gamma_beta);
+    const auto& a = p.adaptation;
+    const auto K = checks::theorem_constants(p, inertia_bounds(Scara2::with_payload(0.0)));
+    const double alpha6 = 0.75 * gamma_beta;
+    Eigen::SelfAdjointEigenSolver<Mat<1, 1>> es(a.Gamma_w);
+    const double lmin = es.eigenvalues()[0];
+    const double k1 = (gamma_beta - alpha6) * lmin * lmin;  // (52)
+    const double k2 = std::max(gamma_beta * gamma_beta * a.delta_beta * a.delta_beta / (4.0 * alpha6),
+                               (gamma_beta - alpha6) * std::pow(2.0 * a.delta_beta + a.epsilon3, 2));  // (50), (52)
+    EXPECT_NEAR(K.k_beta_p, k1, 1e-12 * k1) << "gamma_beta " << gamma_beta;
+    EXPECT_NEAR(K.k_beta_pp, k2, 1e-12 * k2) << "gamma_beta " << gamma_beta;
+  }
+}
+
+// Remark 8: a payload step changes β and M at t_step. The bounds that integrate from t = 0 with a
+// constant β are "not applicable" across it, naming the step; the pointwise inequalities, which use
+// the plant of each instant, still apply and hold.
+TEST(Checks, PayloadStepMakesConstantBetaBoundsNotApplicable) {
+  Base b;
+  b.plant.effects.payload_step = PayloadStep{1.0, 3.0};
+  const auto r = b.run(preset("SSMC I(i)"));
+  for (const char* name : {"theorem2_19"}) {
+    EXPECT_EQ(get(r, name).verdict, Verdict::not_applicable) << name;
+    EXPECT_NE(get(r, name).reason.find("β changes at t = 1 s (payload step, Remark 8)"), std::string::npos)
+        << name << ": " << get(r, name).reason;
+  }
+  expect_holds(get(r, "lyapunov_20"));
+  auto p = preset("SASMC I");
+  use_continuous_modification(p, ScaraDesign{}, 10.0);
+  const auto c = b.run(p);
+  for (const char* name : {"theorem5_43", "bound_41"}) {
+    EXPECT_EQ(get(c, name).verdict, Verdict::not_applicable) << name;
+    EXPECT_NE(get(c, name).reason.find("Remark 8"), std::string::npos) << name << ": " << get(c, name).reason;
+  }
+  expect_holds(get(c, "theorem5_44"));
+  // Without the step the same runs apply their bounds.
+  Base none;
+  expect_holds(get(none.run(preset("SSMC I(i)")), "theorem2_19"));
 }
 
 // Theorem 5 (43) needs ξ(0) = 0; (44) needs f̃ = 0.

@@ -4,7 +4,8 @@ namespace sasmc::checks {
 
 const std::vector<CheckInfo>& check_catalogue() {
   static const std::vector<CheckInfo> c = {
-      {"property1", "Property 1", "k' I <= M(q(t)) <= k'' I along the run, k', k'' of the true plant over all q"},
+      {"property1", "Property 1", "k' I <= M(q(t)) <= k'' I along the run, k', k'' of the true plant over all q (holds by construction when k', k'' "
+       "are computed from the same model; it fails only for stated k', k'' (--k-prime) or a broken model)"},
       {"property2", "Property 2", "Ṁ − 2C skew-symmetric: max |(N + Nᵀ)_ij| / scale <= 1e-7 (Ṁ by central difference)"},
       {"property3", "Property 3, (2)", "Y β = M q̈_r + C q̇_r + G + F_f at the run's q, q̇, q̇_r, q̈_r"},
       {"assumption_3", "(3)", "‖f̃(t)‖ <= h_f: the disturbance bound the robust term is designed for"},

@@ -4,8 +4,8 @@
 //   (15)        ‖ξ(t)‖ ≤ (sqrt(2 V_s0/k') + c2) e^{−c1 t} − c2
 //   (19), (23), (43), Remark 9: ‖ξ(t)‖² ≤ a_V e^{−λ_V t} V_s0 + a_φ I(t),  λ_V = 2 λmin(K_ξ)/k''
 //               I(t) = ∫_0^t e^{−λ_V (t−ν)} φ(ν) dν, closed form for φ = φ0 e^{−λ_φ t} (25)
-//   (37)        k'_β, k''_β of the continuous modification (42) (derived here: the paper's Appendix 2
-//               is not in the text we have; see proofs_checks/README.md)
+//   (37)        k'_β, k''_β of the continuous modification (42): Appendix 2, (50)-(52), the member
+//               α6 = 3 γ_β / 4 of its family (proofs_checks/README.md)
 //   (38)-(41)   α5, λ_Va, V_amax and the ‖β̃_E‖ bound.
 #pragma once
 
@@ -91,9 +91,9 @@ TheoremConstants theorem_constants(const ControllerParams<Model, Nc>& p, const I
   c.lambda_max_Gamma = lambda_max<Model::kE>(a.Gamma);
   c.lambda_min_Gamma = lambda_min<Model::kE>(a.Gamma);
   if (a.kind == AdaptationKind::continuous_modification) {
-    // (37) for (42), derived: with w = Γ_w(β̂_E − β_a), r = ‖w‖ and the true β_E inside Ω_βE,
-    // β̃_Eᵀ l_β >= γ_β s(r) r (r − δ_β) >= 0 and ‖β̃_E‖ <= (r + δ_β)/λmin(Γ_w); this gives (37) with
-    // k'_β = γ_β λmin(Γ_w)²/4 and k''_β = γ_β (2 δ_β + ε3)²/4.
+    // (37) for (42), Appendix 2 (50)-(52): k'_β = (γ_β − α6) λmin²(Γ_w),
+    // k''_β = max{γ_β² δ_β²/(4 α6), (γ_β − α6)(2 δ_β + ε3)²}, 0 < α6 < γ_β; here α6 = 3 γ_β/4:
+    // k'_β = γ_β λmin(Γ_w)²/4 and k''_β = γ_β (2 δ_β + ε3)²/4 (the max's second term is the larger).
     const double sw = lambda_min<Model::kE>(a.Gamma_w);
     c.k_beta_p = a.gamma_beta * sw * sw / 4.0;
     c.k_beta_pp = a.gamma_beta * std::pow(2.0 * a.delta_beta + a.epsilon3, 2) / 4.0;

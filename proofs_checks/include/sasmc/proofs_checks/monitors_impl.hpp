@@ -176,6 +176,12 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   if (adaptive && (!detail::beta_E_in_Omega<Model>(P.adaptation, m0.beta()) ||
                    !detail::beta_E_in_Omega<Model>(P.adaptation, m1.beta())))
     beta_outside = "the true β_E is outside Ω_βE";
+  // Remark 8: a payload step changes β (and M) at t_step. The bounds that integrate from t = 0 with a
+  // constant β (the envelopes and balls from V_s0 or V_a0, Theorem 4's V_a and limits, (41)) do not
+  // apply across it; the pointwise inequalities, which use the plant of each instant, still do.
+  std::string beta_step_why;
+  if (std::isfinite(t_step) && t_step <= t_end)
+    beta_step_why = "β changes at t = " + fmt(t_step) + " s (payload step, Remark 8)";
   if (run.status != RunStatus::ok)
     status_why = std::string("run ended ") + sasmc::to_string(run.status) + " at t = " + fmt(run.t_end) + " s";
 
@@ -287,7 +293,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     // The discrete sliding band is in the bound; an integration error within it does not disqualify.
     std::string integ_why = sampled_why;
     if (continuous && !ctx.integration_why.empty() && int_err <= 0.05 * max_xi + 2.0 * delta_num) integ_why.clear();
-    const std::vector<std::string> needs = {integ_why, elastic_why, f_exceeds, ybeta_exceeds};
+    const std::vector<std::string> needs = {integ_why, elastic_why, f_exceeds, ybeta_exceeds, beta_step_why};
     {
       auto tr = track(ctx.options.dt);
       double t_obs = std::numeric_limits<double>::quiet_NaN();
@@ -322,6 +328,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     needs.push_back(elastic_why);
     needs.push_back(f_exceeds);
     needs.push_back(ybeta_exceeds);
+    needs.push_back(beta_step_why);
     finish(start(name), tr, needs, "rad/s");
   };
   // Pointwise Lyapunov inequality V̇_s <= −λ_V V_s + c φ(t) ((20) for (18), its analogue for (22)).
@@ -426,7 +433,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     const double Va0 = V_a_of(obs.front());
     auto tv = track(1e-6 * Va0 + 1e-12);
     for (const auto& o : obs) tv.add(o.t, Va0 - V_a_of(o), V_a_of(o), Va0);
-    finish(start("theorem4_Va"), tv, {sampled_why, elastic_why, f_nonzero}, "J");
+    finish(start("theorem4_Va"), tv, {sampled_why, elastic_why, f_nonzero, beta_step_why}, "J");
   }
   // PE (28) of the desired trajectory: λmin of ∫_t^{t+T} Y_Eᵀ Y_E(q_d, q̇_d, q̇_d, q̈_d) dν over windows.
   double pe_min = std::numeric_limits<double>::quiet_NaN();
@@ -470,7 +477,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     if (b0 > 0.0 && pe_min > 0.0) ratio = std::max(ratio, obs.back().beta_tilde_E.norm() / b0);
     auto tr = track(0.0);
     tr.add(t_end, mo.convergence_ratio - ratio, ratio, mo.convergence_ratio);
-    finish(start("theorem4_convergence"), tr, {sampled_why, elastic_why, f_nonzero}, "ratio");
+    finish(start("theorem4_convergence"), tr, {sampled_why, elastic_why, f_nonzero, beta_step_why}, "ratio");
   }
   // Ω_β invariance under (35)/(36): β̂_E in the closed box.
   if (ak != AdaptationKind::projection) {
@@ -523,7 +530,8 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
       const double b41 = K.beta_tilde_bound_41(Va0);
       auto tb = track(1e-6 * b41);
       for (const auto& o : obs) tb.add(o.t, b41 - o.beta_tilde_E.norm(), o.beta_tilde_E.norm(), b41);
-      finish(start("bound_41"), tb, {sampled_why, elastic_why, f_exceeds, xi0_nonzero, beta_outside}, "β units");
+      finish(start("bound_41"), tb, {sampled_why, elastic_why, f_exceeds, xi0_nonzero, beta_outside, beta_step_why},
+             "β units");
     }
   }
   // Theorem 5 (43), (44) and Remark 9.
