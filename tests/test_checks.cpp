@@ -338,6 +338,12 @@ TEST(Checks, PayloadStepMakesConstantBetaBoundsNotApplicable) {
         << name << ": " << get(r, name).reason;
   }
   expect_holds(get(r, "lyapunov_20"));
+  // What Remark 8 does promise: the ball restarted from the state after the step holds ...
+  expect_holds(get(r, "remark8_restart"));
+  EXPECT_NE(get(r, "remark8_restart").note.find("t = 1 s"), std::string::npos) << get(r, "remark8_restart").note;
+  // Not yet shown to fail: the restart absorbs whatever state the step finds (with a worst-case
+  // disturbance of 2 h_f its margin is 0.30 rad/s, with two samples of delay in the sampled loop 0.43),
+  // so this is recorded as a check without a failing case (issue 17's mutation table is to find one).
   auto p = preset("SASMC I");
   use_continuous_modification(p, ScaraDesign{}, 10.0);
   const auto c = b.run(p);
@@ -346,9 +352,12 @@ TEST(Checks, PayloadStepMakesConstantBetaBoundsNotApplicable) {
     EXPECT_NE(get(c, name).reason.find("Remark 8"), std::string::npos) << name << ": " << get(c, name).reason;
   }
   expect_holds(get(c, "theorem5_44"));
-  // Without the step the same runs apply their bounds.
+  expect_holds(get(c, "remark8_restart"));
+  // Without the step the same runs apply their bounds, and Remark 8's restart has nothing to say.
   Base none;
-  expect_holds(get(none.run(preset("SSMC I(i)")), "theorem2_19"));
+  const auto n0 = none.run(preset("SSMC I(i)"));
+  expect_holds(get(n0, "theorem2_19"));
+  EXPECT_TRUE(get(n0, "remark8_restart").structural);
 }
 
 // Theorem 5 (43) needs ξ(0) = 0; (44) needs f̃ = 0.
@@ -410,7 +419,7 @@ TEST(Checks, CatalogueCoversTheoremMap) {
   for (const char* name : {"property1", "property2", "property3", "theorem1_13", "theorem1_15", "corollary1_17",
                            "theorem2_19", "theorem3_23", "pointwise_24", "remark2_25", "remark3", "theorem4_31",
                            "pe_28", "omega_beta_36", "condition_i", "condition_ii", "condition_iv_37", "bound_41",
-                           "theorem5_43", "theorem5_44", "remark9_consistent", "remark9_literal"})
+                           "theorem5_43", "theorem5_44", "remark8_restart", "remark9_consistent", "remark9_literal"})
     EXPECT_NE(checks::find_check(name), nullptr) << name;
   Base b;
   const auto r = b.run(preset("SASMC II"));

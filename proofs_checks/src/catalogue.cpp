@@ -32,6 +32,9 @@ const std::vector<CheckInfo>& check_catalogue() {
       {"bound_41", "(41)", "‖β̃_E(t)‖ <= sqrt(2 V_amax λmax(Γ)) for (42)"},
       {"theorem5_43", "Theorem 5, (43)", "ξ(0) = 0: ‖ξ‖² <= (1/(2k'α1)) ∫ e^{−λ_V (t−ν)} φ dν (32) + (34)"},
       {"theorem5_44", "Theorem 5, (44)", "f̃ = 0: V̇_a <= −ξᵀ K_ξ ξ pointwise"},
+      {"remark8_restart", "Remark 8",
+       "after a payload step at t_s, the ξ-ball restarted from the state there: ‖ξ‖² <= (2/k') e^{−λ_V (t−t_s)} "
+       "V_s(t_s) + a_φ ∫_{t_s}^t e^{−λ_V (t−ν)} φ dν for (18)/(22)"},
       {"remark9_consistent", "Remark 9 (consistent reading)", "ξ(0) = 0: ‖ξ‖² <= (2/k')(1 + ε2) ∫ e^{−λ_V (t−ν)} φ dν (22) + (34)"},
       {"remark9_literal", "Remark 9 (literal reading)", "ξ(0) = 0: ‖ξ‖² <= (1 + ε2) ∫ e^{−λ_V (t−ν)} φ dν (22) + (34)"},
   };

@@ -382,6 +382,37 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   else if (K.phi.lambda_phi <= 0.0) structural("remark2_25", "φ is constant (λ_φ = 0): Remark 2 needs φ(t) → 0");
   else xi_ball("remark2_25", 2.0 / kp, sm1 ? K.a_phi_smoothing1() : K.a_phi_smoothing2(), {});
 
+  // Remark 8: with β changing at a payload step, what still holds is the smoothed laws' ξ-ball
+  // restarted from the state after the step (the comparison argument of (19), (23), (43) from t_s):
+  // ‖ξ(t)‖² <= (2/k') e^{−λ_V (t − t_s)} V_s(t_s) + a_φ ∫_{t_s}^t e^{−λ_V (t − ν)} φ(ν) dν, t >= t_s,
+  // t_s the first sample at or after the step (V_s with the new M).
+  if (!(sm1 || sm2)) {
+    structural("remark8_restart", "the law is " + law_name + ", not a smoothed law (18)/(22)");
+  } else if (beta_step_why.empty()) {
+    structural("remark8_restart", std::isfinite(t_step) ? "the run ends (t = " + fmt(t_end) + " s) before the payload step at t = " +
+                                                              fmt(t_step) + " s"
+                                                        : std::string("no payload step in the run (Remark 8 is about a changing β)"));
+  } else {
+    std::size_t i_s = 0;
+    while (i_s < Ns && obs[i_s].t < t_step) ++i_s;
+    auto tr = track(1e-6 * max_xi + 1e-12 + 2.0 * int_err);
+    if (i_s < Ns) {
+      const double t_s = obs[i_s].t, V_s_ts = obs[i_s].V_s;
+      const BoundaryLayer phi_s{K.phi(t_s), K.phi.lambda_phi};  // φ(t_s + u) = φ(t_s) e^{−λ_φ u}
+      const double a_phi = sm1 ? K.a_phi_smoothing1() : K.a_phi_smoothing2();
+      for (std::size_t i = i_s; i < Ns; ++i) {
+        const auto& o = obs[i];
+        const double u = o.t - t_s;
+        const double b2 = (2.0 / kp) * std::exp(-K.lambda_V * u) * V_s_ts + a_phi * phi_integral(K.lambda_V, phi_s, u);
+        const double b = std::sqrt(std::max(b2, 0.0));
+        tr.add(o.t, b - o.xi.norm(), o.xi.norm(), b);
+      }
+    }
+    finish(start("remark8_restart"), tr, {sampled_why, elastic_why, f_exceeds, ybeta_exceeds}, "rad/s");
+    results.back().note += (results.back().note.empty() ? "" : "; ") + std::string("restarted at the payload step, t = ") +
+                           fmt(t_step) + " s";
+  }
+
   // Remark 3: zero steady-state e under a constant disturbance, G_ξ^{-1}(s) = s/(s² + k_p s + k_i).
   {
     const auto& cz = P.compensator;
