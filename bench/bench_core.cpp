@@ -555,22 +555,21 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond);
   // The throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
   // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
-  Sweep paper_sweep = load_sweep(sasmc::test::source_dir() + "/bench/sweeps/paper_sim_sasmc2.toml");
-  benchmark::RegisterBenchmark("BM_SweepPaperSimSasmc2", BM_SweepThroughput, &paper_sweep)
-      ->Arg(1)
-      ->Arg(2)
-      ->ArgName("threads")
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  // A sweep on 1 and 2 threads, wall time.
+  auto register_sweep = [](const char* name, const Sweep* sw) {
+    benchmark::RegisterBenchmark(name, BM_SweepThroughput, sw)
+        ->Arg(1)
+        ->Arg(2)
+        ->ArgName("threads")
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  };
+  const Sweep paper_sweep = load_sweep(sasmc::test::source_dir() + "/bench/sweeps/paper_sim_sasmc2.toml");
+  register_sweep("BM_SweepPaperSimSasmc2", &paper_sweep);
 
   Sweep sweep = load_sweep(sasmc::test::source_dir() + "/tests/sweeps/small.toml");
   sweep.samples = 96;
-  benchmark::RegisterBenchmark("BM_SweepThroughput", BM_SweepThroughput, &sweep)
-      ->Arg(1)
-      ->Arg(2)
-      ->ArgName("threads")
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  register_sweep("BM_SweepThroughput", &sweep);
 
   const InertiaBounds kb = checks::true_inertia_bounds(sim);
   for (std::size_t c = 0; c < sim.cases.size(); ++c) {
