@@ -40,6 +40,7 @@
 
 #include "../tests/source_dir.hpp"
 #include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/lanes.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/controller.hpp"
 #include "sasmc/core/plant.hpp"
@@ -385,6 +386,32 @@ void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, 
   state.SetItemsProcessed(state.iterations() * (opt.samples() + 1));
 }
 
+// Issue 16, item 3: one batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
+// with rho = 1, the shared reference table), W = 1, 4, 8; each lane its own payload. Counter:
+// sample-controllers per second on one thread.
+void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
+  const int W = static_cast<int>(state.range(0));
+  if (W > lanes::widest_supported()) {
+    state.SkipWithError(("this CPU runs at most " + std::to_string(lanes::widest_supported()) + " lanes").c_str());
+    return;
+  }
+  std::vector<lanes::Job> jobs;
+  for (int i = 0; i < W; ++i) {
+    const PaperSim& s = (*sims)[static_cast<std::size_t>(i)];
+    jobs.push_back({&s.plant, &c->controller, s.q0, s.q0_dot});
+  }
+  for (auto _ : state) {
+    auto res = lanes::run(W, (*sims)[0].trajectory, (*sims)[0].options, jobs);
+    benchmark::DoNotOptimize(res.data());
+    if (res[0].status != RunStatus::ok) {
+      state.SkipWithError("a lane did not end ok");
+      break;
+    }
+  }
+  state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * W), benchmark::Counter::kIsRate);
+  state.SetItemsProcessed(state.iterations() * W * ((*sims)[0].options.samples() + 1));
+}
+
 // A sweep's throughput against threads: tests/sweeps/small.toml with 96 samples (x 2 controllers)
 // into a fresh store per iteration; the store's creation is inside the timing.
 void BM_SweepThroughput(benchmark::State& state, const Sweep* sweep) {
@@ -553,6 +580,18 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ClosedLoop10s/SASMC II/no table", BM_ClosedLoop10s, &sim_plain, &controllers[p2])
       ->Unit(benchmark::kMillisecond);
+  std::vector<PaperSim> lane_sims;
+  for (int i = 0; i < 8; ++i) {
+    PaperSim ls = paper_sim({}, 0.75 * i);
+    ls.plant.effects.disturbances = worst.plant.effects.disturbances;
+    ls.trajectory = worst.trajectory;
+    lane_sims.push_back(std::move(ls));
+  }
+  const PaperSimCase* sasmc2 = nullptr;
+  for (const auto& c : sim.cases)
+    if (c.name == "SASMC II") sasmc2 = &c;
+  benchmark::RegisterBenchmark("BM_Lanes10sWorstCase/SASMC II", BM_Lanes10sWorstCase, &lane_sims, sasmc2)
+      ->Arg(1)->Arg(4)->Arg(8)->ArgName("W")->Unit(benchmark::kMillisecond);
   // The issue's throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
   // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
   // A sweep on 1 and 2 threads, wall time.

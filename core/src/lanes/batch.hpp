@@ -1,0 +1,61 @@
+// The interface between the lane dispatcher (lanes.cpp) and the kernels compiled once per width
+// (lanes_w*.cpp). Plain data only: the kernels' translation units are compiled for other ISAs
+// (-mavx512f, -mavx2), so they include nothing whose inline functions the rest of the program
+// could pick up from them.
+#pragma once
+
+#include <array>
+
+namespace sasmc::lanes {
+
+inline constexpr int kMaxLanes = 8;
+using Row = std::array<double, kMaxLanes>;  // one parameter, one entry per lane
+
+// Uniform over a batch: the laws, which plant terms exist, the loop's grid.
+struct BatchSpec {
+  int W = 1;
+  int robust = 0;       // RobustKind as int
+  int adaptation = 0;   // AdaptationKind as int
+  bool friction = false, constant = false, proportional = false, worst_case = false;
+  long samples = 0;     // N = T_f / ΔT
+  double dt = 1e-3;
+  int delay = 1;
+  int substeps = 1;
+  long final_window = 0;  // W of the indices (3 s / ΔT)
+  double window_s = 3.0;
+  double q_bound = 1e3, q_dot_bound = 1e4;
+  // q_d, q̇_d, q̈_d at time t (the run's trajectory, its shared table first): 6 doubles.
+  void (*desired)(const void* traj, double t, double* out) = nullptr;
+  const void* traj = nullptr;
+};
+
+// Per lane (row-major 2×2 matrices as four rows).
+struct LaneParams {
+  Row Az[4], Bz[4], Cz[4], Dz[4];          // compensator (4)
+  Row Kxi[4];                              // K_ξ
+  Row beta_R[3];                           // p_a1, p_a2, p_a3 of β̂ (known, β_R)
+  Row h_f, beta_max, eps, alpha1, phi0, lambda_phi, Kts[4], eps1, eps2;  // robust term (11), (18), (22)
+  Row Gamma, bmin, bmax, Gw, beta_a, delta_beta, gamma_beta, eps3;      // adaptation (27), (34), (36), (42)
+  Row p1, p2, p3;                          // the true plant's p_1, p_2, p_3 (45)
+  Row Fv[2], Fc[2], vb;                    // friction
+  Row f_const[2], f_coef[2], rho_h_f;      // f̃: constant, proportional, worst case
+  Row tau_max[2];                          // actuator saturation
+  Row q0[2], q0_dot[2], z0[2], bhat0;      // initial state, z(0) from (17), β̂_E(0)
+};
+
+// What a lane's run ended with (RunStatus as int: 0 ok, 1 diverged, 2 step budget).
+struct LaneOutcome {
+  int status = 0;
+  double t_end = 0.0;
+  const char* reason = "";
+  double L2_e = 0, eM[2] = {}, eF[2] = {}, Lef[2] = {}, Lu[2] = {}, Ldu[2] = {}, beta_hat_E = 0, xi_max = 0;
+  long steps = 0;
+};
+
+// One kernel per width; `scratch` holds 2 (delay + 1) W doubles (the torques in flight).
+void run_batch_w8(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
+void run_batch_w4(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
+void run_batch_w1(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
+void run_batch_w1_nofma(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
+
+}  // namespace sasmc::lanes

@@ -1,0 +1,232 @@
+// Dispatch and packing of the lane kernels (sasmc/core/lanes.hpp).
+#include "sasmc/core/lanes.hpp"
+
+#include <sleef.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "batch.hpp"
+
+namespace sasmc::lanes {
+namespace {
+
+bool has_fma() noexcept { return __builtin_cpu_supports("fma"); }
+bool has_avx2() noexcept { return __builtin_cpu_supports("avx2") && has_fma(); }
+bool has_avx512() noexcept { return __builtin_cpu_supports("avx512f") && has_fma(); }
+
+void desired_of(const void* traj, double t, double* out) {
+  const Desired<2> d = (*static_cast<const PaperTrajectory*>(traj))(t);
+  out[0] = d.q_d[0]; out[1] = d.q_d[1];
+  out[2] = d.q_d_dot[0]; out[3] = d.q_d_dot[1];
+  out[4] = d.q_d_ddot[0]; out[5] = d.q_d_ddot[1];
+}
+
+void set4(Row* r, int i, const Mat<2, 2>& m) {
+  r[0][i] = m(0, 0); r[1][i] = m(0, 1); r[2][i] = m(1, 0); r[3][i] = m(1, 1);
+}
+
+}  // namespace
+
+int widest_supported() noexcept { return has_avx512() ? 8 : has_avx2() ? 4 : 1; }
+
+std::string cpu_features() {
+  std::string s;
+  auto add = [&](bool on, const char* name) {
+    if (!on) return;
+    if (!s.empty()) s += ", ";
+    s += name;
+  };
+  add(__builtin_cpu_supports("avx512f"), "avx512f");
+  add(__builtin_cpu_supports("avx2"), "avx2");
+  add(has_fma(), "fma");
+  return s.empty() ? "none of avx512f, avx2, fma" : s;
+}
+
+int resolve(int requested, const std::string& field) {
+  if (requested == 0) return widest_supported();
+  if (requested != 1 && requested != 4 && requested != 8)
+    throw InputError(field, std::to_string(requested), "1, 4 or 8 lanes (or auto: the widest this CPU runs)");
+  if (requested > widest_supported())
+    throw InputError(field, std::to_string(requested),
+                     std::string("at most ") + std::to_string(widest_supported()) + " lanes on this CPU (" +
+                         (requested == 8 ? "8 lanes need AVX-512F and FMA" : "4 lanes need AVX2 and FMA") +
+                         "; it has " + cpu_features() + ")");
+  return requested;
+}
+
+std::string math_path(int W) {
+  const std::string sleef = "SLEEF " + std::to_string(SLEEF_VERSION_MAJOR) + "." + std::to_string(SLEEF_VERSION_MINOR) + "." +
+                            std::to_string(SLEEF_VERSION_PATCHLEVEL);
+  const std::string isa = W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma";
+  const std::string fn = W == 1 && !has_fma() ? "portable purec u10" : "finz u10";
+  return "lanes=" + std::to_string(W) + " " + isa + ", " + sleef + " " + fn + ", -ffp-contract=off";
+}
+
+std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
+  (void)c;
+  const auto& fx = plant.effects;
+  if (o.mode != LoopMode::sampled) return "the continuous-time loop";
+  if (o.integrator.stepper != StepperKind::rk4) return std::string("the adaptive stepper ") + to_string(o.integrator.stepper);
+  if (o.record) return "a recorded time series";
+  if (o.state_jitter > 0.0) return "the sensitivity probe (state_jitter)";
+  if (fx.flexible_mode.enabled) return "the torque-path mode";
+  if (fx.elasticity.enabled) return "joint elasticity";
+  if (fx.payload_step) return "a payload step";
+  if (fx.sensor.quantised()) return "sensor quantisation";
+  if ((fx.sensor.noise_std.array() != 0.0).any()) return "sensor noise";
+  if (fx.sensor.velocity != VelocitySource::exact) return "the filtered velocity";
+  if (fx.actuator.dac_bits > 0) return "the DAC";
+  for (const auto& d : fx.disturbances)
+    if (d.kind == DisturbanceKind::sinusoids || d.kind == DisturbanceKind::random) return "a sinusoidal or random disturbance";
+  return {};
+}
+
+BatchKey batch_key(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
+  BatchKey k;
+  k.robust = static_cast<int>(c.robust.kind);
+  k.adaptation = static_cast<int>(c.adaptation.kind);
+  k.friction = plant.effects.friction.enabled();
+  for (const auto& d : plant.effects.disturbances) {
+    k.constant = k.constant || d.kind == DisturbanceKind::constant;
+    k.proportional = k.proportional || d.kind == DisturbanceKind::proportional;
+    k.worst_case = k.worst_case || d.kind == DisturbanceKind::worst_case;
+  }
+  k.dt = o.dt;
+  k.T_f = o.T_f;
+  k.q_bound = o.q_bound;
+  k.q_dot_bound = o.q_dot_bound;
+  k.delay = o.delay;
+  k.substeps = o.integrator.substeps;
+  return k;
+}
+
+void validate(const Job& j, const SimOptions& o) {
+  j.controller->validate();  // Controller's constructor
+  o.validate();              // simulate()
+  if (!j.q0.allFinite() || !j.q0_dot.allFinite())
+    throw InputError("initial state (q, q_dot)", format_value(j.q0) + ", " + format_value(j.q0_dot), "finite values");
+  j.plant->effects.validate();  // RealPlant's constructor
+}
+
+std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs) {
+  if (W != 1 && W != 4 && W != 8) throw InputError("lanes", std::to_string(W), "1, 4 or 8");
+  if (jobs.empty() || static_cast<int>(jobs.size()) > W)
+    throw InputError("lane batch", std::to_string(jobs.size()) + " jobs", "1 to " + std::to_string(W) + " jobs");
+  const BatchKey key = batch_key(*jobs[0].plant, *jobs[0].controller, o);
+  BatchSpec s;
+  s.W = W;
+  s.robust = key.robust;
+  s.adaptation = key.adaptation;
+  s.friction = key.friction;
+  s.constant = key.constant;
+  s.proportional = key.proportional;
+  s.worst_case = key.worst_case;
+  s.samples = o.samples();
+  s.dt = o.dt;
+  s.delay = o.delay;
+  s.substeps = o.integrator.substeps;
+  s.window_s = std::min(3.0, o.T_f);  // 6-2: the last 3 s (IndexAccumulator)
+  s.final_window = std::lround(s.window_s / o.dt);
+  s.q_bound = o.q_bound;
+  s.q_dot_bound = o.q_dot_bound;
+  s.desired = &desired_of;
+  s.traj = &traj;
+
+  LaneParams p{};
+  const Desired<2> d0 = traj(0.0);
+  for (int i = 0; i < W; ++i) {
+    // Lanes beyond the jobs repeat the first job; their results are dropped.
+    const Job& j = jobs[static_cast<std::size_t>(i < static_cast<int>(jobs.size()) ? i : 0)];
+    if (!(batch_key(*j.plant, *j.controller, o) == key))
+      throw InputError("lane batch", "jobs of different laws, plant terms or grids", "one batch key per batch");
+    const auto& c = *j.controller;
+    const auto& fx = j.plant->effects;
+    set4(p.Az, i, c.compensator.A_z);
+    set4(p.Bz, i, c.compensator.B_z);
+    set4(p.Cz, i, c.compensator.C_z);
+    set4(p.Dz, i, c.compensator.D_z);
+    set4(p.Kxi, i, c.K_xi);
+    set4(p.Kts, i, c.robust.K_tau_s);
+    for (int r = 0; r < 3; ++r) p.beta_R[r][i] = c.beta_nominal[r];
+    p.h_f[i] = c.robust.h_f;
+    p.beta_max[i] = c.robust.beta_max;
+    p.eps[i] = c.robust.epsilon;
+    p.alpha1[i] = c.robust.alpha1;
+    p.phi0[i] = c.robust.phi.phi0;
+    p.lambda_phi[i] = c.robust.phi.lambda_phi;
+    p.eps1[i] = c.robust.epsilon1;
+    p.eps2[i] = c.robust.epsilon2;
+    p.Gamma[i] = c.adaptation.Gamma(0, 0);
+    p.bmin[i] = c.adaptation.beta_min[0];
+    p.bmax[i] = c.adaptation.beta_max[0];
+    p.Gw[i] = c.adaptation.Gamma_w(0, 0);
+    p.beta_a[i] = c.adaptation.beta_a[0];
+    p.delta_beta[i] = c.adaptation.delta_beta;
+    p.gamma_beta[i] = c.adaptation.gamma_beta;
+    p.eps3[i] = c.adaptation.epsilon3;
+    const Scara2& m = j.plant->model;
+    p.p1[i] = m.p1();
+    p.p2[i] = m.p2();
+    p.p3[i] = m.p3();
+    for (int a = 0; a < 2; ++a) {
+      p.Fv[a][i] = fx.friction.F_v[a];
+      p.Fc[a][i] = fx.friction.F_c[a];
+      p.tau_max[a][i] = fx.actuator.tau_max[a];
+      p.q0[a][i] = j.q0[a];
+      p.q0_dot[a][i] = j.q0_dot[a];
+    }
+    p.vb[i] = fx.friction.velocity_band;
+    // f̃ terms of one kind are summed (RealPlant sums them term by term).
+    for (const auto& d : fx.disturbances) {
+      if (d.kind == DisturbanceKind::constant)
+        for (int a = 0; a < 2; ++a) p.f_const[a][i] += d.value[a];
+      if (d.kind == DisturbanceKind::proportional)
+        for (int a = 0; a < 2; ++a) p.f_coef[a][i] += d.coefficient[a];
+      if (d.kind == DisturbanceKind::worst_case) p.rho_h_f[i] += d.rho * c.robust.h_f;  // DisturbanceTerm::realise
+    }
+    // (17) from the first measurement (exact sensors: the initial state), as Controller::initial_state.
+    const Compensator<2, 2> comp{c.compensator};
+    const Vec<2> z0 = c.z0 ? *c.z0 : comp.initial_state(j.q0 - d0.q_d, j.q0_dot - d0.q_d_dot);
+    p.z0[0][i] = z0[0];
+    p.z0[1][i] = z0[1];
+    p.bhat0[i] = c.beta_hat_E0()[0];
+  }
+  std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
+  LaneOutcome out[kMaxLanes];
+  if (W == 8) run_batch_w8(s, p, scratch.data(), out);
+  else if (W == 4) run_batch_w4(s, p, scratch.data(), out);
+  else if (has_fma()) run_batch_w1(s, p, scratch.data(), out);
+  else run_batch_w1_nofma(s, p, scratch.data(), out);
+
+  std::vector<RunResult<2, 2, 1>> res(jobs.size());
+  const long N = s.samples;
+  const double T_f = static_cast<double>(N) * o.dt;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const LaneOutcome& r = out[i];
+    auto& rr = res[i];
+    rr.status = static_cast<RunStatus>(r.status);
+    rr.t_end = r.t_end;
+    rr.reason = r.reason;
+    rr.integrator_steps = r.steps;
+    if (r.status != 0) {
+      rr.indices = Indices<2, 1>::nan();
+      continue;
+    }
+    // IndexAccumulator::finish
+    auto& x = rr.indices;
+    x.L2_e = std::sqrt(r.L2_e * o.dt / T_f);
+    for (int a = 0; a < 2; ++a) {
+      x.eM[a] = r.eM[a];
+      x.eF[a] = r.eF[a];
+      x.Lef[a] = r.Lef[a] * (o.dt / s.window_s);
+      x.Lu[a] = r.Lu[a] * (o.dt / T_f);
+      x.Ldu[a] = r.Ldu[a] / static_cast<double>(N);
+    }
+    x.beta_hat_E_final[0] = r.beta_hat_E;
+    x.xi_max = r.xi_max;
+  }
+  return res;
+}
+
+}  // namespace sasmc::lanes

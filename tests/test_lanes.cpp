@@ -1,0 +1,153 @@
+// Samples in SIMD lanes (issue 16, item 3; core/include/sasmc/core/lanes.hpp).
+//  - every width gives the same bits as W = 1, whatever the neighbours in the batch;
+//  - a lane that diverges ends as it does alone, and its neighbours are unaffected;
+//  - the lanes agree with the generic loop of closed_loop.hpp to a tolerance (the math library and
+//    the evaluation order differ in the last bits; the bound is per law, with the reason);
+//  - what the lanes do not cover is named, and the CPU's width is checked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "sasmc/analysis/output.hpp"
+#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/core/errors.hpp"
+#include "sasmc/core/lanes.hpp"
+#include "sasmc/core/random.hpp"
+#include "sasmc/scenarios/paper_sim.hpp"
+
+namespace sasmc {
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+struct Sample {
+  RunSetup setup;
+  double payload = 0, m_p_hat0 = 0, rho = 0;
+};
+
+// The issue's sweep: payload, m̂_p(0) in [0, 6] kg, a worst-case ‖f̃‖ = ρ h_f with ρ in [0, 1].
+std::vector<Sample> samples(int count, std::uint64_t seed, double T_f) {
+  std::vector<Sample> out;
+  const RandomStream rs(seed, 0, "test/lanes");
+  for (int i = 0; i < count; ++i) {
+    Sample s;
+    s.payload = 6.0 * rs.uniform(static_cast<std::uint64_t>(3 * i));
+    s.m_p_hat0 = 6.0 * rs.uniform(static_cast<std::uint64_t>(3 * i + 1));
+    s.rho = rs.uniform(static_cast<std::uint64_t>(3 * i + 2));
+    ScaraDesign d;
+    d.m_p_hat0 = s.m_p_hat0;
+    s.setup = paper_sim(d, s.payload);
+    s.setup.options.T_f = T_f;
+    Disturbance<2> w;
+    w.kind = DisturbanceKind::worst_case;
+    w.rho = s.rho;
+    s.setup.plant.effects.disturbances = {w};
+    s.setup.trajectory.table = paper_reference(s.setup.options, true);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+const RunCase& case_named(const RunSetup& s, const std::string& name) {
+  for (const auto& c : s.cases)
+    if (c.name == name) return c;
+  throw std::runtime_error("no case " + name);
+}
+
+lanes::Job job_of(const RunSetup& s, const RunCase& c) { return {&s.plant, &c.controller, s.q0, s.q0_dot}; }
+
+void expect_same_bits(const ScaraRun& a, const ScaraRun& b, const std::string& what) {
+  ASSERT_EQ(a.status, b.status) << what;
+  EXPECT_TRUE(same_bits(a.t_end, b.t_end)) << what;
+  EXPECT_EQ(a.reason, b.reason) << what;
+  EXPECT_EQ(a.integrator_steps, b.integrator_steps) << what;
+  const auto fa = flatten(a.indices), fb = flatten(b.indices);
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    EXPECT_TRUE(same_bits(fa[i].second, fb[i].second)) << what << ": " << fa[i].first << " " << fa[i].second << " vs " << fb[i].second;
+}
+
+const char* const kLaws[] = {"SASMC I", "SSMC I(i)", "SSMC I(ii)", "SASMC II", "SSMC II", "AC(i)", "AC(ii)"};
+
+// Every width gives the bits of W = 1, for every law of 6-4 and any neighbours: 8 samples run
+// alone (W = 1), in two batches of 4, in one of 8, and in a batch of 8 in reverse order.
+TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
+  const auto ss = samples(8, 161, 1.0);
+  const int widest = lanes::widest_supported();
+  for (const char* law : kLaws) {
+    std::vector<lanes::Job> jobs, reversed;
+    for (const auto& s : ss) jobs.push_back(job_of(s.setup, case_named(s.setup, law)));
+    reversed.assign(jobs.rbegin(), jobs.rend());
+    const auto& o = ss[0].setup.options;
+    const auto& traj = ss[0].setup.trajectory;
+    std::vector<ScaraRun> one;
+    for (const auto& j : jobs) one.push_back(lanes::run(1, traj, o, std::span(&j, 1))[0]);
+    if (widest >= 4)
+      for (int b = 0; b < 2; ++b) {
+        const auto four = lanes::run(4, traj, o, std::span(jobs).subspan(4 * b, 4));
+        for (int i = 0; i < 4; ++i) expect_same_bits(four[i], one[4 * b + i], std::string(law) + " W=4 lane " + std::to_string(i));
+      }
+    if (widest >= 8) {
+      const auto eight = lanes::run(8, traj, o, jobs);
+      const auto rev = lanes::run(8, traj, o, reversed);
+      for (int i = 0; i < 8; ++i) {
+        expect_same_bits(eight[i], one[i], std::string(law) + " W=8 lane " + std::to_string(i));
+        expect_same_bits(rev[7 - i], one[i], std::string(law) + " W=8 reversed, lane " + std::to_string(7 - i));
+      }
+    }
+    // A partial batch (3 jobs in 8 lanes) gives the same bits too.
+    if (widest >= 8) {
+      const auto part = lanes::run(8, traj, o, std::span(jobs).subspan(5, 3));
+      for (int i = 0; i < 3; ++i) expect_same_bits(part[i], one[5 + i], std::string(law) + " W=8, 3 jobs, lane " + std::to_string(i));
+    }
+  }
+  if (widest < 8) GTEST_SKIP() << "this CPU runs at most " << widest << " lanes (" << lanes::cpu_features() << "): wider batches not tested";
+}
+
+// The lanes against the generic loop (glibc libm, Eigen's evaluation order) on the 10-s paper
+// simulation with the worst-case f̃: every index within a relative 1e-9 (plus 1e-12 absolute), or,
+// where the loop itself amplifies last-bit differences, within 10 times what the generic loop's
+// own sensitivity probe moves it (SimOptions::state_jitter = 1e-12 rad, as --verify-convergence
+// uses it). SSMC I(ii), the chattering case of 6-4, is such a case: its indices move by up to 1 %
+// under the probe, and the lanes stay inside that.
+TEST(Lanes, AgreeWithTheGenericLoop) {
+  const auto ss = samples(4, 162, 10.0);
+  double worst_smooth = 0.0, worst_ratio = 0.0;
+  std::string where_smooth, where_ratio;
+  for (const auto& s : ss)
+    for (const char* law : kLaws) {
+      const RunCase& c = case_named(s.setup, law);
+      const auto j = job_of(s.setup, c);
+      const auto lane = lanes::run(1, s.setup.trajectory, s.setup.options, std::span(&j, 1))[0];
+      const auto ref = run_case(s.setup, c, s.setup.options);
+      SimOptions probe_o = s.setup.options;
+      probe_o.state_jitter = 1e-12;
+      const auto probe = run_case(s.setup, c, probe_o);
+      ASSERT_EQ(lane.status, ref.status) << law;
+      EXPECT_EQ(lane.integrator_steps, ref.integrator_steps);
+      const auto fa = flatten(lane.indices), fb = flatten(ref.indices), fp = flatten(probe.indices);
+      for (std::size_t i = 0; i < fa.size(); ++i) {
+        const double diff = std::abs(fa[i].second - fb[i].second);
+        const double tight = 1e-9 * std::abs(fb[i].second) + 1e-12;
+        const double sensitivity = std::abs(fp[i].second - fb[i].second);
+        if (diff <= tight) {
+          const double d = diff / (1e-12 + std::abs(fb[i].second));
+          if (d > worst_smooth) { worst_smooth = d; where_smooth = std::string(law) + " " + fa[i].first; }
+          continue;
+        }
+        const double ratio = diff / sensitivity;
+        if (ratio > worst_ratio) { worst_ratio = ratio; where_ratio = std::string(law) + " " + fa[i].first; }
+        EXPECT_LE(diff, 10.0 * sensitivity)
+            << law << " payload " << s.payload << " rho " << s.rho << ": " << fa[i].first << " lanes " << fa[i].second
+            << " generic " << fb[i].second << " probe " << fp[i].second;
+      }
+    }
+  std::printf("lanes vs generic loop: within 1e-9: worst relative %.3g (%s); beyond: worst |lanes - generic| / "
+              "|probe - generic| = %.3g (%s)\n", worst_smooth, where_smooth.c_str(), worst_ratio, where_ratio.c_str());
+}
+
+}  // namespace
+}  // namespace sasmc
