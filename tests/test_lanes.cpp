@@ -149,5 +149,112 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
               "|probe - generic| = %.3g (%s)\n", worst_smooth, where_smooth.c_str(), worst_ratio, where_ratio.c_str());
 }
 
+
+// A lane that diverges ends with the status and time it has alone (W = 1) and that the generic loop
+// reports; the lanes beside it keep their bits. AC(i) has no robust term: under a worst-case
+// ‖f̃‖ = 200 h_f it leaves the divergence guard (|q̇|∞ <= 50 rad/s here).
+TEST(Lanes, ADivergingLaneLeavesItsNeighboursAlone) {
+  auto ss = samples(8, 163, 10.0);
+  ss[2].setup.plant.effects.disturbances[0].rho = 200.0;
+  ss[2].setup.options.q_dot_bound = 50.0;
+  const int W = lanes::widest_supported();
+  std::vector<lanes::Job> jobs;
+  for (int i = 0; i < W; ++i) jobs.push_back(job_of(ss[static_cast<std::size_t>(i)].setup, case_named(ss[static_cast<std::size_t>(i)].setup, "AC(i)")));
+  // One grid per batch: every lane gets the diverging sample's q_dot_bound.
+  for (auto& s : ss) s.setup.options.q_dot_bound = 50.0;
+  const auto& o = ss[0].setup.options;
+  const auto batch = lanes::run(W, ss[0].setup.trajectory, o, jobs);
+  ASSERT_EQ(batch[2].status, RunStatus::diverged) << "the sample meant to diverge did not";
+  EXPECT_LT(batch[2].t_end, o.T_f);
+  EXPECT_EQ(batch[2].reason, "state non-finite or beyond bounds");
+  EXPECT_TRUE(std::isnan(batch[2].indices.L2_e));
+  for (int i = 0; i < W; ++i) {
+    const auto alone = lanes::run(1, ss[0].setup.trajectory, o, std::span(&jobs[static_cast<std::size_t>(i)], 1))[0];
+    expect_same_bits(batch[static_cast<std::size_t>(i)], alone, "lane " + std::to_string(i));
+    if (i != 2) {
+      EXPECT_EQ(batch[static_cast<std::size_t>(i)].status, RunStatus::ok) << "lane " << i;
+    }
+  }
+  const RunCase& c = case_named(ss[2].setup, "AC(i)");
+  const auto generic = run_case(ss[2].setup, c, o);
+  EXPECT_EQ(generic.status, batch[2].status);
+  EXPECT_EQ(generic.t_end, batch[2].t_end) << "the generic loop stops at another sample";
+  EXPECT_EQ(generic.integrator_steps, batch[2].integrator_steps);
+}
+
+// What the lanes do not cover is named; the rest of the effects are in.
+TEST(Lanes, UnsupportedNamesWhatIsOutside) {
+  const RunSetup base = paper_sim();
+  const auto& c = base.cases[0].controller;
+  EXPECT_EQ(lanes::unsupported(base.plant, c, base.options), "");
+  auto with = [&](auto edit) {
+    RunSetup s = base;
+    edit(s);
+    return lanes::unsupported(s.plant, c, s.options);
+  };
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.friction.F_v << 1.0, 0.5; }), "");
+  EXPECT_EQ(with([](RunSetup& s) { s.options.mode = LoopMode::continuous; }), "the continuous-time loop");
+  EXPECT_EQ(with([](RunSetup& s) { s.options.integrator.stepper = StepperKind::dopri5; }), "the adaptive stepper dopri5");
+  EXPECT_EQ(with([](RunSetup& s) { s.options.record = true; }), "a recorded time series");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.noise_std << 1e-4, 1e-4; }), "sensor noise");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.counts_per_rev = 4096; }), "sensor quantisation");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.flexible_mode.enabled = true; }), "the torque-path mode");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.payload_step = PayloadStep{1.0, 2.0}; }), "a payload step");
+  EXPECT_EQ(with([](RunSetup& s) {
+              Disturbance<2> d;
+              d.kind = DisturbanceKind::random;
+              s.plant.effects.disturbances = {d};
+            }),
+            "a sinusoidal or random disturbance");
+}
+
+// Friction, constant and proportional f̃ in the lanes agree with the generic loop too.
+TEST(Lanes, FrictionAndOtherDisturbancesAgreeWithTheGenericLoop) {
+  RunSetup s = paper_sim({}, 2.0);
+  s.options.T_f = 3.0;
+  s.plant.effects.friction.F_v << 2.0, 0.5;
+  s.plant.effects.friction.F_c << 1.5, 0.3;
+  Disturbance<2> k, p;
+  k.kind = DisturbanceKind::constant;
+  k.value << 1.0, -0.5;
+  p.kind = DisturbanceKind::proportional;
+  p.coefficient << 0.3, 0.1;
+  s.plant.effects.disturbances = {k, p};
+  s.plant.effects.actuator.tau_max << 245.0, 39.2;  // the SCARA's limits (6-1)
+  for (const auto& c : s.cases) {
+    if (c.name == "SSMC I(ii)") continue;  // the chattering case: see AgreeWithTheGenericLoop
+    const auto j = job_of(s, c);
+    ASSERT_EQ(lanes::unsupported(s.plant, c.controller, s.options), "");
+    const auto lane = lanes::run(1, s.trajectory, s.options, std::span(&j, 1))[0];
+    const auto ref = run_case(s, c, s.options);
+    ASSERT_EQ(lane.status, ref.status) << c.name;
+    const auto fa = flatten(lane.indices), fb = flatten(ref.indices);
+    for (std::size_t i = 0; i < fa.size(); ++i)
+      EXPECT_LE(std::abs(fa[i].second - fb[i].second), 1e-9 * std::abs(fb[i].second) + 1e-12)
+          << c.name << " " << fa[i].first << " lanes " << fa[i].second << " generic " << fb[i].second;
+  }
+}
+
+// --lanes against the CPU: 0 is the widest; 8 without AVX-512F and 4 without AVX2 are errors that
+// name the option, the value and what the CPU has; other counts are refused.
+TEST(Lanes, ResolveChecksTheCpu) {
+  EXPECT_EQ(lanes::resolve(0, "--lanes", 4), 4);
+  EXPECT_EQ(lanes::resolve(1, "--lanes", 1), 1);
+  EXPECT_EQ(lanes::resolve(4, "--lanes", 8), 4);
+  try {
+    lanes::resolve(8, "--lanes", 4);
+    ADD_FAILURE() << "8 lanes accepted on a 4-lane CPU";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--lanes"), std::string::npos) << m;
+    EXPECT_NE(m.find("AVX-512F"), std::string::npos) << m;
+    EXPECT_NE(m.find("it has"), std::string::npos) << m;
+  }
+  EXPECT_THROW(lanes::resolve(4, "--lanes", 1), InputError);
+  EXPECT_THROW(lanes::resolve(2, "--lanes", 8), InputError);
+  EXPECT_THROW(lanes::resolve(-1, "--lanes", 8), InputError);
+  EXPECT_EQ(lanes::resolve(0), lanes::widest_supported());
+}
+
 }  // namespace
 }  // namespace sasmc

@@ -12,6 +12,7 @@
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/lanes.hpp"
 
 using namespace sasmc;
 namespace fs = std::filesystem;
@@ -101,46 +102,101 @@ TEST(SweepDesign, GridIsTheCartesianProduct) {
 }
 
 // Bit-identical stores for 1, 2 and 4 threads (and another batch size).
-TEST(SweepEngine, BitIdenticalForAnyThreadCount) {
-  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
-  const fs::path d = temp_dir("threads");
-  std::vector<std::vector<ResultRow>> results;
-  std::vector<std::vector<SampleRow>> samples;
-  for (auto [threads, batch] : {std::pair<int, long>{1, 0}, {2, 0}, {4, 5}}) {
-    SweepOptions o;
-    o.db_path = (d / ("t" + std::to_string(threads) + ".db")).string();
-    o.threads = threads;
-    o.batch = batch;
-    o.quiet = true;
-    std::ostringstream progress;
-    const auto rep = run_sweep(s, o, progress);
-    EXPECT_EQ(rep.samples_run, s.samples);
-    const auto st = ResultStore::open(o.db_path);
-    results.push_back(st.results());
-    samples.push_back(st.samples());
-  }
-  for (std::size_t k = 1; k < results.size(); ++k) {
-    ASSERT_EQ(results[k].size(), results[0].size());
-    ASSERT_EQ(samples[k].size(), samples[0].size());
-    for (std::size_t i = 0; i < samples[0].size(); ++i)
-      for (std::size_t j = 0; j < samples[0][i].params.size(); ++j)
-        EXPECT_TRUE(same_bits(samples[k][i].params[j], samples[0][i].params[j]));
-    for (std::size_t i = 0; i < results[0].size(); ++i) {
-      const auto &a = results[0][i], &b = results[k][i];
-      EXPECT_EQ(a.sample, b.sample);
-      EXPECT_EQ(a.controller, b.controller);
-      EXPECT_EQ(a.status, b.status);
-      EXPECT_TRUE(same_bits(a.t_end, b.t_end));
-      ASSERT_EQ(a.metrics.size(), b.metrics.size());
-      for (std::size_t m = 0; m < a.metrics.size(); ++m) {
-        EXPECT_EQ(a.metrics[m].first, b.metrics[m].first);
-        EXPECT_TRUE(same_bits(a.metrics[m].second, b.metrics[m].second) ||
-                    (std::isnan(a.metrics[m].second) && std::isnan(b.metrics[m].second)));
+// The same rows for any thread count, transaction size and SIMD lane count (issue 16): small.toml
+// runs in the lanes, mixed_paths.toml partly through the generic loop (sensor noise) and with runs
+// that diverge next to healthy ones in one batch.
+TEST(SweepEngine, BitIdenticalForAnyThreadCountAndLaneCount) {
+  const int widest = lanes::widest_supported();
+  for (const char* file : {"small.toml", "mixed_paths.toml"}) {
+    const Sweep s = load_sweep(src + "/tests/sweeps/" + file);
+    const fs::path d = temp_dir("threads");
+    std::vector<std::vector<ResultRow>> results;
+    std::vector<std::vector<SampleRow>> samples;
+    struct Run {
+      int threads;
+      long batch;
+      int lanes;
+    };
+    std::vector<Run> runs = {{1, 0, 1}, {2, 0, 0}, {4, 5, 1}};
+    if (widest >= 4) runs.push_back({1, 3, 4});
+    if (widest >= 8) runs.push_back({2, 0, 8});
+    long generic = -1;
+    for (const auto& r : runs) {
+      SweepOptions o;
+      o.db_path = (d / ("t" + std::to_string(results.size()) + ".db")).string();
+      o.threads = r.threads;
+      o.batch = r.batch;
+      o.lanes = r.lanes;
+      o.quiet = true;
+      std::ostringstream progress;
+      const auto rep = run_sweep(s, o, progress);
+      EXPECT_EQ(rep.samples_run, s.samples);
+      EXPECT_EQ(rep.lanes, r.lanes == 0 ? widest : r.lanes);
+      EXPECT_EQ(rep.lane_runs + rep.generic_runs, static_cast<long>(s.samples * s.controllers.size())) << file;
+      if (generic < 0) generic = rep.generic_runs;
+      EXPECT_EQ(rep.generic_runs, generic) << file << ": which path a run takes depends on the run alone";
+      if (std::string(file) == "mixed_paths.toml") {
+        EXPECT_GT(rep.generic_runs, 0);
+        EXPECT_GT(rep.lane_runs, 0);
+        EXPECT_EQ(rep.generic_reason, "sensor noise");
+      } else {
+        EXPECT_EQ(rep.generic_runs, 0);
+      }
+      const auto st = ResultStore::open(o.db_path);
+      EXPECT_NE(st.run_info().math_path.find("SLEEF"), std::string::npos) << st.run_info().math_path;
+      results.push_back(st.results());
+      samples.push_back(st.samples());
+    }
+    long diverged = 0;
+    for (const auto& r : results[0]) diverged += r.status == "diverged";
+    if (std::string(file) == "mixed_paths.toml") {
+      EXPECT_GT(diverged, 0) << "rho = 40 should make some runs diverge";
+    }
+    for (std::size_t k = 1; k < results.size(); ++k) {
+      ASSERT_EQ(results[k].size(), results[0].size());
+      ASSERT_EQ(samples[k].size(), samples[0].size());
+      for (std::size_t i = 0; i < samples[0].size(); ++i)
+        for (std::size_t j = 0; j < samples[0][i].params.size(); ++j)
+          EXPECT_TRUE(same_bits(samples[k][i].params[j], samples[0][i].params[j]));
+      for (std::size_t i = 0; i < results[0].size(); ++i) {
+        const auto &a = results[0][i], &b = results[k][i];
+        EXPECT_EQ(a.sample, b.sample);
+        EXPECT_EQ(a.controller, b.controller);
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_EQ(a.reason, b.reason);
+        EXPECT_TRUE(same_bits(a.t_end, b.t_end));
+        ASSERT_EQ(a.metrics.size(), b.metrics.size());
+        for (std::size_t m = 0; m < a.metrics.size(); ++m) {
+          EXPECT_EQ(a.metrics[m].first, b.metrics[m].first);
+          EXPECT_TRUE(same_bits(a.metrics[m].second, b.metrics[m].second) ||
+                      (std::isnan(a.metrics[m].second) && std::isnan(b.metrics[m].second)))
+              << file << " run " << k << " sample " << a.sample << " " << a.controller << " " << a.metrics[m].first;
+        }
       }
     }
+    // ρ = 2 leaves assumption (3): some samples are recorded, whatever happens to them.
+    EXPECT_EQ(results[0].size(), static_cast<std::size_t>(s.controllers.size() * s.samples));
+    fs::remove_all(d);
   }
-  // ρ = 2 leaves assumption (3): some samples are recorded, whatever happens to them.
-  EXPECT_EQ(results[0].size(), static_cast<std::size_t>(2 * s.samples));
+}
+
+// --lanes beyond what the CPU runs is an error naming the option, the value and what it has.
+TEST(SweepEngine, LanesTheCpuLacksAreAnError) {
+  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  const fs::path d = temp_dir("lanes_bad");
+  SweepOptions o;
+  o.db_path = (d / "x.db").string();
+  o.quiet = true;
+  o.lanes = 3;
+  std::ostringstream progress;
+  try {
+    run_sweep(s, o, progress);
+    ADD_FAILURE() << "--lanes 3 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--lanes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1, 4 or 8"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.db_path)) << "no store is created for a bad option";
   fs::remove_all(d);
 }
 

@@ -121,6 +121,13 @@ std::string suggestion(const CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// --lanes: "auto" (0) or a lane count; resolve() then checks it against the CPU.
+int parse_lanes(const std::string& text) {
+  if (text == "auto") return 0;
+  if (text == "1" || text == "4" || text == "8") return std::stoi(text);
+  throw sasmc::InputError("--lanes", "\"" + text + "\"", "auto, 1, 4 or 8");
+}
+
 void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
   app->add_option("--json", o.json_path, "Write {case: {index: value}} to this JSON file");
   app->add_option("--csv", o.csv_dir, "Write the time series of every case as CSV into this directory");
@@ -181,6 +188,11 @@ int main(int argc, char** argv) {
   sw->add_option("--threads", so.threads, "Worker threads (0: all cores)")->capture_default_str();
   sw->add_option("--batch", so.batch, "Samples per store transaction (0: 64 x threads)")->capture_default_str();
   sw->add_flag("--quiet", so.quiet, "No progress on stderr");
+  std::string sw_lanes = "auto";
+  sw->add_option("--lanes", sw_lanes,
+                 "Samples per SIMD batch: auto (the widest this CPU runs: 8 with AVX-512F, 4 with AVX2, else 1), 1, 4 "
+                 "or 8. The rows do not depend on it")
+      ->capture_default_str();
   std::string sw_shard;
   sw->add_option("--shard", sw_shard,
                  "Run only shard i of N (0 <= i < N): the samples k with k mod N = i, into a store of its own; "
@@ -367,11 +379,13 @@ int main(int argc, char** argv) {
     if (run->parsed()) return sasmc::run_scenario_file(scenario_file, ro, std::cout);
     if (sw->parsed() && !sw_shard.empty())
       std::tie(so.shard_index, so.shard_count) = sasmc::parse_shard("--shard", sw_shard);
+    if (sw->parsed()) so.lanes = parse_lanes(sw_lanes);
     if (sw->parsed() && sasmc::launched_by_mpi()) return sasmc::mpi_sweep_command(sweep_file, so, std::cout);
     if (mrg->parsed()) {
       const auto m = sasmc::merge_stores(mrg_out, mrg_in);
       std::cout << "merge -> " << mrg_out << ": " << m.samples << " samples from " << m.inputs << " shard stores, "
                 << m.seconds << " s\n";
+      if (!m.math_path_note.empty()) std::cerr << "sasmc merge: note: " << m.math_path_note << "\n";
       return 0;
     }
     if (sw->parsed()) {
@@ -390,6 +404,10 @@ int main(int argc, char** argv) {
                 << r.diverged << ", failed " << r.failed << ", above a limit " << r.failed_limit << "; " << r.wall_seconds << " s, "
                 << (r.wall_seconds > 0 ? static_cast<double>(r.samples_run) / r.wall_seconds : 0.0)
                 << " samples/s; store " << r.store_seconds << " s\n";
+      std::cout << "paths: " << r.lane_runs << " runs in batches of " << r.lanes << " lanes (" << r.isa << "), "
+                << r.generic_runs << " through the generic loop"
+                << (r.generic_runs > 0 ? " (" + r.generic_reason + (r.generic_runs > 1 ? ", first sample" : "") + ")" : std::string())
+                << "; math path: " << r.math_path << "\n";
       return 0;
     }
     if (sum->parsed()) {

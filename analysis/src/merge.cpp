@@ -152,6 +152,15 @@ MergeReport merge_stores(const std::string& out, const std::vector<std::string>&
   RunInfo info = ref;
   info.shard_index = 0;
   info.shard_count = 1;
+  std::string note;
+  for (std::size_t k = 1; k < in.size(); ++k)
+    if (in[k].info.math_path != ref.math_path) {
+      note += "\n  " + q(in[k].path) + ": " + (in[k].info.math_path.empty() ? "(not recorded)" : in[k].info.math_path) +
+              "\n    vs " + q(in[0].path) + ": " + (ref.math_path.empty() ? "(not recorded)" : ref.math_path);
+      if (info.math_path.find(in[k].info.math_path) == std::string::npos) info.math_path += " | " + in[k].info.math_path;
+    }
+  if (!note.empty())
+    note = "the shards differ in the math path, so their rows may differ in the last bits from one machine's:" + note;
   try {
     {
       auto store = ResultStore::create(tmp, info);
@@ -170,6 +179,7 @@ MergeReport merge_stores(const std::string& out, const std::vector<std::string>&
   MergeReport rep;
   rep.samples = n;
   rep.inputs = static_cast<long>(in.size());
+  rep.math_path_note = note;
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

@@ -240,6 +240,7 @@ struct ResultStore::Impl {
   long n_samples = 0;
   long shard_index = 0, shard_count = 1;
   std::string base_path, base_text;  // meta keys base_path, base_text (issue 15; absent in older stores)
+  std::string math_path;             // meta key math_path (issue 16; absent in older stores)
   // Reused by every write_batch (prepared on the first one).
   Stmt has_sample, ins_sample, ins_param, ins_result, ins_metric;
 
@@ -446,6 +447,7 @@ struct ResultStore::Impl {
     info.shard_count = shard_count;
     info.base_path = base_path;
     info.base_text = base_text;
+    info.math_path = math_path;
     info.base_hash = base_text.empty() && base_path.empty() ? std::string() : digest_hex(base_text);
     return info;
   }
@@ -518,7 +520,8 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
                                    std::pair<std::string, std::string>{"schema_version", kSchemaVersion},
                                    std::pair<std::string, std::string>{"shard", shard},
                                    std::pair<std::string, std::string>{"base_path", info.base_path},
-                                   std::pair<std::string, std::string>{"base_text", info.base_text}}) {
+                                   std::pair<std::string, std::string>{"base_text", info.base_text},
+                                   std::pair<std::string, std::string>{"math_path", info.math_path}}) {
           const Use u(s);
           impl->bind(*u, 1, k, what);
           impl->bind(*u, 2, v, what);
@@ -606,6 +609,7 @@ ResultStore ResultStore::open(const std::string& path) {
                "schema version " + std::string(kSchemaVersion) + " (a store written by this sasmc version)");
   impl->base_path = meta["base_path"];
   impl->base_text = meta["base_text"];
+  impl->math_path = meta["math_path"];
   impl->configure();
   impl->load_run();
   return ResultStore(std::move(impl));
@@ -821,7 +825,8 @@ void ResultStore::export_json(const std::string& path) const {
               {"seed", info.seed},               {"sasmc_version", info.sasmc_version},
               {"n_samples", info.n_samples},     {"controllers", info.controllers},
               {"parameters", info.parameters},   {"started_at", info.started_at},
-              {"finished_at", info.finished_at}, {"status", info.status}};
+              {"finished_at", info.finished_at}, {"status", info.status},
+              {"math_path", info.math_path}};
   json rows = json::array();
   for (const auto& r : snap.results) {
     json params = json::object();

@@ -298,6 +298,11 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
                        "two runs of one sweep (or --allow-different-sweeps to compare them anyway)");
     out << "different sweeps (--allow-different-sweeps):" << all << "\n";
   }
+  // Another math path (issue 16): the same sweep may differ in the last bits; said, not refused.
+  if (a.info.math_path != b.info.math_path)
+    out << "note: the stores differ in the math path, so their rows may differ in the last bits:\n  " << old_db << ": "
+        << (a.info.math_path.empty() ? "(not recorded)" : a.info.math_path) << "\n  " << new_db << ": "
+        << (b.info.math_path.empty() ? "(not recorded)" : b.info.math_path) << "\n";
   // Every controller in both stores.
   std::vector<std::string> controllers, missing;
   for (const auto& c : b.info.controllers) {

@@ -14,7 +14,9 @@
 #include <cstdio>
 #include <ostream>
 
+#include <gnu/libc-version.h>
 #include <unistd.h>
+#include <optional>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -22,6 +24,7 @@
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/lanes.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
 
 #ifndef SASMC_VERSION
@@ -59,59 +62,153 @@ void mark_limits(const Sweep& s, ResultRow& r) {
   r.reason = "above its limit: " + why;
 }
 
-SampleOutcome run_sample(const Sweep& s, long i) {
-  SampleOutcome out;
-  out.sample.index = i;
-  out.sample.params = sample_point(s, i);
-  auto failed_all = [&](const std::string& why) {
-    for (const auto& name : s.controllers) {
-      ResultRow r;
-      r.sample = i;
-      r.controller = name;
-      r.status = "failed";
-      r.t_end = 0.0;
-      r.reason = why;
-      for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
-      out.results.push_back(std::move(r));
+ResultRow failed_row(long i, const std::string& controller, const std::string& why) {
+  ResultRow r;
+  r.sample = i;
+  r.controller = controller;
+  r.status = "failed";
+  r.t_end = 0.0;
+  r.reason = why;
+  for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
+  return r;
+}
+
+ResultRow row_of(const Sweep& s, long i, const std::string& controller, const ScaraRun& run) {
+  ResultRow r;
+  r.sample = i;
+  r.controller = controller;
+  r.status = run.status == RunStatus::ok ? "ok" : run.status == RunStatus::diverged ? "diverged" : "failed";
+  r.t_end = run.t_end;
+  r.reason = run.reason;
+  for (const auto& [k, v] : flatten(run.indices)) r.metrics.emplace_back(k, v);
+  mark_limits(s, r);
+  return r;
+}
+
+// Which path the runs took (SweepReport): counts, and the generic path's reason of the lowest sample.
+struct PathCount {
+  std::atomic<long> lane{0}, generic{0};
+  std::mutex m;
+  long reason_sample = -1;
+  std::string reason;
+  void generic_because(long i, const std::string& why) {
+    ++generic;
+    std::lock_guard<std::mutex> lk(m);
+    if (reason_sample < 0 || i < reason_sample) {
+      reason_sample = i;
+      reason = why;
     }
-  };
-  RunSetup setup;
-  try {
-    setup = sample_setup(s, i, out.sample.params);
-  } catch (const std::exception& e) {
-    failed_all(std::string("inadmissible sample: ") + e.what());
-    return out;
   }
-  InertiaBounds kb{};
-  if (!s.checks.empty()) kb = checks::true_inertia_bounds(setup);
+};
+
+// One sample through the theorem checks (sweep.checks): the checks' own loop, every controller.
+void run_checked(const Sweep& s, const RunSetup& setup, long i, SampleOutcome& out) {
+  const InertiaBounds kb = checks::true_inertia_bounds(setup);
   for (const auto& c : setup.cases) {
     ResultRow r;
     r.sample = i;
     r.controller = c.name;
     try {
-      if (!s.checks.empty()) {
-        const auto cc = checks::check_case(setup, c, setup.options.mode, {}, kb);
-        r.status = cc.status == RunStatus::ok ? "ok" : cc.status == RunStatus::diverged ? "diverged" : "failed";
-        r.t_end = cc.t_end;
-        r.reason = cc.run_reason;
-        for (const auto& [k, v] : flatten(cc.indices)) r.metrics.emplace_back(k, v);
-        mark_limits(s, r);
-        add_check_metrics(cc, s.checks, r.metrics);
-        out.results.push_back(std::move(r));
+      const auto cc = checks::check_case(setup, c, setup.options.mode, {}, kb);
+      r.status = cc.status == RunStatus::ok ? "ok" : cc.status == RunStatus::diverged ? "diverged" : "failed";
+      r.t_end = cc.t_end;
+      r.reason = cc.run_reason;
+      for (const auto& [k, v] : flatten(cc.indices)) r.metrics.emplace_back(k, v);
+      mark_limits(s, r);
+      add_check_metrics(cc, s.checks, r.metrics);
+      out.results.push_back(std::move(r));
+    } catch (const std::exception& e) {
+      out.results.push_back(failed_row(i, c.name, e.what()));
+    }
+  }
+}
+
+// The samples idx[0..count) together (issue 16): per controller, the runs the lanes cover go in
+// batches of W lanes (runs of one batch key, in sample order), the others through the generic loop
+// (run_case). A run's row does not depend on W or on the other samples of the chunk: each lane's
+// bits are its own (sasmc/core/lanes.hpp), and which path a run takes depends on that run alone.
+std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count, int W, PathCount& pc) {
+  std::vector<SampleOutcome> out(static_cast<std::size_t>(count));
+  std::vector<std::optional<RunSetup>> setups(static_cast<std::size_t>(count));
+  for (int j = 0; j < count; ++j) {
+    auto& o = out[static_cast<std::size_t>(j)];
+    o.sample.index = idx[j];
+    o.sample.params = sample_point(s, idx[j]);
+    try {
+      setups[static_cast<std::size_t>(j)] = sample_setup(s, idx[j], o.sample.params);
+    } catch (const std::exception& e) {
+      for (const auto& name : s.controllers) o.results.push_back(failed_row(idx[j], name, std::string("inadmissible sample: ") + e.what()));
+      continue;
+    }
+    if (!s.checks.empty()) {
+      run_checked(s, *setups[static_cast<std::size_t>(j)], idx[j], o);
+      for (std::size_t c = 0; c < o.results.size(); ++c) pc.generic_because(idx[j], "the sweep's theorem checks (sweep.checks)");
+      setups[static_cast<std::size_t>(j)].reset();  // done
+      continue;
+    }
+    o.results.resize(setups[static_cast<std::size_t>(j)]->cases.size());
+  }
+  std::size_t n_cases = 0;
+  for (const auto& st : setups)
+    if (st) n_cases = std::max(n_cases, st->cases.size());
+  struct Pending {
+    int j;
+    lanes::Job job;
+    lanes::BatchKey key;
+  };
+  for (std::size_t ci = 0; ci < n_cases; ++ci) {
+    std::vector<Pending> pend;
+    for (int j = 0; j < count; ++j) {
+      const auto& st = setups[static_cast<std::size_t>(j)];
+      if (!st || ci >= st->cases.size()) continue;
+      const RunCase& c = st->cases[ci];
+      ResultRow& slot = out[static_cast<std::size_t>(j)].results[ci];
+      const std::string why = lanes::unsupported(st->plant, c.controller, st->options);
+      if (why.empty()) {
+        const lanes::Job job{&st->plant, &c.controller, st->q0, st->q0_dot};
+        try {
+          lanes::validate(job, st->options);
+          pend.push_back({j, job, lanes::batch_key(st->plant, c.controller, st->options)});
+        } catch (const std::exception& e) {
+          slot = failed_row(idx[j], c.name, e.what());
+          ++pc.lane;
+        }
         continue;
       }
-      const auto run = run_case(setup, c, setup.options);
-      r.status = run.status == RunStatus::ok ? "ok" : run.status == RunStatus::diverged ? "diverged" : "failed";
-      r.t_end = run.t_end;
-      r.reason = run.reason;
-      for (const auto& [k, v] : flatten(run.indices)) r.metrics.emplace_back(k, v);
-      mark_limits(s, r);
-    } catch (const std::exception& e) {
-      r.status = "failed";
-      r.reason = e.what();
-      for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
+      pc.generic_because(idx[j], why);
+      try {
+        slot = row_of(s, idx[j], c.name, run_case(*st, c, st->options));
+      } catch (const std::exception& e) {
+        slot = failed_row(idx[j], c.name, e.what());
+      }
     }
-    out.results.push_back(std::move(r));
+    // Batches of one key, up to W runs each, in sample order.
+    std::vector<char> taken(pend.size(), 0);
+    for (std::size_t a = 0; a < pend.size(); ++a) {
+      if (taken[a]) continue;
+      std::vector<std::size_t> members;
+      for (std::size_t b = a; b < pend.size() && static_cast<int>(members.size()) < W; ++b)
+        if (!taken[b] && pend[b].key == pend[a].key) members.push_back(b);
+      std::vector<lanes::Job> jobs;
+      for (std::size_t m : members) {
+        taken[m] = 1;
+        jobs.push_back(pend[m].job);
+      }
+      const RunSetup& first = *setups[static_cast<std::size_t>(pend[a].j)];
+      try {
+        const auto runs = lanes::run(W, first.trajectory, first.options, jobs);
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          const int j = pend[members[m]].j;
+          out[static_cast<std::size_t>(j)].results[ci] = row_of(s, idx[j], setups[static_cast<std::size_t>(j)]->cases[ci].name, runs[m]);
+        }
+      } catch (const std::exception& e) {
+        for (std::size_t m : members) {
+          const int j = pend[m].j;
+          out[static_cast<std::size_t>(j)].results[ci] = failed_row(idx[j], setups[static_cast<std::size_t>(j)]->cases[ci].name, e.what());
+        }
+      }
+      pc.lane += static_cast<long>(members.size());
+    }
   }
   return out;
 }
@@ -188,6 +285,8 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   for (const auto& p : s.parameters) info.parameters.push_back(p.name);
   info.shard_index = o.shard_index;
   info.shard_count = o.shard_count;
+  const int W = lanes::resolve(o.lanes, "--lanes");
+  info.math_path = "lanes: " + lanes::math_path() + "; generic loop: glibc " + gnu_get_libc_version();
 
   if (!o.resume && std::filesystem::exists(o.db_path))
     throw InputError("--db " + o.db_path, "a file that already exists",
@@ -209,6 +308,10 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
       throw InputError("--resume " + o.db_path,
                        "a store of shard " + std::to_string(old.shard_index) + "/" + std::to_string(old.shard_count),
                        "the store of shard " + shard + " (the --shard it was started with)");
+    if (old.math_path != info.math_path)
+      progress << "sasmc sweep: note: the store's rows so far were written with another math path ("
+               << (old.math_path.empty() ? std::string("not recorded") : old.math_path) << "; now " << info.math_path
+               << "): they may differ in the last bits from the rows this run adds\n";
     store.set_status("running");
   }
   std::vector<char> done(static_cast<std::size_t>(s.samples), 0);
@@ -227,6 +330,10 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
 
   SweepReport rep;
   rep.samples_skipped = skipped;
+  rep.lanes = W;
+  rep.isa = lanes::isa_of(W);
+  rep.math_path = info.math_path;
+  PathCount paths;
   Progress bar(progress, shard_size(s.samples, o.shard_index, o.shard_count), o.quiet);
   // Workers (oneTBB, one task per sample: sample costs vary widely) fill `out`; a writer thread
   // commits each run of B consecutive samples (in `todo` order) as soon as all are done, so no
@@ -292,13 +399,20 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   // that ordering (the CI runs these tests under TSan).
   std::atomic<int> published{0};
   published.store(1, std::memory_order_release);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+  // Tasks of W consecutive samples (one SIMD batch per controller and batch key).
+  const std::size_t chunk = static_cast<std::size_t>(W);
+  const std::size_t n_chunks = (todo.size() + chunk - 1) / chunk;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     (void)published.load(std::memory_order_acquire);
-    for (std::size_t j = r.begin(); j < r.end(); ++j) {
+    for (std::size_t c = r.begin(); c < r.end(); ++c) {
       if (abort.load(std::memory_order_relaxed)) return;
       if (o.stop && o.stop->load(std::memory_order_relaxed)) return;
-      out[j] = run_sample(s, todo[j]);
-      ready[j].store(true, std::memory_order_release);
+      const std::size_t b = c * chunk, e = std::min(todo.size(), b + chunk);
+      auto got = run_chunk(s, todo.data() + b, static_cast<int>(e - b), W, paths);
+      for (std::size_t j = b; j < e; ++j) {
+        out[j] = std::move(got[j - b]);
+        ready[j].store(true, std::memory_order_release);
+      }
       { std::lock_guard<std::mutex> lk(m); }
       cv.notify_one();
     }
@@ -315,12 +429,18 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   const long finished = skipped + rep.samples_run;
   if (finished < shard_size(s.samples, o.shard_index, o.shard_count)) {
     rep.interrupted = true;
+    rep.lane_runs = paths.lane;
+    rep.generic_runs = paths.generic;
+    rep.generic_reason = paths.reason;
     store.set_status("interrupted");
     bar.update(finished, true);
     rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return rep;
   }
   store.set_status("complete");
+  rep.lane_runs = paths.lane;
+  rep.generic_runs = paths.generic;
+  rep.generic_reason = paths.reason;
   bar.update(finished, true);
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;

@@ -43,25 +43,27 @@ std::string cpu_features() {
   return s.empty() ? "none of avx512f, avx2, fma" : s;
 }
 
-int resolve(int requested, const std::string& field) {
-  if (requested == 0) return widest_supported();
+int resolve(int requested, const std::string& field) { return resolve(requested, field, widest_supported()); }
+
+int resolve(int requested, const std::string& field, int widest) {
+  if (requested == 0) return widest;
   if (requested != 1 && requested != 4 && requested != 8)
     throw InputError(field, std::to_string(requested), "1, 4 or 8 lanes (or auto: the widest this CPU runs)");
-  if (requested > widest_supported())
+  if (requested > widest)
     throw InputError(field, std::to_string(requested),
-                     std::string("at most ") + std::to_string(widest_supported()) + " lanes on this CPU (" +
-                         (requested == 8 ? "8 lanes need AVX-512F and FMA" : "4 lanes need AVX2 and FMA") +
-                         "; it has " + cpu_features() + ")");
+                     std::string("at most ") + std::to_string(widest) + " lanes on this CPU (" +
+                         (requested == 8 ? "8 lanes need AVX-512F and FMA" : "4 lanes need AVX2 and FMA") + "; it has " +
+                         cpu_features() + ")");
   return requested;
 }
 
-std::string math_path(int W) {
+std::string math_path() {
   const std::string sleef = "SLEEF " + std::to_string(SLEEF_VERSION_MAJOR) + "." + std::to_string(SLEEF_VERSION_MINOR) + "." +
                             std::to_string(SLEEF_VERSION_PATCHLEVEL);
-  const std::string isa = W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma";
-  const std::string fn = W == 1 && !has_fma() ? "portable purec u10" : "finz u10";
-  return "lanes=" + std::to_string(W) + " " + isa + ", " + sleef + " " + fn + ", -ffp-contract=off";
+  return sleef + (has_fma() ? " finz u10 with FMA" : " portable purec u10 (no FMA)") + ", -ffp-contract=off";
 }
+
+std::string isa_of(int W) { return W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma"; }
 
 std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
   (void)c;

@@ -12,6 +12,9 @@ struct MergeReport {
   long samples = 0;     // in the merged store (all of the sweep)
   long inputs = 0;
   double seconds = 0;
+  // Shards whose math path (RunInfo::math_path) differs from the first's: their rows may differ
+  // from what one machine would write in the last bits. The merged store records every path.
+  std::string math_path_note;
 };
 
 // Checks before anything is written, each an InputError naming the shard file(s) and the sample

@@ -33,6 +33,11 @@ struct RunInfo {
   // the samples k with k mod shard_count == shard_index; 0/1 is the whole sweep. Kept in the meta
   // table (key "shard", "i/N"); a store without the key holds the whole sweep.
   long shard_index = 0, shard_count = 1;
+  // What decides the last bits of the rows (issue 16): the math library path of the runs, e.g.
+  // "SLEEF 3.5.1 finz u10 with FMA, -ffp-contract=off; generic loop: glibc libm" (meta key
+  // math_path; empty in stores written before it). Stores that differ in it may differ in the last
+  // bits of a row; merge and compare say so.
+  std::string math_path;
   // Filled by the store:
   std::string started_at, finished_at;   // ISO 8601 UTC
   std::string status;                    // "running", "complete", "interrupted"

@@ -106,6 +106,9 @@ struct SweepOptions {
   // samples in flight finish and are committed, and the store is marked "interrupted" (issue 15,
   // item 6). Null: runs to the end.
   const std::atomic<bool>* stop = nullptr;
+  // Samples per SIMD batch (--lanes; issue 16): 0 the widest this CPU runs, or 1, 4, 8. The rows do
+  // not depend on it; a run outside the lanes' subset (sasmc/core/lanes.hpp) takes the generic loop.
+  int lanes = 0;
 };
 
 // "i/N" (--shard) -> {i, N}; InputError naming `field` unless 0 <= i < N are integers.
@@ -119,6 +122,13 @@ struct SweepReport {
   double store_seconds = 0;  // time spent in the store's transactions
   long ok = 0, diverged = 0, failed = 0, failed_limit = 0;  // results (sample × controller)
   bool interrupted = false;  // stopped through SweepOptions::stop; the store says "interrupted"
+  // Which path the runs took: in batches of `lanes` lanes, or the generic loop (with the first
+  // reason a run was outside the lanes' subset, e.g. "an adaptive stepper dopri5"; sweeps with
+  // checks run every sample through the checks' loop).
+  int lanes = 1;
+  std::string isa, math_path;
+  long lane_runs = 0, generic_runs = 0;
+  std::string generic_reason;
 };
 
 // Runs the sweep into the store (creates it, or resumes it), with progress on `progress`.

@@ -32,9 +32,13 @@ std::string cpu_features();
 // The lane count for a request (0: the widest this CPU runs). InputError naming `field`, the value
 // and what this CPU has when it cannot run it, or when it is not 0, 1, 4 or 8.
 int resolve(int requested, const std::string& field = "--lanes");
-// What decides the last bits of a lane run, for the store: "lanes=8 avx512f+fma, SLEEF 3.5.1
-// finz u10, -ffp-contract=off" (W = 1 without FMA: SLEEF's portable functions).
-std::string math_path(int W);
+// The same against a CPU that runs at most `widest` lanes (what the checks are tested with).
+int resolve(int requested, const std::string& field, int widest);
+// What decides the last bits of a lane run, for the store (the same for every W on this CPU):
+// "SLEEF 3.5.1 finz u10 with FMA, -ffp-contract=off", or without FMA SLEEF's portable functions.
+std::string math_path();
+// The ISA a width runs on here: "avx512f+fma", "avx2+fma", "scalar+fma" or "scalar, no fma".
+std::string isa_of(int W);
 
 // Why a run of `c` on `plant` with options `o` is not in the lanes' subset; empty when it is.
 std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o);
