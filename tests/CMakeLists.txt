@@ -76,7 +76,9 @@ sasmc_cli_test(paper_sim_claims 1 "FAIL  claim 1.*PASS  claim 2.*PASS  claim 3.*
 sasmc_cli_test(paper_sim_continuous 1 "PASS  claim 1.*PASS  claim 2.*FAIL  claim 4"
                "reproduce|paper-sim|--mode|continuous|--stepper|dopri5|--abs-tol|1e-9|--rel-tol|1e-9")
 # Scenario files.
-sasmc_cli_test(run_paper_sim 0 "SASMC I +ok +2.631e-04" "run|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml")
+# SASMC I's fourth digit moves with the last bits of the run (its projection (36) switches;
+# --verify-convergence classes it "sensitive"), so the lanes' math path may print 2.632e-04.
+sasmc_cli_test(run_paper_sim 0 "SASMC I +ok +2\\.63[0-9]e-04" "run|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml")
 sasmc_cli_test(run_missing_file 2 "nonexistent.toml" "run|nonexistent.toml")
 sasmc_cli_test(run_bad_scenario 2 "bad_delay.toml:[0-9]+: actuator.delay = -1" "run|${CMAKE_CURRENT_SOURCE_DIR}/scenarios_bad/bad_delay.toml")
 sasmc_cli_test(paper_experiment 0 "PASS  claim 5" "reproduce|paper-experiment")

@@ -112,9 +112,12 @@ TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
 // where the loop itself amplifies last-bit differences, within 10 times what the generic loop's
 // own sensitivity probe moves it (SimOptions::state_jitter = 1e-12 rad, as --verify-convergence
 // uses it). SSMC I(ii), the chattering case of 6-4, is such a case: its indices move by up to 1 %
-// under the probe, and the lanes stay inside that.
+// under the probe, and the lanes stay inside that; so is SASMC I on the simulation of 6-4, whose
+// projection switches at the edge of its box (--verify-convergence: "sensitive", 1.4 % on eF[2]).
 TEST(Lanes, AgreeWithTheGenericLoop) {
-  const auto ss = samples(4, 162, 10.0);
+  auto ss = samples(4, 162, 10.0);
+  // And the simulation of 6-4 itself: no disturbance, m̂_p(0) = 6 kg at the edge of the box of (36).
+  ss.push_back({paper_sim(), 0.0, 6.0, 0.0});
   double worst_smooth = 0.0, worst_ratio = 0.0;
   std::string where_smooth, where_ratio;
   for (const auto& s : ss)
@@ -122,10 +125,10 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
       const RunCase& c = case_named(s.setup, law);
       const auto j = job_of(s.setup, c);
       const auto lane = lanes::run(1, s.setup.trajectory, s.setup.options, std::span(&j, 1))[0];
-      const auto ref = run_case(s.setup, c, s.setup.options);
+      const auto ref = run_case_generic(s.setup, c, s.setup.options);
       SimOptions probe_o = s.setup.options;
       probe_o.state_jitter = 1e-12;
-      const auto probe = run_case(s.setup, c, probe_o);
+      const auto probe = run_case_generic(s.setup, c, probe_o);
       ASSERT_EQ(lane.status, ref.status) << law;
       EXPECT_EQ(lane.integrator_steps, ref.integrator_steps);
       const auto fa = flatten(lane.indices), fb = flatten(ref.indices), fp = flatten(probe.indices);
@@ -176,7 +179,7 @@ TEST(Lanes, ADivergingLaneLeavesItsNeighboursAlone) {
     }
   }
   const RunCase& c = case_named(ss[2].setup, "AC(i)");
-  const auto generic = run_case(ss[2].setup, c, o);
+  const auto generic = run_case_generic(ss[2].setup, c, o);
   EXPECT_EQ(generic.status, batch[2].status);
   EXPECT_EQ(generic.t_end, batch[2].t_end) << "the generic loop stops at another sample";
   EXPECT_EQ(generic.integrator_steps, batch[2].integrator_steps);
@@ -226,7 +229,7 @@ TEST(Lanes, FrictionAndOtherDisturbancesAgreeWithTheGenericLoop) {
     const auto j = job_of(s, c);
     ASSERT_EQ(lanes::unsupported(s.plant, c.controller, s.options), "");
     const auto lane = lanes::run(1, s.trajectory, s.options, std::span(&j, 1))[0];
-    const auto ref = run_case(s, c, s.options);
+    const auto ref = run_case_generic(s, c, s.options);
     ASSERT_EQ(lane.status, ref.status) << c.name;
     const auto fa = flatten(lane.indices), fb = flatten(ref.indices);
     for (std::size_t i = 0; i < fa.size(); ++i)

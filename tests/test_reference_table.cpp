@@ -107,7 +107,7 @@ TEST(ReferenceTable, RunWithTheTableEqualsTheRunWithoutItBitForBit) {
     ASSERT_TRUE(s.trajectory.table);
     for (const auto& c : s.cases) {
       if (c.name != "SASMC II" && c.name != "SSMC I(ii)") continue;
-      expect_same_run(run_case(s, c, s.options), run_case(plain, c, plain.options), std::string(v.what) + ", " + c.name);
+      expect_same_run(run_case_generic(s, c, s.options), run_case_generic(plain, c, plain.options), std::string(v.what) + ", " + c.name);
     }
   }
 }

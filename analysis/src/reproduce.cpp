@@ -1,6 +1,13 @@
 #include "sasmc/analysis/reproduce.hpp"
 
 #include <cctype>
+#include <exception>
+#include <optional>
+#include <span>
+
+#include <tbb/parallel_for.h>
+
+#include "sasmc/core/lanes.hpp"
 
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/hw_replay/run_log.hpp"
@@ -37,14 +44,33 @@ double relative_difference(double a, double b) {
   return s == 0.0 ? 0.0 : std::abs(a - b) / s;
 }
 
-ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt) {
+ScaraRun run_case_generic(const RunSetup& setup, const RunCase& c, const SimOptions& opt) {
   const Controller<Scara2> ctrl(c.controller);
   return simulate(setup.plant, ctrl, setup.trajectory, setup.q0, setup.q0_dot, opt);
 }
 
+ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt) {
+  if (!lanes::unsupported(setup.plant, c.controller, opt).empty()) return run_case_generic(setup, c, opt);
+  const lanes::Job j{&setup.plant, &c.controller, setup.q0, setup.q0_dot};
+  lanes::validate(j, opt);
+  return std::move(lanes::run(1, setup.trajectory, opt, std::span(&j, 1))[0]);
+}
+
 std::vector<NamedRun> run_all(const RunSetup& setup, const SimOptions& opt) {
+  std::vector<std::optional<ScaraRun>> got(setup.cases.size());
+  std::vector<std::exception_ptr> err(setup.cases.size());
+  tbb::parallel_for(std::size_t{0}, setup.cases.size(), [&](std::size_t i) {
+    try {
+      got[i] = run_case(setup, setup.cases[i], opt);
+    } catch (...) {
+      err[i] = std::current_exception();
+    }
+  });
   std::vector<NamedRun> runs;
-  for (const auto& c : setup.cases) runs.emplace_back(c.name, run_case(setup, c, opt));
+  for (std::size_t i = 0; i < setup.cases.size(); ++i) {
+    if (err[i]) std::rethrow_exception(err[i]);  // the first case's error, as a sequential loop
+    runs.emplace_back(setup.cases[i].name, std::move(*got[i]));
+  }
   return runs;
 }
 
