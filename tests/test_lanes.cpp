@@ -17,6 +17,8 @@
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/core/random.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
+#include "sasmc/scenarios/scenario.hpp"
+#include "source_dir.hpp"
 
 namespace sasmc {
 namespace {
@@ -74,10 +76,41 @@ const char* const kLaws[] = {"SASMC I", "SSMC I(i)", "SSMC I(ii)", "SASMC II", "
 
 // Every width gives the bits of W = 1, for every law of 6-4 and any neighbours: 8 samples run
 // alone (W = 1), in two batches of 4, in one of 8, and in a batch of 8 in reverse order.
+// The experiment plant of 6-5 at RK4 x 2 (noise, resolver, filtered velocity, DAC, saturation,
+// the torque-path mode, friction) with 8 samples: noise streams, payloads and modes of their own.
+std::vector<Sample> experiment_samples(int count, double T_f) {
+  const Scenario sc = load_scenario(test::source_dir() + "/scenarios/paper-experiment.toml");
+  std::vector<Sample> out;
+  for (int i = 0; i < count; ++i) {
+    Sample s;
+    s.payload = 0.7 * i;
+    Scenario v = sc;
+    v.payload = s.payload;
+    s.setup = make_setup(v);
+    s.setup.options.integrator.stepper = StepperKind::rk4;
+    s.setup.options.integrator.substeps = 2;
+    s.setup.options.T_f = T_f;
+    s.setup.plant.effects.sample = static_cast<std::uint64_t>(i);
+    s.setup.plant.effects.flexible_mode.omega_f = 2.0 * 3.141592653589793 * (60.0 + 25.0 * i);
+    s.setup.plant.effects.flexible_mode.zeta_f = 0.02 + 0.02 * i;
+    s.setup.trajectory.table = paper_reference(s.setup.options, false);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
-  const auto ss = samples(8, 161, 1.0);
   const int widest = lanes::widest_supported();
+  const auto paper = samples(8, 161, 1.0);
+  const auto experiment = experiment_samples(8, 1.0);
+  int laws_run = 0;
+  for (const auto* set : {&paper, &experiment})
   for (const char* law : kLaws) {
+    const auto& ss = *set;
+    bool found = false;
+    for (const auto& c : ss[0].setup.cases) found = found || c.name == law;
+    if (!found) continue;
+    ++laws_run;
     std::vector<lanes::Job> jobs, reversed;
     for (const auto& s : ss) jobs.push_back(job_of(s.setup, case_named(s.setup, law)));
     reversed.assign(jobs.rbegin(), jobs.rend());
@@ -104,6 +137,7 @@ TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
       for (int i = 0; i < 3; ++i) expect_same_bits(part[i], one[5 + i], std::string(law) + " W=8, 3 jobs, lane " + std::to_string(i));
     }
   }
+  EXPECT_EQ(laws_run, 7 + 5) << "the seven laws of 6-4 and the five of 6-5 that share their names";
   if (widest < 8) GTEST_SKIP() << "this CPU runs at most " << widest << " lanes (" << lanes::cpu_features() << "): wider batches not tested";
 }
 
@@ -196,12 +230,25 @@ TEST(Lanes, UnsupportedNamesWhatIsOutside) {
     return lanes::unsupported(s.plant, c, s.options);
   };
   EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.friction.F_v << 1.0, 0.5; }), "");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.noise_std << 1e-4, 1e-4; }), "");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.counts_per_rev = 4096; }), "");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.velocity = VelocitySource::filtered_difference; }), "");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.flexible_mode.enabled = true; }), "");
+  EXPECT_EQ(with([](RunSetup& s) {
+              s.plant.effects.actuator.dac_bits = 12;
+              s.plant.effects.actuator.dac_full_scale << 245.0, 39.2;
+            }),
+            "");
   EXPECT_EQ(with([](RunSetup& s) { s.options.mode = LoopMode::continuous; }), "the continuous-time loop");
   EXPECT_EQ(with([](RunSetup& s) { s.options.integrator.stepper = StepperKind::dopri5; }), "the adaptive stepper dopri5");
   EXPECT_EQ(with([](RunSetup& s) { s.options.record = true; }), "a recorded time series");
-  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.noise_std << 1e-4, 1e-4; }), "sensor noise");
-  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.sensor.counts_per_rev = 4096; }), "sensor quantisation");
-  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.flexible_mode.enabled = true; }), "the torque-path mode");
+  EXPECT_EQ(with([](RunSetup& s) { s.options.state_jitter = 1e-12; }), "the sensitivity probe (state_jitter)");
+  EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.elasticity.enabled = true; }), "joint elasticity");
+  EXPECT_EQ(with([](RunSetup& s) {
+              s.plant.effects.flexible_mode.enabled = true;
+              s.plant.effects.flexible_mode.zeta_f = 1.5;
+            }),
+            "an overdamped torque-path mode");
   EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.payload_step = PayloadStep{1.0, 2.0}; }), "a payload step");
   EXPECT_EQ(with([](RunSetup& s) {
               Disturbance<2> d;
@@ -209,6 +256,46 @@ TEST(Lanes, UnsupportedNamesWhatIsOutside) {
               s.plant.effects.disturbances = {d};
             }),
             "a sinusoidal or random disturbance");
+}
+
+// The experiment plant of 6-5 (friction, resolver, noise, filtered velocity, 12-bit DAC,
+// saturation, the 100 Hz mode) at RK4 x 4 with a worst-case f̃: the lanes against the generic loop
+// at the same steps. Quantisation makes the indices discontinuous in the state (a count flips), so
+// the yardstick is the generic loop's own 1e-12 rad probe, as in AgreeWithTheGenericLoop.
+TEST(Lanes, ExperimentPlantAgreesWithTheGenericLoop) {
+  const Scenario sc = load_scenario(test::source_dir() + "/scenarios/paper-experiment.toml");
+  RunSetup s = make_setup(sc);
+  s.options.integrator.stepper = StepperKind::rk4;
+  s.options.integrator.substeps = 4;
+  s.options.T_f = 3.0;
+  Disturbance<2> w;
+  w.kind = DisturbanceKind::worst_case;
+  w.rho = 0.7;
+  s.plant.effects.disturbances = {w};
+  s.plant.effects.sample = 5;
+  s.trajectory.table = paper_reference(s.options, true);
+  double worst = 0.0;
+  std::string where;
+  for (const auto& c : s.cases) {
+    ASSERT_EQ(lanes::unsupported(s.plant, c.controller, s.options), "");
+    const auto j = job_of(s, c);
+    const auto lane = lanes::run(1, s.trajectory, s.options, std::span(&j, 1))[0];
+    const auto ref = run_case_generic(s, c, s.options);
+    SimOptions po = s.options;
+    po.state_jitter = 1e-12;
+    const auto probe = run_case_generic(s, c, po);
+    ASSERT_EQ(lane.status, ref.status) << c.name;
+    const auto fa = flatten(lane.indices), fb = flatten(ref.indices), fp = flatten(probe.indices);
+    for (std::size_t i = 0; i < fa.size(); ++i) {
+      const double diff = std::abs(fa[i].second - fb[i].second);
+      const double rel = diff / (1e-300 + std::abs(fb[i].second));
+      if (rel > worst) { worst = rel; where = c.name + " " + fa[i].first; }
+      if (diff <= 1e-9 * std::abs(fb[i].second) + 1e-12) continue;
+      EXPECT_LE(diff, 10.0 * std::abs(fp[i].second - fb[i].second))
+          << c.name << " " << fa[i].first << " lanes " << fa[i].second << " generic " << fb[i].second << " probe " << fp[i].second;
+    }
+  }
+  std::printf("experiment plant, lanes vs generic loop at RK4 x 4: worst relative difference %.3g (%s)\n", worst, where.c_str());
 }
 
 // Friction, constant and proportional f̃ in the lanes agree with the generic loop too.

@@ -103,7 +103,7 @@ TEST(SweepDesign, GridIsTheCartesianProduct) {
 
 // Bit-identical stores for 1, 2 and 4 threads (and another batch size).
 // The same rows for any thread count, transaction size and SIMD lane count (issue 16): small.toml
-// runs in the lanes, mixed_paths.toml partly through the generic loop (sensor noise) and with runs
+// runs in the lanes, mixed_paths.toml partly through the generic loop (an overdamped mode) and with runs
 // that diverge next to healthy ones in one batch.
 TEST(SweepEngine, BitIdenticalForAnyThreadCountAndLaneCount) {
   const int widest = lanes::widest_supported();
@@ -138,7 +138,7 @@ TEST(SweepEngine, BitIdenticalForAnyThreadCountAndLaneCount) {
       if (std::string(file) == "mixed_paths.toml") {
         EXPECT_GT(rep.generic_runs, 0);
         EXPECT_GT(rep.lane_runs, 0);
-        EXPECT_EQ(rep.generic_reason, "sensor noise");
+        EXPECT_EQ(rep.generic_reason, "an overdamped torque-path mode");
       } else {
         EXPECT_EQ(rep.generic_runs, 0);
       }

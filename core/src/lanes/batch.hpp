@@ -17,6 +17,7 @@ struct BatchSpec {
   int robust = 0;       // RobustKind as int
   int adaptation = 0;   // AdaptationKind as int
   bool friction = false, constant = false, proportional = false, worst_case = false;
+  bool noise = false, quantised = false, filtered = false, dac = false, mode = false;  // sensors, DAC, (a)
   long samples = 0;     // N = T_f / ΔT
   double dt = 1e-3;
   int delay = 1;
@@ -27,6 +28,13 @@ struct BatchSpec {
   // q_d, q̇_d, q̈_d at time t (the run's trajectory, its shared table first): 6 doubles.
   void (*desired)(const void* traj, double t, double* out) = nullptr;
   const void* traj = nullptr;
+  // Sensor noise of sample k: out[j W + i] = the normal draw of lane i, joint j (the generic loop's
+  // streams "sensor/noise/joint<j>"), computed outside the kernels.
+  void (*noise_draws)(const void* ctx, long k, double* out) = nullptr;
+  // z(0) of every lane from its first measurement (Controller::initial_state, (17)):
+  // q_m[j W + i], v_m[j W + i] -> z0[j W + i].
+  void (*initial_z)(const void* ctx, const double* q_m, const double* v_m, double* z0) = nullptr;
+  const void* ctx = nullptr;
 };
 
 // Per lane (row-major 2×2 matrices as four rows).
@@ -40,7 +48,10 @@ struct LaneParams {
   Row Fv[2], Fc[2], vb;                    // friction
   Row f_const[2], f_coef[2], rho_h_f;      // f̃: constant, proportional, worst case
   Row tau_max[2];                          // actuator saturation
-  Row q0[2], q0_dot[2], z0[2], bhat0;      // initial state, z(0) from (17), β̂_E(0)
+  Row q0[2], q0_dot[2], bhat0;             // initial state, β̂_E(0)
+  Row noise_std[2], count, filter_a;       // sensor: noise σ, quantum 2π/counts, exp(−2π f_c ΔT)
+  Row dac_step[2], dac_half;               // DAC: 2 FS / 2^bits, 2^{bits−1}
+  Row sigma, omega_d, omega2;              // torque-path mode (a): ζ_f ω_f, ω_f sqrt(1 − ζ_f²), ω_f²
 };
 
 // What a lane's run ended with (RunStatus as int: 0 ok, 1 diverged, 2 step budget).

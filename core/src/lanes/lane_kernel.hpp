@@ -177,16 +177,43 @@ inline V2 stage_xi(const Ref& d, const Params& P, V2 z, V2 q, V2 q_dot) noexcept
   return e_dot + (P.Cz * z + P.Dz * e);  // (4), (5)
 }
 
+// The torque-path mode (a) under the held input (TorquePathSolution): τ_a, τ̇_a at s = t − t0.
+struct Mode {
+  V2 tau_a0, tau_a_dot0, u;
+  void at(L sigma, L omega_d, L omega2, double s, V2& tau_a, V2& tau_a_dot) const noexcept {
+    const L S = L::set1(s);
+    const L e = vexp(-(sigma * S));
+    L sn, c;
+    vsincos(omega_d * S, sn, c);
+    const V2 y0 = tau_a0 - u;
+    const L so = sn / omega_d;
+    tau_a = u + e * (c * y0 + so * (tau_a_dot0 + sigma * y0));
+    tau_a_dot = e * (c * tau_a_dot0 - so * (sigma * tau_a_dot0 + omega2 * y0));
+  }
+};
+
 inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, LaneOutcome* out) noexcept {
   constexpr int W = L::W;
   const Params P(lp);
   const long N = s.samples;
   const double dt = s.dt;
   const int D = s.delay;
-  V2 q = ld2(lp.q0), q_dot = ld2(lp.q0_dot), z = ld2(lp.z0);
+  V2 q = ld2(lp.q0), q_dot = ld2(lp.q0_dot), z{zero(), zero()};
   L bh = ld(lp.bhat0);
-  const V2 q0 = q, q0_dot = q_dot, z0 = z;
+  const V2 q0 = q, q0_dot = q_dot;
   const L bh0 = bh;
+  V2 z0 = z;
+  // Sensors and actuator (effects.hpp)
+  const V2 noise_std = ld2(lp.noise_std);
+  const L count = ld(lp.count), filter_a = ld(lp.filter_a), dac_half = ld(lp.dac_half);
+  const V2 dac_step = ld2(lp.dac_step);
+  const L sigma = ld(lp.sigma), omega_d = ld(lp.omega_d), omega2 = ld(lp.omega2);
+  // q_meas = q: the controller's sin q2, cos q2 serve the first RK4 stage; and with the exact
+  // velocity its ξ is the first stage's ξ too.
+  const bool exact_q = !s.noise && !s.quantised, exact_xi = exact_q && !s.filtered;
+  V2 vf_v{zero(), zero()}, vf_q_prev{zero(), zero()};
+  Mode mode{{zero(), zero()}, {zero(), zero()}, {zero(), zero()}};
+  double mode_t0 = 0.0;
   // Indices (IndexAccumulator): raw sums, finished by the caller.
   V2 eM{zero(), zero()}, eF = eM, Lef = eM, Lu = eM, Ldu = eM, u_prev = eM;
   L xi_max = zero(), sum_e2 = zero();
@@ -202,7 +229,6 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
   // A lane that stops: its outcome now; its state is reset to the initial one, so that its
   // neighbours' registers never hold NaN or overflowing values on its account (no effect on them).
   auto stop_lanes = [&](L::M bad, double t, int status, const char* why, long steps) {
-    L::M newly{};
     bool any = false;
     for (int i = 0; i < W; ++i)
       if (active[i] && mask_lane(bad, i)) {
@@ -215,14 +241,18 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
         out[i].steps = steps;
       }
     if (!any) return;
-    newly = bad;
-    q = select(newly, q0, q);
-    q_dot = select(newly, q0_dot, q_dot);
-    z = select(newly, z0, z);
-    bh = select(newly, bh0, bh);
+    q = select(bad, q0, q);
+    q_dot = select(bad, q0_dot, q_dot);
+    z = select(bad, z0, z);
+    bh = select(bad, bh0, bh);
+    vf_v = select(bad, q0_dot, vf_v);
+    mode.tau_a0 = select(bad, V2{zero(), zero()}, mode.tau_a0);
+    mode.tau_a_dot0 = select(bad, V2{zero(), zero()}, mode.tau_a_dot0);
+    mode.u = select(bad, V2{zero(), zero()}, mode.u);
   };
   const int subs = s.substeps;
   long steps = 0;
+  double buf[2 * W], buf2[2 * W], buf3[2 * W];
   for (long k = 0; k <= N; ++k) {
     const double t = static_cast<double>(k) * dt;
     // out_of_bounds: non-finite, or |q|∞ > q_bound, |q̇|∞ > q_dot_bound
@@ -233,14 +263,55 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
       stop_lanes(mask_or(mask_not(fin), far), t, 1, "state non-finite or beyond bounds", steps);
       if (n_active == 0) return;
     }
+    // Sensors: noise, quantisation, velocity (run_sampled).
+    V2 qm = q;
+    if (s.noise) {
+      s.noise_draws(s.ctx, k, buf);
+      qm = {qm.a + noise_std.a * L::load(buf), qm.b + noise_std.b * L::load(buf + W)};
+    }
+    if (s.quantised) qm = {vround(qm.a / count) * count, vround(qm.b / count) * count};
+    V2 vm = q_dot;
+    if (s.filtered) {
+      if (k == 0) {
+        vf_v = q_dot;  // the filter starts from the known initial velocity
+      } else {
+        const L one_a = 1.0 - filter_a;
+        vf_v = {filter_a * vf_v.a + (one_a * (qm.a - vf_q_prev.a)) / L::set1(dt),
+                filter_a * vf_v.b + (one_a * (qm.b - vf_q_prev.b)) / L::set1(dt)};
+      }
+      vf_q_prev = qm;
+      vm = vf_v;
+    }
     const Ref d = reference(s, t);
+    if (k == 0) {  // (17) from the first measurement
+      qm.a.store(buf2); qm.b.store(buf2 + W);
+      vm.a.store(buf3); vm.b.store(buf3 + W);
+      s.initial_z(s.ctx, buf2, buf3, buf);
+      z = {L::load(buf), L::load(buf + W)};
+      z0 = z;
+    }
     L s2, c2;
-    vsincos(q.b, s2, c2);  // shared by the regressor and the first RK4 stage (exact sensors: q_meas = q)
-    const Control o = evaluate(s, P, t, z, bh, q, q_dot, d, s2, c2);
+    vsincos(qm.b, s2, c2);  // exact sensors: shared with the first RK4 stage (q_meas = q)
+    const Control o = evaluate(s, P, t, z, bh, qm, vm, d, s2, c2);
     stop_lanes(mask_not(mask_and(finite(o.tau.a), finite(o.tau.b))), t, 1, "controller output non-finite", steps);
     if (n_active == 0) return;
-    put(static_cast<int>(k % (D + 1)), vmin(vmax(o.tau, -P.tau_max), P.tau_max));  // saturation
+    // Actuator: saturation, DAC, saturation (ActuatorModel::apply)
+    V2 act = vmin(vmax(o.tau, -P.tau_max), P.tau_max);
+    if (s.dac) {
+      const L lo = -dac_half, hi = dac_half - 1.0;
+      act = {vclamp(vround(act.a / dac_step.a), lo, hi) * dac_step.a, vclamp(vround(act.b / dac_step.b), lo, hi) * dac_step.b};
+      act = vmin(vmax(act, -P.tau_max), P.tau_max);
+    }
+    put(static_cast<int>(k % (D + 1)), act);
     const V2 u = k >= D ? get(static_cast<int>((k - D) % (D + 1))) : V2{zero(), zero()};
+    if (s.mode) {  // TorquePathSolution::restart(t, u)
+      V2 a, b;
+      mode.at(sigma, omega_d, omega2, t - mode_t0, a, b);
+      mode_t0 = t;
+      mode.tau_a0 = a;
+      mode.tau_a_dot0 = b;
+      mode.u = u;
+    }
     // Indices (6-2)
     const V2 e = q - d.q_d;
     const V2 ae = vabs(e);
@@ -257,33 +328,42 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
     if (k == N) break;
     // RK4 over [t, t + ΔT] with the held u (odeint's runge_kutta4 stages and times)
     const double t1 = t + dt, h = (t1 - t) / subs;
+    // The torque into the link at a stage time: u, or the mode's output τ_a(t).
+    auto torque = [&](double ts) {
+      if (!s.mode) return u;
+      V2 a, b;
+      mode.at(sigma, omega_d, omega2, ts - mode_t0, a, b);
+      return a;
+    };
     for (int i = 0; i < subs; ++i) {
       const double ti = t + i * h;
       const L hL = L::set1(h), half = L::set1(0.5 * h);
       // ξ at a stage from the true state and the held z_k when a worst-case term asks for it (the
-      // first stage of the first substep is the sample itself: the controller's ξ, the same bits),
-      // else the held ξ_k.
-      auto f = [&](V2 xv, V2 xi, L sn, L cs, V2& dq, V2& dv) {
+      // first stage of the first substep is the sample itself: with exact sensors the controller's
+      // ξ, the same bits), else the held ξ_k.
+      auto f = [&](V2 xv, V2 xi, V2 tau, L sn, L cs, V2& dq, V2& dv) {
         dq = xv;
-        plant_rhs(s, P, xv, u, xi, sn, cs, dv);
+        plant_rhs(s, P, xv, tau, xi, sn, cs, dv);
       };
       V2 k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v;
       L sn = s2, cs = c2;
-      if (i > 0) vsincos(q.b, sn, cs);
-      f(q_dot, s.worst_case && i > 0 ? stage_xi(reference(s, ti), P, z, q, q_dot) : o.xi, sn, cs, k1q, k1v);
-      // The two middle stages are at one time: one look-up of q_d.
+      if (i > 0 || !exact_q) vsincos(q.b, sn, cs);
+      const V2 xi1 = s.worst_case && (i > 0 || !exact_xi) ? stage_xi(reference(s, ti), P, z, q, q_dot) : o.xi;
+      f(q_dot, xi1, torque(ti), sn, cs, k1q, k1v);
+      // The two middle stages are at one time: one look-up of q_d, one τ_a.
       const Ref d_mid = s.worst_case ? reference(s, ti + 0.5 * h) : d;
+      const V2 tau_mid = torque(ti + 0.5 * h);
       V2 xq = q + half * k1q, xv = q_dot + half * k1v;
       vsincos(xq.b, sn, cs);
-      f(xv, s.worst_case ? stage_xi(d_mid, P, z, xq, xv) : o.xi, sn, cs, k2q, k2v);
+      f(xv, s.worst_case ? stage_xi(d_mid, P, z, xq, xv) : o.xi, tau_mid, sn, cs, k2q, k2v);
       xq = q + half * k2q;
       xv = q_dot + half * k2v;
       vsincos(xq.b, sn, cs);
-      f(xv, s.worst_case ? stage_xi(d_mid, P, z, xq, xv) : o.xi, sn, cs, k3q, k3v);
+      f(xv, s.worst_case ? stage_xi(d_mid, P, z, xq, xv) : o.xi, tau_mid, sn, cs, k3q, k3v);
       xq = q + hL * k3q;
       xv = q_dot + hL * k3v;
       vsincos(xq.b, sn, cs);
-      f(xv, s.worst_case ? stage_xi(reference(s, ti + 1.0 * h), P, z, xq, xv) : o.xi, sn, cs, k4q, k4v);
+      f(xv, s.worst_case ? stage_xi(reference(s, ti + 1.0 * h), P, z, xq, xv) : o.xi, torque(ti + 1.0 * h), sn, cs, k4q, k4v);
       const L h6 = L::set1(h / 6.0), h3 = L::set1(h / 3.0);
       q = q + h6 * k1q + h3 * k2q + h3 * k3q + h6 * k4q;
       q_dot = q_dot + h6 * k1v + h3 * k2v + h3 * k3v + h6 * k4v;

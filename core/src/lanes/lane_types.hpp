@@ -54,6 +54,7 @@ inline L::M mask_not(L::M a) noexcept { return static_cast<L::M>(~a); }
 inline bool mask_lane(L::M m, int i) noexcept { return ((m >> i) & 1u) != 0; }
 inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.v)}; }
 inline L vabs(L a) noexcept { return {_mm512_abs_pd(a.v)}; }
+inline L vtrunc(L a) noexcept { return {_mm512_roundscale_pd(a.v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)}; }
 inline void vsincos(L a, L& s, L& c) noexcept {
   const Sleef___m512d_2 r = Sleef_finz_sincosd8_u10avx512f(a.v);
   s.v = r.x;
@@ -89,6 +90,7 @@ inline L::M mask_not(L::M a) noexcept { return _mm256_xor_pd(a, _mm256_castsi256
 inline bool mask_lane(L::M m, int i) noexcept { return ((_mm256_movemask_pd(m) >> i) & 1) != 0; }
 inline L vsqrt(L a) noexcept { return {_mm256_sqrt_pd(a.v)}; }
 inline L vabs(L a) noexcept { return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)}; }
+inline L vtrunc(L a) noexcept { return {_mm256_round_pd(a.v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)}; }
 inline void vsincos(L a, L& s, L& c) noexcept {
   const Sleef___m256d_2 r = Sleef_finz_sincosd4_u10avx2(a.v);
   s.v = r.x;
@@ -123,6 +125,7 @@ inline bool mask_or(bool a, bool b) noexcept { return a || b; }
 inline bool mask_not(bool a) noexcept { return !a; }
 inline bool mask_lane(bool m, int) noexcept { return m; }
 inline L vabs(L a) noexcept { return {__builtin_fabs(a.v)}; }
+inline L vtrunc(L a) noexcept { return {__builtin_trunc(a.v)}; }
 #if SASMC_LANE_FMA
 inline L vsqrt(L a) noexcept { return {__builtin_sqrt(a.v)}; }
 inline void vsincos(L a, L& s, L& c) noexcept {
@@ -158,6 +161,13 @@ inline L operator*(L a, double b) noexcept { return a * L::set1(b); }
 inline L vmax(L a, L b) noexcept { return select(a < b, b, a); }  // std::max(a, b)
 inline L vmin(L a, L b) noexcept { return select(b < a, b, a); }  // std::min(a, b)
 inline L zero() noexcept { return L::set1(0.0); }
+// std::round: half away from zero. x − trunc(x) is exact, so the test |x − trunc(x)| >= 1/2 is too.
+inline L vround(L x) noexcept {
+  const L t = vtrunc(x);
+  return select(vabs(x - t) >= L::set1(0.5), t + select(x < zero(), L::set1(-1.0), L::set1(1.0)), t);
+}
+// std::clamp(v, lo, hi)
+inline L vclamp(L v, L lo, L hi) noexcept { return select(v < lo, lo, select(hi < v, hi, v)); }
 // Finite lanes: |x| < inf is false for ±inf and NaN.
 inline L::M finite(L a) noexcept { return vabs(a) < L::set1(__builtin_inf()); }
 inline double lane(L a, int i) noexcept {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "batch.hpp"
+#include "sasmc/core/random.hpp"
 
 namespace sasmc::lanes {
 namespace {
@@ -20,6 +21,32 @@ void desired_of(const void* traj, double t, double* out) {
   out[0] = d.q_d[0]; out[1] = d.q_d[1];
   out[2] = d.q_d_dot[0]; out[3] = d.q_d_dot[1];
   out[4] = d.q_d_ddot[0]; out[5] = d.q_d_ddot[1];
+}
+
+struct Context {
+  int W = 1;
+  Desired<2> d0;
+  const Job* jobs[kMaxLanes] = {};
+  std::vector<RandomStream> noise;  // lane i, joint a at 2 i + a
+};
+
+void noise_draws_of(const void* c, long k, double* out) {
+  const auto& ctx = *static_cast<const Context*>(c);
+  for (int i = 0; i < ctx.W; ++i)
+    for (int a = 0; a < 2; ++a) out[a * ctx.W + i] = ctx.noise[static_cast<std::size_t>(2 * i + a)].normal(static_cast<std::uint64_t>(k));
+}
+
+// Controller::initial_state from the first measurement: z(0) of (17), or params.z0.
+void initial_z_of(const void* c, const double* q_m, const double* v_m, double* z0) {
+  const auto& ctx = *static_cast<const Context*>(c);
+  for (int i = 0; i < ctx.W; ++i) {
+    const auto& p = *ctx.jobs[i]->controller;
+    const Vec<2> q(q_m[i], q_m[ctx.W + i]), v(v_m[i], v_m[ctx.W + i]);
+    const Compensator<2, 2> comp{p.compensator};
+    const Vec<2> z = p.z0 ? *p.z0 : comp.initial_state(q - ctx.d0.q_d, v - ctx.d0.q_d_dot);  // (17)
+    z0[i] = z[0];
+    z0[ctx.W + i] = z[1];
+  }
 }
 
 void set4(Row* r, int i, const Mat<2, 2>& m) {
@@ -72,13 +99,9 @@ std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara
   if (o.integrator.stepper != StepperKind::rk4) return std::string("the adaptive stepper ") + to_string(o.integrator.stepper);
   if (o.record) return "a recorded time series";
   if (o.state_jitter > 0.0) return "the sensitivity probe (state_jitter)";
-  if (fx.flexible_mode.enabled) return "the torque-path mode";
   if (fx.elasticity.enabled) return "joint elasticity";
+  if (fx.flexible_mode.enabled && !TorquePathSolution<2>::applicable(fx.flexible_mode)) return "an overdamped torque-path mode";
   if (fx.payload_step) return "a payload step";
-  if (fx.sensor.quantised()) return "sensor quantisation";
-  if ((fx.sensor.noise_std.array() != 0.0).any()) return "sensor noise";
-  if (fx.sensor.velocity != VelocitySource::exact) return "the filtered velocity";
-  if (fx.actuator.dac_bits > 0) return "the DAC";
   for (const auto& d : fx.disturbances)
     if (d.kind == DisturbanceKind::sinusoids || d.kind == DisturbanceKind::random) return "a sinusoidal or random disturbance";
   return {};
@@ -94,6 +117,12 @@ BatchKey batch_key(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c
     k.proportional = k.proportional || d.kind == DisturbanceKind::proportional;
     k.worst_case = k.worst_case || d.kind == DisturbanceKind::worst_case;
   }
+  const auto& fx = plant.effects;
+  k.noise = (fx.sensor.noise_std.array() > 0.0).any();
+  k.quantised = fx.sensor.quantised();
+  k.filtered = fx.sensor.velocity != VelocitySource::exact;
+  k.dac = fx.actuator.dac_bits > 0;
+  k.mode = fx.flexible_mode.enabled;
   k.dt = o.dt;
   k.T_f = o.T_f;
   k.q_bound = o.q_bound;
@@ -124,6 +153,11 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   s.constant = key.constant;
   s.proportional = key.proportional;
   s.worst_case = key.worst_case;
+  s.noise = key.noise;
+  s.quantised = key.quantised;
+  s.filtered = key.filtered;
+  s.dac = key.dac;
+  s.mode = key.mode;
   s.samples = o.samples();
   s.dt = o.dt;
   s.delay = o.delay;
@@ -187,13 +221,33 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
         for (int a = 0; a < 2; ++a) p.f_coef[a][i] += d.coefficient[a];
       if (d.kind == DisturbanceKind::worst_case) p.rho_h_f[i] += d.rho * c.robust.h_f;  // DisturbanceTerm::realise
     }
-    // (17) from the first measurement (exact sensors: the initial state), as Controller::initial_state.
-    const Compensator<2, 2> comp{c.compensator};
-    const Vec<2> z0 = c.z0 ? *c.z0 : comp.initial_state(j.q0 - d0.q_d, j.q0_dot - d0.q_d_dot);
-    p.z0[0][i] = z0[0];
-    p.z0[1][i] = z0[1];
+    // Sensors, DAC, mode (a) (effects.hpp)
+    for (int a = 0; a < 2; ++a) {
+      p.noise_std[a][i] = fx.sensor.noise_std[a];
+      if (fx.actuator.dac_bits > 0) p.dac_step[a][i] = 2.0 * fx.actuator.dac_full_scale[a] / std::ldexp(1.0, fx.actuator.dac_bits);
+    }
+    p.count[i] = fx.sensor.quantised() ? fx.sensor.count() : 1.0;
+    p.filter_a[i] = VelocityFilter<2>(fx.sensor.velocity_cutoff_hz, o.dt).a;
+    p.dac_half[i] = fx.actuator.dac_bits > 0 ? std::ldexp(1.0, fx.actuator.dac_bits) / 2 : 1.0;
+    const TorquePathSolution<2> mode(fx.flexible_mode);
+    p.sigma[i] = mode.sigma;
+    p.omega_d[i] = mode.omega_d;
+    p.omega2[i] = mode.omega2;
     p.bhat0[i] = c.beta_hat_E0()[0];
   }
+  // The generic loop's noise streams and (17), per lane, for the kernel's callbacks.
+  Context ctx;
+  ctx.W = W;
+  ctx.d0 = d0;
+  for (int i = 0; i < W; ++i) {
+    const Job& j = jobs[static_cast<std::size_t>(i < static_cast<int>(jobs.size()) ? i : 0)];
+    ctx.jobs[i] = &j;
+    for (int a = 0; a < 2; ++a)
+      ctx.noise.emplace_back(j.plant->effects.seed, j.plant->effects.sample, "sensor/noise/joint" + std::to_string(a));
+  }
+  s.noise_draws = &noise_draws_of;
+  s.initial_z = &initial_z_of;
+  s.ctx = &ctx;
   std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
   LaneOutcome out[kMaxLanes];
   if (W == 8) run_batch_w8(s, p, scratch.data(), out);

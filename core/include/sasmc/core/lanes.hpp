@@ -9,8 +9,10 @@
 // (glibc's libm, Eigen's evaluation order) in the last bits only; the tests bound the difference.
 //
 // The subset the lanes cover (unsupported() names what a run has outside it): the sampled loop,
-// RK4 with fixed substeps, the rigid plant with friction and constant, proportional or worst-case
-// f̃, exact sensors, saturation without DAC, no payload step, no recording or probe. A run outside
+// RK4 with fixed substeps, the rigid plant with friction, constant, proportional or worst-case f̃
+// and the torque-path mode (a) solved exactly over the held torque (0 <= ζ_f < 1), sensor noise,
+// quantisation and the filtered velocity, saturation and the DAC; no joint elasticity, payload
+// step, sinusoidal or random f̃, recording or probe. A run outside
 // it goes through simulate() as before, and the sweep says how many did.
 #pragma once
 
@@ -47,6 +49,7 @@ std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara
 struct BatchKey {
   int robust = 0, adaptation = 0;
   bool friction = false, constant = false, proportional = false, worst_case = false;
+  bool noise = false, quantised = false, filtered = false, dac = false, mode = false;
   double dt = 0, T_f = 0, q_bound = 0, q_dot_bound = 0;
   int delay = 0, substeps = 0;
   bool operator==(const BatchKey&) const = default;
