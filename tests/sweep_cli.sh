@@ -24,3 +24,36 @@ set +e
 set -e
 [ "$rc" -eq 2 ] || { echo "summary of a missing store exited $rc, expected 2"; exit 1; }
 echo "sweep/summary/export/compare: ok"
+
+# compare --paired (issue 16, item 4): the same design on another integration (RK4 x 2 instead of
+# x 1) agrees sample by sample; a design with another seed cannot be paired; a plant that moves
+# every run (h_f 7 -> 3.5: other controllers) is MOVED, exit 1.
+mkdir -p "$work/pair"
+sed 's/^substeps = 1 .*/substeps = 2/' "$dir/../../scenarios/paper-sim.toml" > "$work/pair/base.toml"
+grep -q '^substeps = 2' "$work/pair/base.toml" || { echo "could not edit substeps"; exit 1; }
+sed 's#^base = .*#base = "base.toml"#' "$dir/small.toml" > "$work/pair/sweep.toml"
+"$sasmc" sweep "$work/pair/sweep.toml" --db "$work/pair/x2.db" --quiet >/dev/null
+"$sasmc" compare "$work/a.db" "$work/pair/x2.db" --allow-different-sweeps --paired > "$work/pair/ok.txt"
+grep -q "paired by sample (--paired, 24 samples in both" "$work/pair/ok.txt" || { cat "$work/pair/ok.txt"; exit 1; }
+grep -Eq "paired: worst median .* 0 moved" "$work/pair/ok.txt" || { cat "$work/pair/ok.txt"; exit 1; }
+sed 's/^seed = .*/seed = 8/' "$work/pair/sweep.toml" > "$work/pair/other_seed.toml"
+"$sasmc" sweep "$work/pair/other_seed.toml" --db "$work/pair/seed8.db" --quiet >/dev/null
+set +e
+"$sasmc" compare "$work/pair/x2.db" "$work/pair/seed8.db" --allow-different-sweeps --paired > /dev/null 2>"$work/pair/err.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "paired compare of two designs exited $rc, expected 2"; cat "$work/pair/err.txt"; exit 1; }
+grep -q "the same design points in both stores" "$work/pair/err.txt" || { cat "$work/pair/err.txt"; exit 1; }
+sed 's/^h_f = 7.0 /h_f = 3.5 /' "$work/pair/base.toml" > "$work/pair/base_hf.toml"
+grep -q '^h_f = 3.5' "$work/pair/base_hf.toml" || { echo "could not edit h_f"; exit 1; }
+sed 's#^base = .*#base = "base_hf.toml"#' "$work/pair/sweep.toml" > "$work/pair/hf.toml"
+"$sasmc" sweep "$work/pair/hf.toml" --db "$work/pair/hf.db" --quiet >/dev/null
+set +e
+"$sasmc" compare "$work/pair/x2.db" "$work/pair/hf.db" --allow-different-sweeps --paired > "$work/pair/moved.txt"; rc=$?
+set -e
+[ "$rc" -eq 1 ] || { echo "paired compare of another plant exited $rc, expected 1"; cat "$work/pair/moved.txt"; exit 1; }
+grep -q "MOVED" "$work/pair/moved.txt" || { cat "$work/pair/moved.txt"; exit 1; }
+set +e
+"$sasmc" compare "$work/a.db" "$work/pair/x2.db" --allow-different-sweeps --paired --by-distribution 'Ldu[9]' > /dev/null 2>"$work/pair/err2.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q -- "--by-distribution" "$work/pair/err2.txt" || { echo "a bad --by-distribution index was not refused"; cat "$work/pair/err2.txt"; exit 1; }
+echo "compare --paired: ok"

@@ -234,6 +234,14 @@ int main(int argc, char** argv) {
   cmp->add_option("--threshold", cmpo.threshold, "Relative median increase that counts as a regression")
       ->capture_default_str();
   cmp->add_flag("--allow-missing", cmpo.allow_missing, "Compare the common controllers when a store lacks some");
+  cmp->add_flag("--paired", cmpo.paired,
+                "Also compare every index sample by sample (same design points, e.g. one sweep on two integrators): "
+                "the median relative difference must be <= --paired-max");
+  cmp->add_option("--paired-max", cmpo.paired_max, "Limit of the paired median relative difference")->capture_default_str();
+  cmp->add_option("--by-distribution", cmpo.by_distribution,
+                  "Indices --paired compares by distribution instead (Mann-Whitney), e.g. Ldu[1],Ldu[2],xi_max on a "
+                  "quantised plant")
+      ->delimiter(',');
   cmp->add_flag("--allow-different-sweeps", cmpo.allow_different_sweeps,
                 "Compare stores of different sweeps (sweep file, base scenario, seed, samples or parameters); "
                 "the differences are printed first");

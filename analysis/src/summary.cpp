@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <ostream>
@@ -279,6 +280,104 @@ std::vector<std::string> sweep_differences(const RunInfo& a, const RunInfo& b) {
   return d;
 }
 
+namespace {
+
+std::string join_names(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// The indices of a run, in the store's order (flatten, reproduce.hpp).
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [k, v] : flatten(ScaraIndices::nan())) n.push_back(k);
+    return n;
+  }();
+  return names;
+}
+
+// compare --paired: every index sample by sample (CompareOptions::paired). Returns the number of
+// indices that moved.
+int compare_paired(const SweepTable& a, const SweepTable& b, const std::vector<std::string>& controllers,
+                   const CompareOptions& o, const std::string& old_db, const std::string& new_db, std::ostream& out) {
+  const std::string field = "compare --paired " + old_db + " " + new_db;
+  require_positive("--paired-max", o.paired_max);
+  // The same design points: pairing needs sample i to be the same plant in both stores.
+  if (a.info.parameters != b.info.parameters)
+    throw InputError(field, "parameters [" + join_names(a.info.parameters) + "] and [" + join_names(b.info.parameters) + "]",
+                     "stores of the same design: the same parameters, seed and samples");
+  std::map<long, const SampleRow*> old_samples;
+  for (const auto& r : a.samples) old_samples[r.index] = &r;
+  long common = 0;
+  for (const auto& r : b.samples) {
+    const auto it = old_samples.find(r.index);
+    if (it == old_samples.end()) continue;
+    ++common;
+    for (std::size_t j = 0; j < r.params.size(); ++j)
+      if (std::memcmp(&r.params[j], &it->second->params[j], sizeof(double)) != 0)
+        throw InputError(field, "sample " + std::to_string(r.index) + ": " + b.info.parameters[j] + " = " + format_value(r.params[j]) +
+                                    " in " + new_db + ", " + format_value(it->second->params[j]) + " in " + old_db,
+                         "the same design points in both stores (one sweep file's design, another base scenario)");
+  }
+  if (common == 0) throw InputError(field, "no sample in both stores", "stores that share samples");
+  for (const auto& m : o.by_distribution)
+    if (std::find(metric_names().begin(), metric_names().end(), m) == metric_names().end())
+      throw InputError("--by-distribution", "\"" + m + "\"", "index names of the store (" + join_names(metric_names()) + ")");
+  char line[256];
+  out << "paired by sample (--paired, " << common << " samples in both; the median over the samples ok in both of "
+         "|new - old| / max(|new|, |old|), limit " << g(o.paired_max) << ")\n";
+  if (!o.by_distribution.empty())
+    out << "compared by distribution instead (--by-distribution: a count of the quantised sensor or DAC that flips moves "
+           "them per sample; Mann-Whitney two-sided, alpha " << g(o.alpha) << "): " << join_names(o.by_distribution) << "\n";
+  std::snprintf(line, sizeof line, "%-12s %-13s %7s %11s %11s  %s\n", "controller", "metric", "pairs", "median_rel", "p90_rel", "verdict");
+  out << line;
+  int moved = 0;
+  double worst = 0.0;
+  std::string worst_at;
+  for (const auto& c : controllers) {
+    if (!a.values.count(c) || !b.values.count(c)) continue;
+    for (const auto& m : metric_names()) {
+      if (!a.values.at(c).count(m) || !b.values.at(c).count(m)) continue;
+      const auto& x = a.values.at(c).at(m);
+      const auto& y = b.values.at(c).at(m);
+      std::vector<double> rel;
+      for (const auto& [i, v] : y) {
+        const auto it = x.find(i);
+        if (it == x.end()) continue;
+        const double den = std::max(std::abs(v), std::abs(it->second));
+        rel.push_back(den == 0.0 ? 0.0 : std::abs(v - it->second) / den);
+      }
+      if (rel.empty()) continue;
+      const double med = stats::quantile(rel, 0.5), p90 = stats::quantile(rel, 0.9);
+      const bool by_dist = std::find(o.by_distribution.begin(), o.by_distribution.end(), m) != o.by_distribution.end();
+      std::string verdict;
+      if (by_dist) {
+        const auto r = stats::mann_whitney(column(x), column(y));
+        const bool different = r.p_value < o.alpha;
+        moved += different;
+        char v[96];
+        std::snprintf(v, sizeof v, "by distribution: p = %.3g, %s", r.p_value, different ? "DIFFERENT" : "same");
+        verdict = v;
+      } else {
+        const bool above = !(med <= o.paired_max);
+        moved += above;
+        verdict = above ? "MOVED" : "ok";
+        if (med > worst) { worst = med; worst_at = c + " " + m; }
+      }
+      std::snprintf(line, sizeof line, "%-12s %-13s %7zu %11.3g %11.3g  %s\n", c.c_str(), m.c_str(), rel.size(), med, p90,
+                    verdict.c_str());
+      out << line;
+    }
+  }
+  out << "paired: worst median " << g(worst) << (worst_at.empty() ? std::string() : " (" + worst_at + ")") << " of the per-sample indices; "
+      << moved << " moved\n";
+  return moved;
+}
+
+}  // namespace
+
 int compare_command(const std::string& old_db, const std::string& new_db, const CompareOptions& o, std::ostream& out) {
   if (!(o.alpha > 0.0 && o.alpha <= 0.5)) throw InputError("--alpha", format_value(o.alpha), "a significance level in (0, 0.5]");
   require_nonnegative("--threshold", o.threshold);
@@ -394,6 +493,7 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
       out << line;
     }
   }
+  if (o.paired) regressions += compare_paired(a, b, controllers, o, old_db, new_db, out);
   out << (regressions ? std::to_string(regressions) + " regression(s)\n" : std::string("no regression\n"));
   return regressions ? 1 : 0;
 }

@@ -26,6 +26,15 @@ struct CompareOptions {
   double threshold = 0.10;  // a regression: the median grows by more than this fraction, significantly
   bool allow_missing = false;           // compare the common controllers when one store lacks some
   bool allow_different_sweeps = false;  // compare stores of different sweeps (the differences printed first)
+  // Paired by sample (issue 16, item 4): two runs of the same design points (e.g. one sweep on two
+  // integrators), every index compared sample by sample: the median over the samples ok in both of
+  // |new − old| / max(|new|, |old|) must be <= paired_max. The indices in by_distribution (those a
+  // quantised sensor or DAC makes discontinuous in the state, where a count that flips moves a run
+  // by more than any integrator error) are compared by their distributions instead (Mann-Whitney,
+  // two-sided, alpha), and the table says so.
+  bool paired = false;
+  double paired_max = 1e-3;
+  std::vector<std::string> by_distribution;
 };
 
 // Each prints to out and returns the exit code (0 ok; compare: 1 when a regression passes the
