@@ -75,6 +75,7 @@ constexpr double c_p1 = 0.194, c_p2 = 0.0644, c_p3 = 0.0864;
 struct Control {
   V2 tau, xi, z_dot;
   L beta_hat_E_dot;
+  L xi_norm;  // ‖ξ‖, for max‖ξ‖ of the indices
 };
 
 // φ(t) = φ0 e^{−λ_φ t} (Remark 2); λ_φ = 0: φ0.
@@ -104,9 +105,10 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
   const V2 Yb{a1 * P.pa1 + a2 * P.pa2 + w1 * P.pa3 + y03 * beta_hat_E, a12 * P.pa2 + w2 * P.pa3 + y13 * beta_hat_E};
   const V2 Y_E{y03, y13};
   V2 tau_r{zero(), zero()};
+  const L nx = norm(o.xi);
+  o.xi_norm = nx;
   if (s.robust != 0) {
     const L h = P.h_f + norm(Y_E) * P.beta_max;  // (11), (33), h_β by (10)
-    const L nx = norm(o.xi);
     if (s.robust == 1) {         // ideal (11)
       tau_r = select(nx == zero(), V2{zero(), zero()}, -((h + P.eps) / nx) * o.xi);
     } else if (s.robust == 2) {  // smoothing 1 (18)
@@ -116,8 +118,9 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       const V2 Kx = P.Kts * o.xi;
       const L c3 = (nx - phi_h) / (P.eps2 * phi_h);
       const V2 inner = -Kx;
-      const V2 band = (-(1.0 - c3)) * Kx - ((c3 * h) / nx) * o.xi;
-      const V2 outer = -(h / nx) * o.xi;
+      const L h_nx = h / nx;  // one division for the band and beyond
+      const V2 band = (-(1.0 - c3)) * Kx - (c3 * h_nx) * o.xi;
+      const V2 outer = -h_nx * o.xi;
       tau_r = select(nx <= phi_h, inner, select(nx <= (1.0 + P.eps2) * phi_h, band, outer));
     }
   }
@@ -316,7 +319,7 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
     const V2 e = q - d.q_d;
     const V2 ae = vabs(e);
     eM = vmax(eM, ae);
-    xi_max = vmax(xi_max, norm(o.xi));
+    xi_max = vmax(xi_max, o.xi_norm);
     if (k >= N - s.final_window) eF = vmax(eF, ae);
     if (k >= 1) {
       sum_e2 = sum_e2 + dot(e, e);
