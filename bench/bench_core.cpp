@@ -391,7 +391,7 @@ void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, 
 // sample-controllers per second on one thread.
 void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
   const int W = static_cast<int>(state.range(0));
-  if (W > lanes::widest_supported()) {
+  if (std::min(W, 8) > lanes::widest_supported()) {
     state.SkipWithError(("this CPU runs at most " + std::to_string(lanes::widest_supported()) + " lanes").c_str());
     return;
   }
@@ -581,8 +581,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_ClosedLoop10s/SASMC II/no table", BM_ClosedLoop10s, &sim_plain, &controllers[p2])
       ->Unit(benchmark::kMillisecond);
   std::vector<PaperSim> lane_sims;
-  for (int i = 0; i < 8; ++i) {
-    PaperSim ls = paper_sim({}, 0.75 * i);
+  for (int i = 0; i < 16; ++i) {
+    PaperSim ls = paper_sim({}, 0.375 * i);
     ls.plant.effects.disturbances = worst.plant.effects.disturbances;
     ls.trajectory = worst.trajectory;
     lane_sims.push_back(std::move(ls));
@@ -591,7 +591,7 @@ int main(int argc, char** argv) {
   for (const auto& c : sim.cases)
     if (c.name == "SASMC II") sasmc2 = &c;
   benchmark::RegisterBenchmark("BM_Lanes10sWorstCase/SASMC II", BM_Lanes10sWorstCase, &lane_sims, sasmc2)
-      ->Arg(1)->Arg(4)->Arg(8)->ArgName("W")->Unit(benchmark::kMillisecond);
+      ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMillisecond);
   // The throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
   // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
   // A sweep on 1 and 2 threads, wall time.

@@ -6,6 +6,7 @@ add_library(sasmc_core
   src/closed_loop_scara2_continuous.cpp
   src/closed_loop_dfki.cpp
   src/lanes/lanes.cpp
+  src/lanes/lanes_w16.cpp
   src/lanes/lanes_w8.cpp
   src/lanes/lanes_w4.cpp
   src/lanes/lanes_w1.cpp
@@ -23,6 +24,6 @@ target_compile_features(sasmc_core PUBLIC cxx_std_20)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 target_link_libraries(sasmc_core PRIVATE PkgConfig::SLEEF)
-set_source_files_properties(src/lanes/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-ffp-contract=off")
+set_source_files_properties(src/lanes/lanes_w16.cpp src/lanes/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-ffp-contract=off")
 set_source_files_properties(src/lanes/lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
 set_source_files_properties(src/lanes/lanes_w1.cpp src/lanes/lanes_w1_nofma.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -101,44 +101,42 @@ std::vector<Sample> experiment_samples(int count, double T_f) {
 
 TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
   const int widest = lanes::widest_supported();
-  const auto paper = samples(8, 161, 1.0);
-  const auto experiment = experiment_samples(8, 1.0);
+  const auto paper = samples(16, 161, 1.0);
+  const auto experiment = experiment_samples(16, 1.0);
   int laws_run = 0;
   for (const auto* set : {&paper, &experiment})
-  for (const char* law : kLaws) {
-    const auto& ss = *set;
-    bool found = false;
-    for (const auto& c : ss[0].setup.cases) found = found || c.name == law;
-    if (!found) continue;
-    ++laws_run;
-    std::vector<lanes::Job> jobs, reversed;
-    for (const auto& s : ss) jobs.push_back(job_of(s.setup, case_named(s.setup, law)));
-    reversed.assign(jobs.rbegin(), jobs.rend());
-    const auto& o = ss[0].setup.options;
-    const auto& traj = ss[0].setup.trajectory;
-    std::vector<ScaraRun> one;
-    for (const auto& j : jobs) one.push_back(lanes::run(1, traj, o, std::span(&j, 1))[0]);
-    if (widest >= 4)
-      for (int b = 0; b < 2; ++b) {
-        const auto four = lanes::run(4, traj, o, std::span(jobs).subspan(4 * b, 4));
-        for (int i = 0; i < 4; ++i) expect_same_bits(four[i], one[4 * b + i], std::string(law) + " W=4 lane " + std::to_string(i));
-      }
-    if (widest >= 8) {
-      const auto eight = lanes::run(8, traj, o, jobs);
-      const auto rev = lanes::run(8, traj, o, reversed);
-      for (int i = 0; i < 8; ++i) {
-        expect_same_bits(eight[i], one[i], std::string(law) + " W=8 lane " + std::to_string(i));
-        expect_same_bits(rev[7 - i], one[i], std::string(law) + " W=8 reversed, lane " + std::to_string(7 - i));
+    for (const char* law : kLaws) {
+      const auto& ss = *set;
+      bool found = false;
+      for (const auto& c : ss[0].setup.cases) found = found || c.name == law;
+      if (!found) continue;
+      ++laws_run;
+      std::vector<lanes::Job> jobs, reversed;
+      for (const auto& s : ss) jobs.push_back(job_of(s.setup, case_named(s.setup, law)));
+      reversed.assign(jobs.rbegin(), jobs.rend());
+      const auto& o = ss[0].setup.options;
+      const auto& traj = ss[0].setup.trajectory;
+      std::vector<ScaraRun> one;
+      for (const auto& j : jobs) one.push_back(lanes::run(1, traj, o, std::span(&j, 1))[0]);
+      const std::string what = std::string(law) + (set == &paper ? " (6-4 plant)" : " (6-5 plant)");
+      for (int W : {4, 8, 16}) {
+        if (W > widest) continue;
+        for (int b = 0; b < 16 / W; ++b) {
+          const auto got = lanes::run(W, traj, o, std::span(jobs).subspan(static_cast<std::size_t>(W * b), static_cast<std::size_t>(W)));
+          for (int i = 0; i < W; ++i)
+            expect_same_bits(got[static_cast<std::size_t>(i)], one[static_cast<std::size_t>(W * b + i)], what + " W=" + std::to_string(W) + " lane " + std::to_string(i));
+        }
+        // The same jobs in reverse order, and a partial batch (3 jobs in W lanes).
+        const auto rev = lanes::run(W, traj, o, std::span(reversed).subspan(0, static_cast<std::size_t>(W)));
+        for (int i = 0; i < W; ++i)
+          expect_same_bits(rev[static_cast<std::size_t>(i)], one[static_cast<std::size_t>(15 - i)], what + " W=" + std::to_string(W) + " reversed, lane " + std::to_string(i));
+        const auto part = lanes::run(W, traj, o, std::span(jobs).subspan(5, 3));
+        for (int i = 0; i < 3; ++i)
+          expect_same_bits(part[static_cast<std::size_t>(i)], one[static_cast<std::size_t>(5 + i)], what + " W=" + std::to_string(W) + ", 3 jobs, lane " + std::to_string(i));
       }
     }
-    // A partial batch (3 jobs in 8 lanes) gives the same bits too.
-    if (widest >= 8) {
-      const auto part = lanes::run(8, traj, o, std::span(jobs).subspan(5, 3));
-      for (int i = 0; i < 3; ++i) expect_same_bits(part[i], one[5 + i], std::string(law) + " W=8, 3 jobs, lane " + std::to_string(i));
-    }
-  }
   EXPECT_EQ(laws_run, 7 + 5) << "the seven laws of 6-4 and the five of 6-5 that share their names";
-  if (widest < 8) GTEST_SKIP() << "this CPU runs at most " << widest << " lanes (" << lanes::cpu_features() << "): wider batches not tested";
+  if (widest < 16) GTEST_SKIP() << "this CPU runs at most " << widest << " lanes (" << lanes::cpu_features() << "): wider batches not tested";
 }
 
 // The lanes against the generic loop (glibc libm, Eigen's evaluation order) on the 10-s paper
@@ -191,8 +189,9 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
 // reports; the lanes beside it keep their bits. AC(i) has no robust term: under a worst-case
 // ‖f̃‖ = 200 h_f it leaves the divergence guard (|q̇|∞ <= 50 rad/s here).
 TEST(Lanes, ADivergingLaneLeavesItsNeighboursAlone) {
-  auto ss = samples(8, 163, 10.0);
+  auto ss = samples(16, 163, 10.0);
   ss[2].setup.plant.effects.disturbances[0].rho = 200.0;
+  ASSERT_GE(ss.size(), 16u);
   ss[2].setup.options.q_dot_bound = 50.0;
   const int W = lanes::widest_supported();
   std::vector<lanes::Job> jobs;
@@ -325,10 +324,12 @@ TEST(Lanes, FrictionAndOtherDisturbancesAgreeWithTheGenericLoop) {
   }
 }
 
-// --lanes against the CPU: 0 is the widest; 8 without AVX-512F and 4 without AVX2 are errors that
+// --lanes against the CPU: 0 is the widest; 8 or 16 without AVX-512F and 4 without AVX2 are errors that
 // name the option, the value and what the CPU has; other counts are refused.
 TEST(Lanes, ResolveChecksTheCpu) {
   EXPECT_EQ(lanes::resolve(0, "--lanes", 4), 4);
+  EXPECT_EQ(lanes::resolve(16, "--lanes", 16), 16);
+  EXPECT_THROW(lanes::resolve(16, "--lanes", 4), InputError);
   EXPECT_EQ(lanes::resolve(1, "--lanes", 1), 1);
   EXPECT_EQ(lanes::resolve(4, "--lanes", 8), 4);
   try {

@@ -120,6 +120,7 @@ TEST(SweepEngine, BitIdenticalForAnyThreadCountAndLaneCount) {
     std::vector<Run> runs = {{1, 0, 1}, {2, 0, 0}, {4, 5, 1}};
     if (widest >= 4) runs.push_back({1, 3, 4});
     if (widest >= 8) runs.push_back({2, 0, 8});
+    if (widest >= 16) runs.push_back({1, 0, 16});
     long generic = -1;
     for (const auto& r : runs) {
       SweepOptions o;
@@ -194,7 +195,7 @@ TEST(SweepEngine, LanesTheCpuLacksAreAnError) {
     ADD_FAILURE() << "--lanes 3 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--lanes"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("1, 4 or 8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1, 4, 8 or 16"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(o.db_path)) << "no store is created for a bad option";
   fs::remove_all(d);

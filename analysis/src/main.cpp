@@ -124,8 +124,8 @@ std::string suggestion(const CLI::App& app, int argc, char** argv) {
 // --lanes: "auto" (0) or a lane count; resolve() then checks it against the CPU.
 int parse_lanes(const std::string& text) {
   if (text == "auto") return 0;
-  if (text == "1" || text == "4" || text == "8") return std::stoi(text);
-  throw sasmc::InputError("--lanes", "\"" + text + "\"", "auto, 1, 4 or 8");
+  if (text == "1" || text == "4" || text == "8" || text == "16") return std::stoi(text);
+  throw sasmc::InputError("--lanes", "\"" + text + "\"", "auto, 1, 4, 8 or 16");
 }
 
 void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
@@ -190,8 +190,8 @@ int main(int argc, char** argv) {
   sw->add_flag("--quiet", so.quiet, "No progress on stderr");
   std::string sw_lanes = "auto";
   sw->add_option("--lanes", sw_lanes,
-                 "Samples per SIMD batch: auto (the widest this CPU runs: 8 with AVX-512F, 4 with AVX2, else 1), 1, 4 "
-                 "or 8. The rows do not depend on it")
+                 "Samples per SIMD batch: auto (the widest this CPU runs: 16 with AVX-512F, i.e. two interleaved batches of "
+                 "8 lanes, 4 with AVX2, else 1), 1, 4, 8 or 16. The rows do not depend on it")
       ->capture_default_str();
   std::string sw_shard;
   sw->add_option("--shard", sw_shard,

@@ -8,7 +8,7 @@
 
 namespace sasmc::lanes {
 
-inline constexpr int kMaxLanes = 8;
+inline constexpr int kMaxLanes = 16;
 using Row = std::array<double, kMaxLanes>;  // one parameter, one entry per lane
 
 // Uniform over a batch: the laws, which plant terms exist, the loop's grid.
@@ -64,6 +64,7 @@ struct LaneOutcome {
 };
 
 // One kernel per width; `scratch` holds 2 (delay + 1) W doubles (the torques in flight).
+void run_batch_w16(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w8(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w4(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w1(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;

@@ -27,7 +27,56 @@
 namespace sasmc::lanes {
 namespace {
 
-#if SASMC_LANE_W == 8
+#if SASMC_LANE_W == 16
+// Two AVX-512 registers per value: two batches of 8 interleaved, so that the out-of-order core has
+// independent work while one waits on a division, square root or sin/cos (the loop is a chain of
+// them). Per lane the same operations as Lanes8.
+struct Lanes16 {
+  static constexpr int W = 16;
+  using M = __mmask16;
+  __m512d lo, hi;
+  static Lanes16 set1(double x) noexcept { return {_mm512_set1_pd(x), _mm512_set1_pd(x)}; }
+  static Lanes16 load(const double* p) noexcept { return {_mm512_loadu_pd(p), _mm512_loadu_pd(p + 8)}; }
+  void store(double* p) const noexcept { _mm512_storeu_pd(p, lo); _mm512_storeu_pd(p + 8, hi); }
+  friend Lanes16 operator+(Lanes16 a, Lanes16 b) noexcept { return {_mm512_add_pd(a.lo, b.lo), _mm512_add_pd(a.hi, b.hi)}; }
+  friend Lanes16 operator-(Lanes16 a, Lanes16 b) noexcept { return {_mm512_sub_pd(a.lo, b.lo), _mm512_sub_pd(a.hi, b.hi)}; }
+  friend Lanes16 operator*(Lanes16 a, Lanes16 b) noexcept { return {_mm512_mul_pd(a.lo, b.lo), _mm512_mul_pd(a.hi, b.hi)}; }
+  friend Lanes16 operator/(Lanes16 a, Lanes16 b) noexcept { return {_mm512_div_pd(a.lo, b.lo), _mm512_div_pd(a.hi, b.hi)}; }
+  friend Lanes16 operator-(Lanes16 a) noexcept {
+    const __m512i m = _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ULL));
+    return {_mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a.lo), m)), _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a.hi), m))};
+  }
+  template <int P>
+  static M cmp(Lanes16 a, Lanes16 b) noexcept {
+    return static_cast<M>(static_cast<unsigned>(_mm512_cmp_pd_mask(a.lo, b.lo, P)) | (static_cast<unsigned>(_mm512_cmp_pd_mask(a.hi, b.hi, P)) << 8));
+  }
+  friend M operator<(Lanes16 a, Lanes16 b) noexcept { return cmp<_CMP_LT_OQ>(a, b); }
+  friend M operator<=(Lanes16 a, Lanes16 b) noexcept { return cmp<_CMP_LE_OQ>(a, b); }
+  friend M operator>(Lanes16 a, Lanes16 b) noexcept { return cmp<_CMP_GT_OQ>(a, b); }
+  friend M operator>=(Lanes16 a, Lanes16 b) noexcept { return cmp<_CMP_GE_OQ>(a, b); }
+  friend M operator==(Lanes16 a, Lanes16 b) noexcept { return cmp<_CMP_EQ_OQ>(a, b); }
+};
+using L = Lanes16;
+inline L select(L::M m, L a, L b) noexcept {
+  return {_mm512_mask_blend_pd(static_cast<__mmask8>(m & 0xffu), b.lo, a.lo), _mm512_mask_blend_pd(static_cast<__mmask8>(m >> 8), b.hi, a.hi)};
+}
+inline L::M mask_and(L::M a, L::M b) noexcept { return static_cast<L::M>(a & b); }
+inline L::M mask_or(L::M a, L::M b) noexcept { return static_cast<L::M>(a | b); }
+inline L::M mask_not(L::M a) noexcept { return static_cast<L::M>(~a); }
+inline bool mask_lane(L::M m, int i) noexcept { return ((m >> i) & 1u) != 0; }
+inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.lo), _mm512_sqrt_pd(a.hi)}; }
+inline L vabs(L a) noexcept { return {_mm512_abs_pd(a.lo), _mm512_abs_pd(a.hi)}; }
+inline L vtrunc(L a) noexcept {
+  return {_mm512_roundscale_pd(a.lo, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), _mm512_roundscale_pd(a.hi, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)};
+}
+inline void vsincos(L a, L& s, L& c) noexcept {
+  const Sleef___m512d_2 r0 = Sleef_finz_sincosd8_u10avx512f(a.lo), r1 = Sleef_finz_sincosd8_u10avx512f(a.hi);
+  s.lo = r0.x; c.lo = r0.y; s.hi = r1.x; c.hi = r1.y;
+}
+inline L vexp(L a) noexcept { return {Sleef_finz_expd8_u10avx512f(a.lo), Sleef_finz_expd8_u10avx512f(a.hi)}; }
+inline constexpr const char* isa_name = "avx512f+fma x2";
+
+#elif SASMC_LANE_W == 8
 struct Lanes8 {
   static constexpr int W = 8;
   using M = __mmask8;

@@ -55,7 +55,7 @@ void set4(Row* r, int i, const Mat<2, 2>& m) {
 
 }  // namespace
 
-int widest_supported() noexcept { return has_avx512() ? 8 : has_avx2() ? 4 : 1; }
+int widest_supported() noexcept { return has_avx512() ? 16 : has_avx2() ? 4 : 1; }
 
 std::string cpu_features() {
   std::string s;
@@ -74,13 +74,13 @@ int resolve(int requested, const std::string& field) { return resolve(requested,
 
 int resolve(int requested, const std::string& field, int widest) {
   if (requested == 0) return widest;
-  if (requested != 1 && requested != 4 && requested != 8)
-    throw InputError(field, std::to_string(requested), "1, 4 or 8 lanes (or auto: the widest this CPU runs)");
+  if (requested != 1 && requested != 4 && requested != 8 && requested != 16)
+    throw InputError(field, std::to_string(requested), "1, 4, 8 or 16 lanes (or auto: the widest this CPU runs)");
   if (requested > widest)
     throw InputError(field, std::to_string(requested),
                      std::string("at most ") + std::to_string(widest) + " lanes on this CPU (" +
-                         (requested == 8 ? "8 lanes need AVX-512F and FMA" : "4 lanes need AVX2 and FMA") + "; it has " +
-                         cpu_features() + ")");
+                         (requested >= 8 ? std::to_string(requested) + " lanes need AVX-512F and FMA" : "4 lanes need AVX2 and FMA") +
+                         "; it has " + cpu_features() + ")");
   return requested;
 }
 
@@ -90,7 +90,7 @@ std::string math_path() {
   return sleef + (has_fma() ? " finz u10 with FMA" : " portable purec u10 (no FMA)") + ", -ffp-contract=off";
 }
 
-std::string isa_of(int W) { return W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma"; }
+std::string isa_of(int W) { return W == 16 ? "avx512f+fma, two batches of 8 interleaved" : W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma"; }
 
 std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
   (void)c;
@@ -141,7 +141,7 @@ void validate(const Job& j, const SimOptions& o) {
 }
 
 std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs) {
-  if (W != 1 && W != 4 && W != 8) throw InputError("lanes", std::to_string(W), "1, 4 or 8");
+  if (W != 1 && W != 4 && W != 8 && W != 16) throw InputError("lanes", std::to_string(W), "1, 4, 8 or 16");
   if (jobs.empty() || static_cast<int>(jobs.size()) > W)
     throw InputError("lane batch", std::to_string(jobs.size()) + " jobs", "1 to " + std::to_string(W) + " jobs");
   const BatchKey key = batch_key(*jobs[0].plant, *jobs[0].controller, o);
@@ -250,7 +250,8 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   s.ctx = &ctx;
   std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
   LaneOutcome out[kMaxLanes];
-  if (W == 8) run_batch_w8(s, p, scratch.data(), out);
+  if (W == 16) run_batch_w16(s, p, scratch.data(), out);
+  else if (W == 8) run_batch_w8(s, p, scratch.data(), out);
   else if (W == 4) run_batch_w4(s, p, scratch.data(), out);
   else if (has_fma()) run_batch_w1(s, p, scratch.data(), out);
   else run_batch_w1_nofma(s, p, scratch.data(), out);

@@ -106,7 +106,7 @@ struct SweepOptions {
   // samples in flight finish and are committed, and the store is marked "interrupted" (issue 15,
   // item 6). Null: runs to the end.
   const std::atomic<bool>* stop = nullptr;
-  // Samples per SIMD batch (--lanes; issue 16): 0 the widest this CPU runs, or 1, 4, 8. The rows do
+  // Samples per SIMD batch (--lanes; issue 16): 0 the widest this CPU runs, or 1, 4, 8, 16. The rows do
   // not depend on it; a run outside the lanes' subset (sasmc/core/lanes.hpp) takes the generic loop.
   int lanes = 0;
 };

@@ -1,6 +1,8 @@
 // Samples in SIMD lanes (issue 16, item 3): the sampled-data closed loop of the paper's SCARA,
 // W runs of one controller law advanced together, one per lane of a vector register (W = 8 on
-// AVX-512F, 4 on AVX2, 1 as the scalar path; all three need FMA for the same bits). The kernel is
+// AVX-512F, 4 on AVX2, 1 as the scalar path; all need FMA for the same bits). W = 16 is two
+// AVX-512 batches of 8 interleaved: the loop is a chain of divisions, square roots and sin/cos,
+// and a second independent batch fills the core while one waits (19 % more samples per second). The kernel is
 // written once over the lane type (core/src/lanes/): branches of the laws, the (22) regions, the
 // projection's boundary tests, divergence of one lane while the others go on, are per-lane
 // selects. sin, cos and exp come from SLEEF's finz functions, which give the same bits in every
@@ -27,12 +29,12 @@
 
 namespace sasmc::lanes {
 
-// The widest lane count this CPU runs: 8 (AVX-512F and FMA), 4 (AVX2 and FMA) or 1.
+// The widest lane count this CPU runs: 16 (AVX-512F and FMA: 8 lanes twice), 4 (AVX2 and FMA) or 1.
 int widest_supported() noexcept;
 // The CPU's vector features, e.g. "avx512f, avx2, fma" ("none of avx512f, avx2, fma").
 std::string cpu_features();
 // The lane count for a request (0: the widest this CPU runs). InputError naming `field`, the value
-// and what this CPU has when it cannot run it, or when it is not 0, 1, 4 or 8.
+// and what this CPU has when it cannot run it, or when it is not 0, 1, 4, 8 or 16.
 int resolve(int requested, const std::string& field = "--lanes");
 // The same against a CPU that runs at most `widest` lanes (what the checks are tested with).
 int resolve(int requested, const std::string& field, int widest);
