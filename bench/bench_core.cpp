@@ -386,20 +386,29 @@ void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, 
   state.SetItemsProcessed(state.iterations() * (opt.samples() + 1));
 }
 
-// Issue 16, item 3: one batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
-// with rho = 1, the shared reference table), W = 1, 4, 8; each lane its own payload. Counter:
-// sample-controllers per second on one thread.
-void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
+// The W jobs of a lane benchmark (state.range(0) = W, one per sim), or none (and the benchmark
+// skipped) when this CPU cannot run W lanes.
+std::vector<lanes::Job> lane_jobs(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
   const int W = static_cast<int>(state.range(0));
+  std::vector<lanes::Job> jobs;
   if (std::min(W, 8) > lanes::widest_supported()) {
     state.SkipWithError(("this CPU runs at most " + std::to_string(lanes::widest_supported()) + " lanes").c_str());
-    return;
+    return jobs;
   }
-  std::vector<lanes::Job> jobs;
   for (int i = 0; i < W; ++i) {
     const PaperSim& s = (*sims)[static_cast<std::size_t>(i)];
     jobs.push_back({&s.plant, &c->controller, s.q0, s.q0_dot});
   }
+  return jobs;
+}
+
+// Issue 16, item 3: one batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
+// with rho = 1, the shared reference table), W = 1, 4, 8, 16; each lane its own payload. Counter:
+// sample-controllers per second on one thread.
+void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
+  const int W = static_cast<int>(state.range(0));
+  const std::vector<lanes::Job> jobs = lane_jobs(state, sims, c);
+  if (jobs.empty()) return;
   for (auto _ : state) {
     auto res = lanes::run(W, (*sims)[0].trajectory, (*sims)[0].options, jobs);
     benchmark::DoNotOptimize(res.data());
@@ -410,6 +419,18 @@ void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* 
   }
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations() * W), benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * W * ((*sims)[0].options.samples() + 1));
+}
+
+// The kernel's pieces per width (issue 16's targets: a controller step <= 25 ns with the reference
+// precomputed): 1000 chained controller steps or plant right-hand sides of SASMC II with the
+// worst-case term, W lanes at once; items = lane-steps.
+void BM_LanesKernel(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c, lanes::KernelPart part) {
+  const int W = static_cast<int>(state.range(0));
+  const std::vector<lanes::Job> jobs = lane_jobs(state, sims, c);
+  if (jobs.empty()) return;
+  constexpr long reps = 1000;
+  for (auto _ : state) benchmark::DoNotOptimize(lanes::bench_kernel(W, (*sims)[0].trajectory, (*sims)[0].options, jobs, reps, part));
+  state.SetItemsProcessed(state.iterations() * reps * W);
 }
 
 // A sweep's throughput against threads: tests/sweeps/small.toml with 96 samples (x 2 controllers)
@@ -592,6 +613,12 @@ int main(int argc, char** argv) {
     if (c.name == "SASMC II") sasmc2 = &c;
   benchmark::RegisterBenchmark("BM_Lanes10sWorstCase/SASMC II", BM_Lanes10sWorstCase, &lane_sims, sasmc2)
       ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_LanesKernel/controller step/SASMC II", BM_LanesKernel, &lane_sims, sasmc2,
+                               lanes::KernelPart::controller_step)
+      ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_LanesKernel/plant rhs/worst case", BM_LanesKernel, &lane_sims, sasmc2,
+                               lanes::KernelPart::plant_rhs)
+      ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMicrosecond);
   // The issue's throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
   // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
   // A sweep on 1 and 2 threads, wall time.

@@ -70,4 +70,12 @@ void run_batch_w4(const BatchSpec& s, const LaneParams& p, double* scratch, Lane
 void run_batch_w1(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w1_nofma(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 
+// Microbenchmarks (lanes::bench_kernel): `reps` controller steps (what = 0) or plant right-hand
+// sides (1) in a chain on the batch's initial state; returns a value that depends on every one.
+double bench_kernel_w16(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept;
+double bench_kernel_w8(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept;
+double bench_kernel_w4(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept;
+double bench_kernel_w1(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept;
+double bench_kernel_w1_nofma(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept;
+
 }  // namespace sasmc::lanes

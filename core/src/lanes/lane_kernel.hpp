@@ -394,5 +394,28 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
   }
 }
 
+// The kernel's pieces alone (bench/): a chain of `reps` controller steps (5 sin/cos-free
+// evaluate() after one sin/cos each, with q_d precomputed) or plant right-hand sides, each fed back
+// into the next through q2 (a term 1e-300 times the output, which leaves q2's value as it is), as
+// the loop chains them. Returns lane 0 of the sum of the outputs.
+inline double bench_impl(const BatchSpec& s, const LaneParams& lp, long reps, int what) noexcept {
+  const Params P(lp);
+  V2 q = ld2(lp.q0), q_dot = ld2(lp.q0_dot), z{zero(), zero()};
+  const L bh = ld(lp.bhat0);
+  const Ref d = reference(s, 0.0);
+  const V2 u{L::set1(10.0), L::set1(1.0)}, xi{L::set1(0.01), L::set1(-0.02)};
+  L acc = zero();
+  for (long r = 0; r < reps; ++r) {
+    L s2, c2;
+    vsincos(q.b, s2, c2);
+    V2 out;
+    if (what == 0) out = evaluate(s, P, 0.0, z, bh, q, q_dot, d, s2, c2).tau;
+    else plant_rhs(s, P, q_dot, u, xi, s2, c2, out);
+    acc = acc + out.a;
+    q.b = q.b + 1e-300 * out.b;
+  }
+  return lane(acc, 0);
+}
+
 }  // namespace
 }  // namespace sasmc::lanes

@@ -140,12 +140,16 @@ void validate(const Job& j, const SimOptions& o) {
   j.plant->effects.validate();  // RealPlant's constructor
 }
 
-std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs) {
+namespace {
+
+// The batch's uniform data, the lanes' parameters and the callbacks' context, from the jobs.
+void pack(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs, BatchSpec& s, LaneParams& p,
+          Context& ctx) {
   if (W != 1 && W != 4 && W != 8 && W != 16) throw InputError("lanes", std::to_string(W), "1, 4, 8 or 16");
   if (jobs.empty() || static_cast<int>(jobs.size()) > W)
     throw InputError("lane batch", std::to_string(jobs.size()) + " jobs", "1 to " + std::to_string(W) + " jobs");
   const BatchKey key = batch_key(*jobs[0].plant, *jobs[0].controller, o);
-  BatchSpec s;
+  s = BatchSpec{};
   s.W = W;
   s.robust = key.robust;
   s.adaptation = key.adaptation;
@@ -169,7 +173,7 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   s.desired = &desired_of;
   s.traj = &traj;
 
-  LaneParams p{};
+  p = LaneParams{};
   const Desired<2> d0 = traj(0.0);
   for (int i = 0; i < W; ++i) {
     // Lanes beyond the jobs repeat the first job; their results are dropped.
@@ -236,7 +240,6 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
     p.bhat0[i] = c.beta_hat_E0()[0];
   }
   // The generic loop's noise streams and (17), per lane, for the kernel's callbacks.
-  Context ctx;
   ctx.W = W;
   ctx.d0 = d0;
   for (int i = 0; i < W; ++i) {
@@ -248,6 +251,15 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   s.noise_draws = &noise_draws_of;
   s.initial_z = &initial_z_of;
   s.ctx = &ctx;
+}
+
+}  // namespace
+
+std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs) {
+  BatchSpec s;
+  LaneParams p;
+  Context ctx;
+  pack(W, traj, o, jobs, s, p, ctx);
   std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
   LaneOutcome out[kMaxLanes];
   if (W == 16) run_batch_w16(s, p, scratch.data(), out);
@@ -284,6 +296,18 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
     x.xi_max = r.xi_max;
   }
   return res;
+}
+
+double bench_kernel(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs, long reps, KernelPart part) {
+  BatchSpec s;
+  LaneParams p;
+  Context ctx;
+  pack(W, traj, o, jobs, s, p, ctx);
+  const int what = part == KernelPart::controller_step ? 0 : 1;
+  if (W == 16) return bench_kernel_w16(s, p, reps, what);
+  if (W == 8) return bench_kernel_w8(s, p, reps, what);
+  if (W == 4) return bench_kernel_w4(s, p, reps, what);
+  return has_fma() ? bench_kernel_w1(s, p, reps, what) : bench_kernel_w1_nofma(s, p, reps, what);
 }
 
 }  // namespace sasmc::lanes

@@ -8,3 +8,7 @@
 void sasmc::lanes::run_batch_w16(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept {
   run_batch_impl(s, p, scratch, out);
 }
+
+double sasmc::lanes::bench_kernel_w16(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept {
+  return bench_impl(s, p, reps, what);
+}

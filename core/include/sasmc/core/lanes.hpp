@@ -73,4 +73,10 @@ void validate(const Job& j, const SimOptions& o);
 // as simulate() reports them (status, t_end, reason, indices, integrator steps; no series).
 std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs);
 
+// For bench/: the time of the kernel's pieces per width. `reps` controller steps (one sin/cos and
+// evaluate(), q_d precomputed) or plant right-hand sides (one sin/cos, friction and f̃ as the batch
+// key has them, M⁻¹), chained as the loop chains them; the jobs are packed as run() packs them.
+enum class KernelPart { controller_step, plant_rhs };
+double bench_kernel(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs, long reps, KernelPart part);
+
 }  // namespace sasmc::lanes
