@@ -460,7 +460,10 @@ void BM_SweepThroughput(benchmark::State& state, const Sweep* sweep) {
 
 int main(int argc, char** argv) {
   // Everything the registered benchmarks point to lives until main returns.
-  const PaperSim sim = paper_sim();
+  // paper_sim() keeps no table (sample times only); the benchmarks of one run give it the table a
+  // sweep shares, and BM_ReproducePaperSim measures paper_sim() as reproduce runs it.
+  PaperSim sim = paper_sim();
+  sim.trajectory.table = paper_reference(sim.options, false);
   const double dt = sim.options.dt;
 
   const auto& names = preset_names();

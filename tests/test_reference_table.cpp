@@ -77,7 +77,9 @@ void expect_same_run(const ScaraRun& a, const ScaraRun& b, const std::string& wh
 // A run with the table and one without give the same bits.
 TEST(ReferenceTable, RunWithTheTableEqualsTheRunWithoutItBitForBit) {
   const RunSetup base = paper_sim();
-  ASSERT_TRUE(base.trajectory.table) << "paper_sim() shares a table among its cases";
+  // For the sample times alone one set-up's few runs compute q_d (cheaper than a 2.4 MB table);
+  // the variants below give themselves the table the sweep would share.
+  EXPECT_FALSE(base.trajectory.table) << "paper_sim() needs no stage times";
   Disturbance<2> w;
   w.kind = DisturbanceKind::worst_case;
   w.rho = 0.8;
@@ -121,10 +123,18 @@ TEST(ReferenceTable, MakeSetupSharesATableOnlyOfItsGrid) {
   SimOptions other = sc.sim;
   other.dt = 2e-3;
   const auto coarse = paper_reference(other, true);
-  const RunSetup s = make_setup(sc, coarse);
+  // Not fitting: a table of its own when its runs ask for the stage times, none for sample times.
+  EXPECT_FALSE(make_setup(sc, coarse).trajectory.table);
+  Scenario worst = sc;
+  Disturbance<2> w;
+  w.kind = DisturbanceKind::worst_case;
+  w.rho = 0.5;
+  worst.effects.disturbances = {w};
+  const RunSetup s = make_setup(worst, coarse);
   ASSERT_TRUE(s.trajectory.table);
   EXPECT_NE(s.trajectory.table, coarse);
   EXPECT_EQ(s.trajectory.table->dt(), 1e-3);
+  EXPECT_TRUE(s.trajectory.table->stages());
   // A grid too large to keep gets no table (the exact trajectory is used).
   SimOptions huge = sc.sim;
   huge.T_f = 1000.0;

@@ -12,7 +12,7 @@ RunSetup paper_sim(const ScaraDesign& design, double true_payload) {
   s.q0 = d0.q_d;          // zero initial error (6-2)
   s.q0_dot = d0.q_d_dot;
   s.options = SimOptions{};  // ΔT = 1 ms, T_f = 10 s, delay 1, rk4 one step per sample
-  s.trajectory.table = paper_reference(s.options, reference_needs_stages(s.plant.effects, s.options));
+  if (reference_needs_stages(s.plant.effects, s.options)) s.trajectory.table = paper_reference(s.options, true);
   for (const auto& name : paper_sim_cases()) s.cases.push_back({name, scara_preset(name, GainSet::simulation, design)});
   return s;
 }
@@ -49,7 +49,11 @@ RunSetup make_setup(const Scenario& sc, std::shared_ptr<const PaperReference> sh
   const bool stages = reference_needs_stages(s.plant.effects, s.options);
   const bool fits = shared && shared->dt() == s.options.dt && shared->samples() == s.options.samples() &&
                     shared->substeps() == s.options.integrator.substeps && (shared->stages() || !stages);
-  s.trajectory.table = fits ? std::move(shared) : paper_reference(s.options, stages);
+  // A set-up of its own keeps a table only when its runs ask for the stage times: for the sample
+  // times alone, computing q_d in each of its few runs costs less than first touching a table of
+  // 2.4 MB (issue 16: 8 ms of `reproduce paper-sim`). A sweep's shared table serves all samples.
+  if (fits) s.trajectory.table = std::move(shared);
+  else if (stages) s.trajectory.table = paper_reference(s.options, true);
   for (const auto& c : sc.controllers) s.cases.push_back({c.name, c.params});
   return s;
 }

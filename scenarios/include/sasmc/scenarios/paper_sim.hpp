@@ -47,7 +47,8 @@ std::shared_ptr<const PaperReference> paper_reference(const SimOptions& o, bool 
 bool reference_needs_stages(const PlantEffects<2>& fx, const SimOptions& o);
 
 // A scenario's set-up. `shared` (a sweep's table for its base grid) is used when it fits the
-// scenario's grid; otherwise the set-up gets its own table.
+// scenario's grid; otherwise the set-up gets a table of its own when its runs ask for q_d at the
+// RK4 stage times (reference_needs_stages), and none for the sample times alone. paper_sim() too.
 RunSetup make_setup(const Scenario& s, std::shared_ptr<const PaperReference> shared = nullptr);
 
 }  // namespace sasmc
