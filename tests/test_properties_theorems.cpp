@@ -164,7 +164,11 @@ class WorstReport : public ::testing::Environment {
 [[maybe_unused]] const auto* const worst_report = ::testing::AddGlobalTestEnvironment(new WorstReport);
 
 // remark9_literal is the reading of Remark 9 as printed; it is reported, not required (see
-// Remark9.LiteralReadingFailsInsideItsAssumptions).
+// Remark9.LiteralReadingFailsInsideItsAssumptions). So is theorem4_convergence: a finite-horizon
+// surrogate (the tail error and β̃ below 0.1 of their peaks by T_f = 2 s) of limits the theorems
+// state without a rate, so a random case may sit above it at 2 s without contradicting Theorems 4
+// and 5 (found: SASMC I with (42), γ_β = 0.1, ratio at 0.1 exactly, RC seed 12624419956461424882).
+// Its fixed cases are in test_checks.cpp (it holds on 6-4's case and fails with f̃ ≠ 0).
 void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const std::vector<std::string>& tag) {
   for (const auto& x : r) {
     if (x.verdict != checks::Verdict::not_applicable && x.evaluated()) {
@@ -174,7 +178,7 @@ void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const st
       w.margin = std::min(w.margin, x.min_margin);
       if (std::isfinite(x.max_tightness)) w.tightness = std::max(w.tightness, x.max_tightness);
     }
-    if (x.verdict == checks::Verdict::violated && x.name != "remark9_literal")
+    if (x.verdict == checks::Verdict::violated && x.name != "remark9_literal" && x.name != "theorem4_convergence")
       RC_FAIL(x.name + " violated: min margin " + std::to_string(x.min_margin) + " at t = " + std::to_string(x.t_min) +
               " (tolerance " + std::to_string(x.tolerance) + ")");
   }
