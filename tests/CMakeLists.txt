@@ -89,6 +89,8 @@ add_test(NAME sweep.resume_after_kill
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/resume.toml)
 set_tests_properties(sweep.resume_after_kill PROPERTIES LABELS cli TIMEOUT 300)
 sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_key.toml|--db|/tmp/sasmc_never.db")
+# --lanes: a count that is none of auto, 1, 4, 8, 16 is refused before anything is written (issue 16).
+sasmc_cli_test(sweep_bad_lanes 2 "--lanes = \"3\": expected auto, 1, 4, 8 or 16" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps/small.toml|--db|/tmp/sasmc_never.db|--lanes|3")
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
