@@ -177,7 +177,7 @@ std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count,
       }
       pc.generic_because(idx[j], why);
       try {
-        slot = row_of(s, idx[j], c.name, run_case(*st, c, st->options));
+        slot = row_of(s, idx[j], c.name, run_case_generic(*st, c, st->options));  // `why` is known
       } catch (const std::exception& e) {
         slot = failed_row(idx[j], c.name, e.what());
       }

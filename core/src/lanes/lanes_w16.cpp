@@ -1,14 +1,5 @@
-// The batch kernel at W = 16: two AVX-512 batches of 8 interleaved (lane_types.hpp); CMake sets
-// this file's ISA flags.
+// The batch kernel at W = 16: two AVX-512 batches of 8 interleaved; CMake sets this file's ISA flags.
 #define SASMC_LANE_W 16
 #define SASMC_LANE_FMA 1
-#include "lane_types.hpp"
-#include "lane_kernel.hpp"
-
-void sasmc::lanes::run_batch_w16(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept {
-  run_batch_impl(s, p, scratch, out);
-}
-
-double sasmc::lanes::bench_kernel_w16(const BatchSpec& s, const LaneParams& p, long reps, int what) noexcept {
-  return bench_impl(s, p, reps, what);
-}
+#define SASMC_LANE_SUFFIX w16
+#include "lane_entry.hpp"
