@@ -15,6 +15,14 @@ option(SASMC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SASMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SASMC_TSAN "Build with ThreadSanitizer" OFF)
 option(SASMC_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC in test builds" ON)
+# The mutation build (issue 17, tests/mutation/README.md): every seeded fault of
+# core/include/sasmc/core/mutation.hpp compiled in, one chosen at run time by SASMC_MUTANT. Its own
+# build folder; it cannot be installed.
+option(SASMC_MUTATION "Compile the seeded faults of mutation testing in (never for use)" OFF)
+if(SASMC_MUTATION)
+  add_compile_definitions(SASMC_MUTATION=1)
+  install(CODE "message(FATAL_ERROR \"sasmc: a mutation build (-DSASMC_MUTATION=ON) carries seeded faults and cannot be installed; configure a build folder without it\")")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

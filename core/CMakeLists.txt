@@ -12,6 +12,9 @@ add_library(sasmc_core
   src/lanes/lanes_w1.cpp
   src/lanes/lanes_w1_nofma.cpp)
 add_library(sasmc::core ALIAS sasmc_core)
+if(SASMC_MUTATION)
+  target_sources(sasmc_core PRIVATE src/mutation.cpp)
+endif()
 target_include_directories(sasmc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(sasmc_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})

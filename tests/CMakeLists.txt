@@ -40,6 +40,14 @@ gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_executable(sasmc_sweep_tests test_sweep.cpp source_dir.cpp)
 target_link_libraries(sasmc_sweep_tests PRIVATE sasmc::analysis SQLite::SQLite3 GTest::gtest GTest::gtest_main sasmc::warnings)
 
+# The mutation harness's test binary (tests/mutation/README.md): the property suite and the lane
+# kernel's identity tests, in the mutation build only; not registered with ctest.
+if(SASMC_MUTATION)
+  add_executable(sasmc_mutation_tests test_properties_theorems.cpp test_lanes.cpp source_dir.cpp)
+  target_link_libraries(sasmc_mutation_tests PRIVATE sasmc::analysis rapidcheck rapidcheck_gtest
+                        GTest::gtest GTest::gtest_main sasmc::warnings)
+endif()
+
 # A binary of its own: it replaces the global operator new to count allocations.
 add_executable(sasmc_no_alloc_tests test_no_alloc.cpp)
 target_link_libraries(sasmc_no_alloc_tests PRIVATE sasmc::scenarios GTest::gtest GTest::gtest_main sasmc::warnings)

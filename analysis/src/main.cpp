@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/analysis/source_paths.hpp"
 #include "sasmc/analysis/check_cmd.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
@@ -141,7 +142,8 @@ void add_output_options(CLI::App* app, sasmc::OutputOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{"sasmc: Monte Carlo robustness analysis and verification of the controllers of\n"
                "Yao & Tomizuka (1996), Smooth Robust Adaptive Sliding Mode Control of Manipulators"};
-  app.set_version_flag("--version", std::string("sasmc ") + SASMC_VERSION);
+  app.set_version_flag("--version", std::string("sasmc ") + SASMC_VERSION +
+                                         (sasmc::mutation::build ? " (MUTATION BUILD: seeded faults, not for use)" : ""));
   app.require_subcommand(1);
 
   auto* rep = app.add_subcommand("reproduce", "Reproduce a case of the paper and check its claims");

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "batch.hpp"
+#include "sasmc/core/mutation.hpp"
 
 namespace sasmc::lanes {
 namespace {
@@ -98,9 +99,13 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
   const L a1 = q_r_ddot.a, a2 = q_r_ddot.b, v1 = q_r_dot.a, v2_ = q_r_dot.b;
   const L w1 = c2 * (2.0 * a1 + a2) - s2 * (q_dot.b * v1 + (q_dot.a + q_dot.b) * v2_);
   const L w2 = c2 * a1 + s2 * q_dot.a * v1;
-  const L y03 = c_p1 * a1 + c_p2 * a2 + c_p3 * w1;
+  L y03 = c_p1 * a1 + c_p2 * a2 + c_p3 * w1;
   const L a12 = a1 + a2;
-  const L y13 = c_p2 * a12 + c_p3 * w2;
+  L y13 = c_p2 * a12 + c_p3 * w2;
+  if (SASMC_MUTANT(lanes_regressor_m_p_scaled)) {
+    y03 = 1.01 * y03;
+    y13 = 1.01 * y13;
+  }
   // Y β̂ with β̂ = [β_R; β̂_E]
   const V2 Yb{a1 * P.pa1 + a2 * P.pa2 + w1 * P.pa3 + y03 * beta_hat_E, a12 * P.pa2 + w2 * P.pa3 + y13 * beta_hat_E};
   const V2 Y_E{y03, y13};
@@ -123,6 +128,7 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       const V2 outer = -h_nx * o.xi;
       tau_r = select(nx <= phi_h, inner, select(nx <= (1.0 + P.eps2) * phi_h, band, outer));
     }
+    if (SASMC_MUTANT(lanes_robust_sign)) tau_r = -tau_r;
   }
   o.tau = Yb - P.Kxi * o.xi + tau_r;  // (11), (18), (22), (26), (32)
   // Adaptation (27), (34), (36), (42) with ρ = Y_Eᵀ ξ
@@ -306,7 +312,7 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
       act = vmin(vmax(act, -P.tau_max), P.tau_max);
     }
     put(static_cast<int>(k % (D + 1)), act);
-    const V2 u = k >= D ? get(static_cast<int>((k - D) % (D + 1))) : V2{zero(), zero()};
+    const V2 u = SASMC_MUTANT(lanes_delay_dropped) ? act : k >= D ? get(static_cast<int>((k - D) % (D + 1))) : V2{zero(), zero()};
     if (s.mode) {  // TorquePathSolution::restart(t, u)
       V2 a, b;
       mode.at(sigma, omega_d, omega2, t - mode_t0, a, b);
@@ -375,7 +381,7 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
     // advance_euler: forward Euler at ΔT, a projected estimate clamped to its box
     z = z + L::set1(dt) * o.z_dot;
     bh = bh + L::set1(dt) * o.beta_hat_E_dot;
-    if (s.adaptation == 2) bh = vmin(vmax(bh, P.bmin), P.bmax);
+    if (s.adaptation == 2 && !SASMC_MUTANT(lanes_clamp_dropped)) bh = vmin(vmax(bh, P.bmin), P.bmax);
   }
   for (int i = 0; i < W; ++i) {
     if (!active[i]) continue;

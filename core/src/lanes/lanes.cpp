@@ -95,6 +95,8 @@ std::string isa_of(int W) { return W == 16 ? "avx512f+fma, two batches of 8 inte
 std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
   (void)c;
   const auto& fx = plant.effects;
+  if (mutation::generic_active())
+    return std::string("the mutation build's active mutant ") + mutation::active_name() + " (in the generic loop)";
   if (o.mode != LoopMode::sampled) return "the continuous-time loop";
   if (o.integrator.stepper != StepperKind::rk4) return std::string("the adaptive stepper ") + to_string(o.integrator.stepper);
   if (o.record) return "a recorded time series";

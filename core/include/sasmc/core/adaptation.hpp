@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/types.hpp"
 
 namespace sasmc {
@@ -80,13 +81,16 @@ Vec<KE> l_beta(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E) noexcep
   const double r = wd.norm();
   if (r <= p.delta_beta) return Vec<KE>::Zero();                                  // (42) inside
   const Vec<KE> w2d = p.Gamma_w * wd;                                             // Γ_w² (β̂_E − β_a)
-  if (r <= p.delta_beta + p.epsilon3) return (p.gamma_beta * (r - p.delta_beta) / p.epsilon3) * w2d;  // (42)
-  return p.gamma_beta * w2d;                                                       // (42) outside
+  const double sign = SASMC_MUTANT(l_beta_sign) ? -1.0 : 1.0;
+  if (r <= p.delta_beta + p.epsilon3 && !SASMC_MUTANT(l_beta_no_ramp))
+    return (sign * p.gamma_beta * (r - p.delta_beta) / p.epsilon3) * w2d;  // (42)
+  return (sign * p.gamma_beta) * w2d;                                        // (42) outside
 }
 
 // β̂̇_E for the chosen law, given ρ = Y_Eᵀ ξ.
 template <int KE>
-Vec<KE> adaptation_rate(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E, const Vec<KE>& Y_E_t_xi) noexcept {
+Vec<KE> adaptation_rate(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E, const Vec<KE>& Y_E_t_xi_) noexcept {
+  const Vec<KE> Y_E_t_xi = SASMC_MUTANT(gamma_sign) ? Vec<KE>(-Y_E_t_xi_) : Y_E_t_xi_;
   switch (p.kind) {
     case AdaptationKind::none: return Vec<KE>::Zero();
     case AdaptationKind::gradient: return -(p.Gamma * Y_E_t_xi);  // (27)
@@ -97,6 +101,8 @@ Vec<KE> adaptation_rate(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E
         const bool at_max = beta_hat_E[i] >= p.beta_max[i];
         const bool at_min = beta_hat_E[i] <= p.beta_min[i];
         rate[i] = ((at_max && g[i] < 0.0) || (at_min && g[i] > 0.0)) ? 0.0 : -g[i];  // (36)
+        if (SASMC_MUTANT(projection_test_inverted)) rate[i] = ((at_max && g[i] > 0.0) || (at_min && g[i] < 0.0)) ? 0.0 : -g[i];
+        if (SASMC_MUTANT(projection_adapts_27)) rate[i] = -g[i];
       }
       return rate;
     }
@@ -110,7 +116,7 @@ Vec<KE> adaptation_rate(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E
 // sampled data).
 template <int KE>
 void clamp_to_box(const AdaptationParams<KE>& p, Vec<KE>& beta_hat_E) noexcept {
-  if (p.kind != AdaptationKind::projection) return;
+  if (p.kind != AdaptationKind::projection || SASMC_MUTANT(clamp_dropped)) return;
   beta_hat_E = beta_hat_E.cwiseMax(p.beta_min).cwiseMin(p.beta_max);
 }
 

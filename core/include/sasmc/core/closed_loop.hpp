@@ -22,6 +22,7 @@
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/integrator.hpp"
 #include "sasmc/core/metrics.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/realistic_plant.hpp"
 
 namespace sasmc {
@@ -156,6 +157,8 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   Integrator<X> integ(opt.integrator, dt);
   std::vector<Vec<n>> pending(static_cast<std::size_t>(opt.delay) + 1, Vec<n>::Zero());  // τ_{k-d}..τ_k
   Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
+  Vec<n> u_new = Vec<n>::Zero();  // the torque computed at t_k (mutant zoh_mid_interval)
+  double t_k = 0.0;
   typename Controller<Model, Nc>::State cs{};
   // Mode (a) alone, rigid state layout: the mode is solved exactly under the held torque.
   const bool analytic_mode = !Flexible && plant.effects.flexible_mode.enabled;
@@ -164,6 +167,10 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
     Vec<n> xi = xi_held;
     if (rp.needs_xi)  // ξ(t) from the true sensed state and the held compensator state z_k
       xi = ctrl.compensator().eval(cs.z, rp.sensed_q(xs), rp.sensed_q_dot(xs), traj(t)).xi;
+    if (SASMC_MUTANT(zoh_mid_interval) && !analytic_mode && t >= t_k + 0.5 * dt) {
+      dxdt = rp.rhs(t, xs, u_new, xi);
+      return;
+    }
     dxdt = rp.rhs(t, xs, analytic_mode ? mode.tau_a(t) : u, xi);
   };
   for (long k = 0; k <= N; ++k) {
@@ -191,6 +198,9 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
     pending[static_cast<std::size_t>(k % (opt.delay + 1))] = act.apply(out.tau);
     // u_k = actuator(τ_{k−d}), 0 before t_d.
     u = (k >= opt.delay) ? pending[static_cast<std::size_t>((k - opt.delay) % (opt.delay + 1))] : Vec<n>::Zero();
+    u_new = pending[static_cast<std::size_t>(k % (opt.delay + 1))];
+    t_k = t;
+    if (SASMC_MUTANT(delay_dropped)) u = u_new;
     xi_held = out.xi;
     if (analytic_mode) mode.restart(t, u);
     const Vec<n> q = P::q_of(x);
@@ -203,6 +213,13 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       r.xi_true = ctrl.compensator().eval(cs.z, q, r.q_dot, d).xi;
       const Vec<n> tau_a = analytic_mode ? mode.tau_a(t) : rp.actuator_torque(x, u);
       r.f_tilde = rp.lumped_f_tilde(t, x, u, tau_a, out.xi);
+      if (SASMC_MUTANT(record_f_tilde_zero)) r.f_tilde.setZero();
+      if (SASMC_MUTANT(record_u_commanded)) r.u = u_new;
+      if (SASMC_MUTANT(record_beta_hat_next)) {
+        auto next = cs;
+        ctrl.advance_euler(next, out, dt);
+        r.beta_hat_E = next.beta_hat_E;
+      }
       res.series.push_back(r);
     }
     if (k == N) break;
@@ -272,6 +289,8 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
       r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
       r.xi_true = ctrl.compensator().eval(cs.z, r.q, r.q_dot, d).xi;
       r.f_tilde = rp.lumped_f_tilde(t, xp, u, rp.actuator_torque(xp, u), out.xi);
+      if (SASMC_MUTANT(record_f_tilde_zero)) r.f_tilde.setZero();
+      if (SASMC_MUTANT(record_beta_hat_next)) r.beta_hat_E = cs.beta_hat_E + dt * out.beta_hat_E_dot;
       res.series.push_back(r);
     }
     if (k == N) break;

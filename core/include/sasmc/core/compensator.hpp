@@ -6,6 +6,7 @@
 #pragma once
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/trajectory.hpp"
 #include "sasmc/core/types.hpp"
 
@@ -70,7 +71,9 @@ struct Compensator {
     s.z_dot = p.A_z * z + p.B_z * s.e;                       // (4)
     s.q_r_dot = d.q_d_dot - s.y_z;                           // (5)
     s.q_r_ddot = d.q_d_ddot - (p.C_z * s.z_dot + p.D_z * s.e_dot);  // (12)
+    if (SASMC_MUTANT(q_r_ddot_no_D_z)) s.q_r_ddot = d.q_d_ddot - p.C_z * s.z_dot;
     s.xi = s.e_dot + s.y_z;                                  // (5)
+    if (SASMC_MUTANT(xi_sign_y_z)) s.xi = s.e_dot - s.y_z;
     return s;
   }
 };

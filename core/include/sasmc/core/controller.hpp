@@ -15,6 +15,7 @@
 #include "sasmc/core/compensator.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/model.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/robust_term.hpp"
 
 namespace sasmc {
@@ -81,6 +82,7 @@ class Controller {
       throw InputError("initial state (q, q_dot)", format_value(q0) + ", " + format_value(q0_dot), "finite values");
     State s;
     s.z = p_.z0 ? *p_.z0 : comp_.initial_state(q0 - d0.q_d, q0_dot - d0.q_d_dot);  // (17)
+    if (SASMC_MUTANT(z0_zero)) s.z.setZero();
     s.beta_hat_E = p_.beta_hat_E0();
     return s;
   }
@@ -98,18 +100,26 @@ class Controller {
     out.h = 0.0;
     Vec<n> tau_robust = Vec<n>::Zero();
     if (p_.robust.kind != RobustKind::none) {
-      out.h = p_.robust.h_f + induced_norm(Y_E) * p_.robust.beta_max;  // (11), (33), h_β by (10)
+      out.h = p_.robust.h_f + (SASMC_MUTANT(h_beta_full_Y) ? Y.norm() : induced_norm(Y_E)) * p_.robust.beta_max;  // (11), (33), h_β by (10)
       tau_robust = robust_term(p_.robust, sig.xi, out.h, t);
+      if (SASMC_MUTANT(robust_sign)) tau_robust = -tau_robust;
     }
-    out.tau = Y * beta_hat - p_.K_xi * sig.xi + tau_robust;  // (11), (18), (22), (26), (32)
+    if (SASMC_MUTANT(K_xi_half_joint2)) {
+      Mat<n, n> K = p_.K_xi;
+      K(n - 1, n - 1) *= 0.5;
+      out.tau = Y * beta_hat - K * sig.xi + tau_robust;
+    } else {
+      out.tau = Y * beta_hat - p_.K_xi * sig.xi + tau_robust;  // (11), (18), (22), (26), (32)
+    }
     out.beta_hat_E_dot = adaptation_rate(p_.adaptation, s.beta_hat_E, Vec<kE>(Y_E.transpose() * sig.xi));  // (27), (34), (36)
     return out;
   }
 
   // Sampled-data update (PAPER_NOTES): forward Euler at ΔT; a projected estimate is clamped.
   void advance_euler(State& s, const Output& out, double dt) const noexcept {
-    s.z += dt * out.z_dot;
-    s.beta_hat_E += dt * out.beta_hat_E_dot;
+    const double h = SASMC_MUTANT(euler_half_step) ? 0.5 * dt : dt;
+    s.z += h * out.z_dot;
+    s.beta_hat_E += h * out.beta_hat_E_dot;
     clamp_to_box(p_.adaptation, s.beta_hat_E);
   }
 

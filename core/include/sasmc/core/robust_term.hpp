@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/types.hpp"
 
 namespace sasmc {
@@ -79,14 +80,18 @@ Vec<N> robust_term(const RobustParams<N>& p, const Vec<N>& xi, double h, double 
     case RobustKind::none: return Vec<N>::Zero();
     case RobustKind::ideal:
       if (nx == 0.0) return Vec<N>::Zero();
-      return -(h + p.epsilon) / nx * xi;  // (11)
+      return -((SASMC_MUTANT(ideal_no_epsilon) ? h : h + p.epsilon) / nx) * xi;  // (11)
     case RobustKind::smoothing1:
+      if (SASMC_MUTANT(s1_no_alpha1_h)) return -(h / (nx + p.phi(t))) * xi;
+      if (SASMC_MUTANT(s1_phi_doubled)) return -((1.0 + p.alpha1 * h) * h / (nx + 2.0 * p.phi(t))) * xi;
       return -((1.0 + p.alpha1 * h) * h / (nx + p.phi(t))) * xi;  // (18)
     case RobustKind::smoothing2: {
-      const double phi_h = p.phi(t) / (h + p.epsilon1);  // (22)
-      if (nx <= phi_h) return -(p.K_tau_s * xi);
-      if (nx <= (1.0 + p.epsilon2) * phi_h) {
-        const double c3 = (nx - phi_h) / (p.epsilon2 * phi_h);  // (22)
+      const double phi_h = p.phi(t) / (SASMC_MUTANT(s2_phi_h_no_eps1) ? h : h + p.epsilon1);  // (22)
+      if (SASMC_MUTANT(s2_inner_lt) ? nx < phi_h : nx <= phi_h)
+        return SASMC_MUTANT(s2_no_K_tau_s) ? Vec<N>::Zero() : Vec<N>(-(p.K_tau_s * xi));
+      if (SASMC_MUTANT(s2_outer_lt) ? nx < (1.0 + p.epsilon2) * phi_h : nx <= (1.0 + p.epsilon2) * phi_h) {
+        double c3 = (nx - phi_h) / (p.epsilon2 * phi_h);  // (22)
+        if (SASMC_MUTANT(s2_c3_complement)) c3 = 1.0 - c3;
         return -(1.0 - c3) * (p.K_tau_s * xi) - (c3 * h / nx) * xi;
       }
       return -(h / nx) * xi;  // (22)

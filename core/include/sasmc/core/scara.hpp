@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/types.hpp"
 
 namespace sasmc {
@@ -55,7 +56,7 @@ struct Scara2 {
     const double c2 = std::cos(q[1]);
     const double p2_ = p2(), p3_ = p3();
     Mat<2, 2> m;
-    m << p1() + 2.0 * p3_ * c2, p2_ + p3_ * c2,
+    m << p1() + (SASMC_MUTANT(inertia_single_p3) ? 1.0 : 2.0) * p3_ * c2, p2_ + p3_ * c2,
          p2_ + p3_ * c2, p2_;
     return m;
   }
@@ -67,6 +68,7 @@ struct Scara2 {
     Mat<2, 2> c;
     c << -p3_ * q_dot[1] * s2, -p3_ * (q_dot[0] + q_dot[1]) * s2,
           p3_ * q_dot[0] * s2, 0.0;
+    if (SASMC_MUTANT(coriolis_no_q2_dot)) c << 0.0, -p3_ * q_dot[0] * s2, p3_ * q_dot[0] * s2, 0.0;
     return c;
   }
 
@@ -92,6 +94,7 @@ struct Scara2 {
     Mat<2, 4> y;
     y << a1, a2, w1, c_p1 * a1 + c_p2 * a2 + c_p3 * w1,
          0.0, a1 + a2, w2, c_p2 * (a1 + a2) + c_p3 * w2;
+    if (SASMC_MUTANT(regressor_m_p_scaled)) y.col(3) *= 1.01;
     return y;
   }
 

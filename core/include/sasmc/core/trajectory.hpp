@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "sasmc/core/mutation.hpp"
 #include "sasmc/core/reference_table.hpp"
 #include "sasmc/core/types.hpp"
 
@@ -42,6 +43,7 @@ struct PaperTrajectory {
     d.q_d << 1.5 * (1.181 - 0.3343 * ex - c1), 1.2716 - 0.4851 * ex - c2;
     d.q_d_dot << 1.5 * (5.0 * 0.3343 * ex + w1 * s1), 5.0 * 0.4851 * ex + w2 * s2;
     d.q_d_ddot << 1.5 * (-25.0 * 0.3343 * ex + w1 * w1 * c1), -25.0 * 0.4851 * ex + w2 * w2 * c2;
+    if (SASMC_MUTANT(q_d_ddot_sign)) d.q_d_ddot = -d.q_d_ddot;
     return d;
   }
 };

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The mutation table (issue 17, item 2; README.md here): builds the mutation build (build-mut/,
+# -DSASMC_MUTATION=ON, every seeded fault compiled in) and runs tests/mutation/table.py against it.
+#   tests/mutation/run.sh            the whole table: TABLE.md and kills.json here (nightly)
+#   tests/mutation/run.sh --subset   CI: a few mutants, one scenario, the checks only; fails if one survives
+# Other options go to table.py (--jobs N, --only a,b). Prints the build's and the runs' seconds.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+cd "$root"
+build="${SASMC_MUTATION_BUILD:-$root/build-mut}"
+targets=(sasmc sasmc_mutation_tests)
+for a in "$@"; do [ "$a" = "--subset" ] && targets=(sasmc); done
+t0=$(date +%s)
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSASMC_MUTATION=ON \
+  -DSASMC_BUILD_BENCH=OFF -DSASMC_MPI=OFF >/dev/null
+cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
+t1=$(date +%s)
+echo "mutation build: $(( t1 - t0 )) s"
+python3 "$root/tests/mutation/table.py" --build "$build" "$@"
+echo "mutation runs: $(( $(date +%s) - t1 )) s"
