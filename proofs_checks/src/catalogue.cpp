@@ -25,7 +25,7 @@ const std::vector<CheckInfo>& check_catalogue() {
       {"pe_28", "Theorem 4, (28)", "PE: λmin ∫_t^{t+T} Y_Eᵀ Y_E(q_d, q̇_d, q̇_d, q̈_d) dν > 0 for every window"},
       {"theorem4_convergence", "Theorem 4 b, c / Theorem 5 B",
        "finite-horizon surrogate: max‖e‖ on the last 10% <= 0.1 max‖e‖ and, with PE, ‖β̃(T_f)‖ <= 0.1 ‖β̃(0)‖"},
-      {"omega_beta_36", "(35)/(36), Remark 4", "β̂_E stays in the closed box Ω̄_βE whatever ξ does"},
+      {"omega_beta_36", "(35)/(36), Remark 4", "β̂_E stays in the closed box Ω̄_βE whatever ξ does: at the boundary the applied rate never points outward, and the clamp removes no more than one step's travel (the integration error in continuous time)"},
       {"condition_i", "(34) condition i", "l_β(β̂_E) = 0 when β̂_E ∈ Ω_βE"},
       {"condition_ii", "(34) condition ii", "β̃_Eᵀ l_β(β̂_E) >= 0 when β̂_E ∉ Ω_βE"},
       {"condition_iv_37", "(37) condition iv", "β̃_Eᵀ l_β >= k'_β ‖β̃_E‖² − k''_β for (42)"},
@@ -37,6 +37,17 @@ const std::vector<CheckInfo>& check_catalogue() {
        "V_s(t_s) + a_φ ∫_{t_s}^t e^{−λ_V (t−ν)} φ dν for (18)/(22)"},
       {"remark9_consistent", "Remark 9 (consistent reading)", "ξ(0) = 0: ‖ξ‖² <= (2/k')(1 + ε2) ∫ e^{−λ_V (t−ν)} φ dν (22) + (34)"},
       {"remark9_literal", "Remark 9 (literal reading)", "ξ(0) = 0: ‖ξ‖² <= (1 + ε2) ∫ e^{−λ_V (t−ν)} φ dν (22) + (34)"},
+      {"law_conformance", "(4), (5), (12), (2), (10), (11), (18), (22), (26)-(27), (32)-(36), (42)",
+       "conformance: the torque and the adaptation rate the loop applied at every sample are the law's, recomputed "
+       "from the recorded measurement, z and β̂ by a second transcription of the equations (law_oracle.hpp)"},
+      {"loop_conformance", "PAPER_NOTES sampled data",
+       "conformance: u_k = actuator(τ_{k−d}) (0 before t_d), z and β̂_E advanced by forward Euler at ΔT and the "
+       "estimate clamped to its box (sampled loop); u = sat(τ) (continuous loop)"},
+      {"plant_conformance", "(1), PAPER_NOTES sampled data",
+       "conformance: every sample interval, integrated again from the recorded state under the held torque u_k "
+       "(the run's stepper), ends on the next recorded state to 1e-9 relative (sampled loop, rigid plant)"},
+      {"trajectory_derivatives", "(6-2)", "conformance: q̇_d and q̈_d are the derivatives of q_d and q̇_d (central "
+       "differences, 1e-6 relative)"},
   };
   return c;
 }

@@ -113,11 +113,14 @@ Vec<KE> adaptation_rate(const AdaptationParams<KE>& p, const Vec<KE>& beta_hat_E
 }
 
 // The projected estimate stays in the closed box: clamp after a discrete update (PAPER_NOTES,
-// sampled data).
+// sampled data). Returns what the clamp removed (the unclamped minus the clamped estimate), which
+// the check omega_beta_36 bounds.
 template <int KE>
-void clamp_to_box(const AdaptationParams<KE>& p, Vec<KE>& beta_hat_E) noexcept {
-  if (p.kind != AdaptationKind::projection || SASMC_MUTANT(clamp_dropped)) return;
+Vec<KE> clamp_to_box(const AdaptationParams<KE>& p, Vec<KE>& beta_hat_E) noexcept {
+  if (p.kind != AdaptationKind::projection || SASMC_MUTANT(clamp_dropped)) return Vec<KE>::Zero();
+  const Vec<KE> unclamped = beta_hat_E;
   beta_hat_E = beta_hat_E.cwiseMax(p.beta_min).cwiseMin(p.beta_max);
+  return unclamped - beta_hat_E;
 }
 
 }  // namespace sasmc

@@ -81,6 +81,8 @@ struct SampleRecord {
   Vec<N> xi_true;               // ξ from the true link state and the controller's z_k (5)
   Vec<N> f_tilde;               // f̃ of (1) relative to u at t_k (RealPlant::lumped_f_tilde)
   Vec<KE> beta_hat_E;
+  Vec<KE> beta_hat_E_dot;       // the rate the law applied from t_k (27), (34), (36)
+  Vec<KE> beta_clamp;           // what the clamp to the box (36) removed from β̂_E at the update ending at t_k
   Vec<Nc> z;
 };
 
@@ -159,6 +161,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   Vec<n> u = Vec<n>::Zero(), xi_held = Vec<n>::Zero(), v_meas = Vec<n>::Zero();
   Vec<n> u_new = Vec<n>::Zero();  // the torque computed at t_k (mutant zoh_mid_interval)
   double t_k = 0.0;
+  Vec<kE> clamped = Vec<kE>::Zero();  // what the clamp removed at the last update
   typename Controller<Model, Nc>::State cs{};
   // Mode (a) alone, rigid state layout: the mode is solved exactly under the held torque.
   const bool analytic_mode = !Flexible && plant.effects.flexible_mode.enabled;
@@ -210,6 +213,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
       SampleRecord<n, Nc, kE> r;
       r.t = t; r.q = q; r.q_dot = P::q_dot_of(x); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
       r.q_meas = q_meas; r.q_dot_meas = v_meas; r.u = u; r.tau_cmd = out.tau; r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      r.beta_hat_E_dot = out.beta_hat_E_dot; r.beta_clamp = clamped;
       r.xi_true = ctrl.compensator().eval(cs.z, q, r.q_dot, d).xi;
       const Vec<n> tau_a = analytic_mode ? mode.tau_a(t) : rp.actuator_torque(x, u);
       r.f_tilde = rp.lumped_f_tilde(t, x, u, tau_a, out.xi);
@@ -225,7 +229,7 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
     if (k == N) break;
     if (!step_sample_interval(integ, sys, x, t, t + dt, rp.t_step, res.integrator_steps)) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
     if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
-    ctrl.advance_euler(cs, out, dt);
+    clamped = ctrl.advance_euler(cs, out, dt);
   }
   res.t_end = static_cast<double>(N) * dt;
   res.indices = acc.finish(cs.beta_hat_E);
@@ -258,6 +262,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
     x.template segment<kE>(SP + Nc) = cs0.beta_hat_E;
   }
   Integrator<X> integ(opt.integrator, dt);
+  Vec<kE> clamped = Vec<kE>::Zero();  // what the clamp removed after the last interval
   auto unpack = [](const X& xs) {
     typename Ctrl::State s;
     s.z = xs.template segment<Nc>(SP);
@@ -287,6 +292,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
       r.t = t; r.q = P::q_of(xp); r.q_dot = P::q_dot_of(xp); r.q_d = d.q_d; r.e = e; r.xi = out.xi;
       r.q_meas = rp.sensed_q(xp); r.q_dot_meas = rp.sensed_q_dot(xp); r.u = u; r.tau_cmd = out.tau;
       r.beta_hat_E = cs.beta_hat_E; r.z = cs.z;
+      r.beta_hat_E_dot = out.beta_hat_E_dot; r.beta_clamp = clamped;
       r.xi_true = ctrl.compensator().eval(cs.z, r.q, r.q_dot, d).xi;
       r.f_tilde = rp.lumped_f_tilde(t, xp, u, rp.actuator_torque(xp, u), out.xi);
       if (SASMC_MUTANT(record_f_tilde_zero)) r.f_tilde.setZero();
@@ -297,7 +303,7 @@ RunResult<Model::n, Nc, Model::kE> run_continuous(const Plant<Model>& plant, con
     if (!step_sample_interval(integ, sys, x, t, t + dt, rp.t_step, res.integrator_steps)) return fail(RunStatus::step_budget, t, "more than max_steps_per_sample integrator steps");
     if (opt.state_jitter > 0.0) apply_jitter<n>(x, opt.state_jitter, k);
     typename Ctrl::State s = unpack(x);
-    ctrl.project(s);  // projection (36): the closed box, also against integration error
+    clamped = ctrl.project(s);  // projection (36): the closed box, also against integration error
     x.template segment<kE>(SP + Nc) = s.beta_hat_E;
   }
   res.t_end = static_cast<double>(N) * dt;

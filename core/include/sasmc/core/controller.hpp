@@ -116,14 +116,15 @@ class Controller {
   }
 
   // Sampled-data update (PAPER_NOTES): forward Euler at ΔT; a projected estimate is clamped.
-  void advance_euler(State& s, const Output& out, double dt) const noexcept {
+  // Returns what the clamp removed from β̂_E (clamp_to_box).
+  Vec<kE> advance_euler(State& s, const Output& out, double dt) const noexcept {
     const double h = SASMC_MUTANT(euler_half_step) ? 0.5 * dt : dt;
     s.z += h * out.z_dot;
     s.beta_hat_E += h * out.beta_hat_E_dot;
-    clamp_to_box(p_.adaptation, s.beta_hat_E);
+    return clamp_to_box(p_.adaptation, s.beta_hat_E);
   }
 
-  void project(State& s) const noexcept { clamp_to_box(p_.adaptation, s.beta_hat_E); }
+  Vec<kE> project(State& s) const noexcept { return clamp_to_box(p_.adaptation, s.beta_hat_E); }
 
  private:
   // ‖Y_E‖ = σ_max(Y_E), the induced 2-norm (section II).

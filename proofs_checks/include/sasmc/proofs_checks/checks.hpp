@@ -21,6 +21,7 @@
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/proofs_checks/conditions.hpp"
 #include "sasmc/proofs_checks/constants.hpp"
+#include "sasmc/proofs_checks/law_oracle.hpp"
 
 namespace sasmc::checks {
 
@@ -135,9 +136,6 @@ struct Track {
     // A bound and an observation both within the tolerance of 0 (ξ(0) = 0 against a bound that starts
     // at 0) say nothing: skip the sample, or the minimum margin would always be that rounding.
     if (bound >= 0.0 && bound <= tol && observed >= 0.0 && observed <= tol) return;
-    // A bound and an observation both within the tolerance of 0 (ξ(0) = 0 against a bound that starts
-    // at 0) say nothing: skip the sample, or the minimum margin would always be that rounding.
-    if (bound >= 0.0 && bound <= tol && observed >= 0.0 && observed <= tol) return;
     any = true;
     if (std::isnan(margin)) margin = -std::numeric_limits<double>::infinity();  // non-finite observation
     if (margin < min_m) { min_m = margin; t_min = t; }
@@ -162,6 +160,8 @@ struct Observation {
   double Y_beta_tilde;    // ‖Y β̃‖ (9)
   double V_s_dot;         // ξᵀ(τ − Y β − f̃) = ξᵀ(M ξ̇ + C ξ) by (8) and Property 2
   Vec<KE> beta_hat_E, beta_tilde_E, beta_hat_E_dot, Y_E_t_xi;
+  Vec<KE> beta_rate_applied;  // the rate the loop applied from this sample (SampleRecord::beta_hat_E_dot)
+  Vec<KE> beta_clamp;         // what the clamp removed at the update ending here (SampleRecord::beta_clamp)
   double prop2_residual, prop2_scale;  // max |(N + Nᵀ)_ij|, N = Ṁ − 2C (Ṁ by central difference along q̇)
   double prop3_residual, prop3_scale;  // ‖Y β − (M q̈_r + C q̇_r + G + F_f)‖
   double xi_dot_norm;     // ‖ξ̇‖ from (8)

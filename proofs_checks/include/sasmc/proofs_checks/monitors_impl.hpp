@@ -110,6 +110,8 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     o.beta_hat_E = r.beta_hat_E;
     o.beta_tilde_E = r.beta_hat_E - beta_E_of(beta);
     o.beta_hat_E_dot = out.beta_hat_E_dot;
+    o.beta_rate_applied = r.beta_hat_E_dot;
+    o.beta_clamp = r.beta_clamp;
     o.Y_E_t_xi = Y_E.transpose() * o.xi;
     // Property 2 by central difference of M along q̇ (O(δ²) error; δ scaled to ‖q̇‖).
     const double qd = r.q_dot.norm();
@@ -514,14 +516,45 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   if (ak != AdaptationKind::projection) {
     structural("omega_beta_36", "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not the projection (36)");
   } else {
+    // (36) itself, not only the clamp (issue 17): at every sample, per component j,
+    //  (a) β̂_E in the closed box;
+    //  (b) at the boundary the rate the loop applied never points outward (β̂_j = β_max,j: rate <= 0;
+    //      β̂_j = β_min,j: rate >= 0), as a displacement over ΔT;
+    //  (c) the clamp removed no more than an update can overshoot the box from inside: in the
+    //      sampled loop forward Euler's ΔT |rate_{k−1}|; in continuous time the integration error at
+    //      the switching surface, allowed as one interval's travel at twice the larger end rate,
+    //      2 ΔT max|Γ Y_Eᵀ ξ| (RK4's stages straddle the surface: a case of the property suite sat
+    //      on β_min with the rate stopped at both ends and still lost 3 substeps' travel, 4e-8).
+    // (a) alone holds for any law while the clamp is in place; (b) fails for a law that adapts by
+    // (27) at the boundary, (c) for an update that leaves Ω_β by more than one step's travel.
+    const auto& A = P.adaptation;
+    const double dt = ctx.options.dt;
     auto tr = track(0.0);
-    for (const auto& o : obs) {
-      double m = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < kE; ++j)
-        m = std::min({m, o.beta_hat_E[j] - P.adaptation.beta_min[j], P.adaptation.beta_max[j] - o.beta_hat_E[j]});
-      tr.add(o.t, m);
+    double m_box = std::numeric_limits<double>::infinity(), m_rate = m_box, m_clamp = m_box;
+    for (std::size_t i = 0; i < Ns; ++i) {
+      const auto& o = obs[i];
+      double mb = std::numeric_limits<double>::infinity(), mr = mb, mc = mb;
+      for (int j = 0; j < kE; ++j) {
+        mb = std::min({mb, o.beta_hat_E[j] - A.beta_min[j], A.beta_max[j] - o.beta_hat_E[j]});
+        if (o.beta_hat_E[j] >= A.beta_max[j]) mr = std::min(mr, -std::max(o.beta_rate_applied[j], 0.0) * dt);
+        if (o.beta_hat_E[j] <= A.beta_min[j]) mr = std::min(mr, -std::max(-o.beta_rate_applied[j], 0.0) * dt);
+        if (i > 0) {
+          const auto& p = obs[i - 1];
+          const double g = continuous ? 2.0 * dt * std::max(std::abs((A.Gamma * p.Y_E_t_xi)[j]), std::abs((A.Gamma * o.Y_E_t_xi)[j]))
+                                      : dt * std::abs(p.beta_rate_applied[j]);
+          const double round = 1e-12 * (1.0 + std::abs(A.beta_min[j]) + std::abs(A.beta_max[j]));
+          mc = std::min(mc, g + round - std::abs(o.beta_clamp[j]));
+        }
+      }
+      m_box = std::min(m_box, mb);
+      m_rate = std::min(m_rate, mr);
+      m_clamp = std::min(m_clamp, mc);
+      tr.add(o.t, std::min({mb, mr, mc}));
     }
     finish(start("omega_beta_36"), tr, {}, "β units");
+    auto& note = results.back().note;
+    note += (note.empty() ? "" : "; ") + std::string("min margins: box ") + fmt(m_box) + ", rate at the boundary " +
+            (std::isfinite(m_rate) ? fmt(m_rate) : std::string("(never at it)")) + ", clamp " + fmt(m_clamp);
   }
   // Conditions i, ii of l_β, iv (37) and bound (41) for (42).
   const bool modified = ak == AdaptationKind::projection || ak == AdaptationKind::continuous_modification;
@@ -590,6 +623,96 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   } else {
     xi_ball("remark9_consistent", 0.0, K.a_phi_smoothing2(), {xi0_nonzero});
     xi_ball("remark9_literal", 0.0, K.a_phi_remark9_literal(), {xi0_nonzero});
+  }
+  // ---- conformance (issue 17): what the theorems take for granted about the implementation.
+  {
+    double s_tau = 0.0, s_rate = 0.0;
+    for (const auto& r : run.series) {
+      s_tau = std::max(s_tau, r.tau_cmd.norm());
+      s_rate = std::max(s_rate, r.beta_hat_E_dot.norm());
+    }
+    auto tr = track(0.0);
+    double worst_tau = 0.0, worst_rate = 0.0;
+    for (const auto& r : run.series) {
+      const auto v = law_of_paper<Model, Nc>(P, r.t, r.z, r.beta_hat_E, r.q_meas, r.q_dot_meas, ctx.trajectory(r.t));
+      const double dtau = (v.tau - r.tau_cmd).norm() / (1.0 + s_tau);
+      const double drate = (v.beta_rate - r.beta_hat_E_dot).norm() / (1.0 + s_rate);
+      worst_tau = std::max(worst_tau, dtau);
+      worst_rate = std::max(worst_rate, drate);
+      tr.add(r.t, 1e-9 - std::max(dtau, drate));
+    }
+    finish(start("law_conformance"), tr, {}, "relative");
+    results.back().note = "max relative difference: τ " + fmt(worst_tau) + ", β̂̇_E " + fmt(worst_rate) + " (allowed 1e-9)";
+  }
+  {
+    const auto& act = ctx.plant.effects.actuator;
+    const auto& S = run.series;
+    const int dly = ctx.options.delay;
+    auto tr = track(0.0);
+    for (std::size_t i = 0; i < S.size(); ++i) {
+      const auto& r = S[i];
+      double m = std::numeric_limits<double>::infinity();
+      const double su = 1e-12 * (1.0 + r.tau_cmd.norm());
+      if (continuous) {
+        m = su - (r.u - r.tau_cmd.cwiseMax(-act.tau_max).cwiseMin(act.tau_max)).norm();
+      } else {
+        const Vec<n> expect = static_cast<long>(i) >= dly ? act.apply(S[i - static_cast<std::size_t>(dly)].tau_cmd) : Vec<n>::Zero();
+        m = su - (r.u - expect).norm();
+        if (i + 1 < S.size()) {
+          const auto& nx = S[i + 1];
+          const auto v = law_of_paper<Model, Nc>(P, r.t, r.z, r.beta_hat_E, r.q_meas, r.q_dot_meas, ctx.trajectory(r.t));
+          const Vec<Nc> z1 = r.z + ctx.options.dt * v.z_dot;
+          Vec<kE> b1 = r.beta_hat_E + ctx.options.dt * r.beta_hat_E_dot;
+          if (ak == AdaptationKind::projection) b1 = b1.cwiseMax(P.adaptation.beta_min).cwiseMin(P.adaptation.beta_max);
+          m = std::min({m, 1e-12 * (1.0 + z1.norm()) - (nx.z - z1).norm(), 1e-12 * (1.0 + b1.norm()) - (nx.beta_hat_E - b1).norm()});
+        }
+      }
+      tr.add(r.t, m);
+    }
+    finish(start("loop_conformance"), tr, {}, "N·m, state units");
+  }
+  if (continuous) {
+    structural("plant_conformance", "the continuous-time loop (no held torque)");
+  } else if (ctx.plant.effects.flexible()) {
+    structural("plant_conformance", "a torque-path mode or joint elasticity (its state is not recorded)");
+  } else if (ctx.options.state_jitter > 0.0) {
+    structural("plant_conformance", "the sensitivity probe moves the state between samples");
+  } else {
+    using RP = RealPlant<Model, false>;
+    const RP rp(ctx.plant, P.robust.h_f);
+    const auto& S = run.series;
+    Integrator<typename RP::X> integ(ctx.options.integrator, ctx.options.dt);
+    auto tr = track(0.0);
+    long steps = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i + 1 < S.size(); ++i) {
+      const auto& r = S[i];
+      auto sys = [&](const typename RP::X& xs, typename RP::X& dxdt, double t) {
+        Vec<n> xi = r.xi;  // the held ξ_k, or ξ(t) from the true state and z_k for a worst-case term
+        if (rp.needs_xi) xi = ctrl.compensator().eval(r.z, rp.sensed_q(xs), rp.sensed_q_dot(xs), ctx.trajectory(t)).xi;
+        dxdt = rp.rhs(t, xs, r.u, xi);
+      };
+      typename RP::X x = rp.initial(r.q, r.q_dot);
+      if (!sasmc::detail::step_sample_interval(integ, sys, x, r.t, r.t + ctx.options.dt, rp.t_step, steps)) break;
+      const auto& nx = S[i + 1];
+      const double d = std::sqrt((RP::q_of(x) - nx.q).squaredNorm() + (RP::q_dot_of(x) - nx.q_dot).squaredNorm()) /
+                       (1.0 + nx.q.norm() + nx.q_dot.norm());
+      worst = std::max(worst, d);
+      tr.add(nx.t, 1e-9 - d);
+    }
+    finish(start("plant_conformance"), tr, {}, "relative");
+    results.back().note = "max relative difference " + fmt(worst) + " (allowed 1e-9)";
+  }
+  {
+    auto tr = track(0.0);
+    constexpr double dl = 1e-5;  // truncation ~1e-8 relative for (6-2), rounding ~1e-10
+    for (const auto& o : obs) {
+      const Desired<n> d = ctx.trajectory(o.t), a = ctx.trajectory(o.t - dl), b = ctx.trajectory(o.t + dl);
+      const double e1 = (d.q_d_dot - (b.q_d - a.q_d) / (2.0 * dl)).norm() / (1.0 + d.q_d_dot.norm());
+      const double e2 = (d.q_d_ddot - (b.q_d_dot - a.q_d_dot) / (2.0 * dl)).norm() / (1.0 + d.q_d_ddot.norm());
+      tr.add(o.t, 1e-6 - std::max(e1, e2));
+    }
+    finish(start("trajectory_derivatives"), tr, {}, "relative");
   }
   // Catalogue order.
   std::vector<CheckResult> ordered;
