@@ -40,6 +40,7 @@ std::vector<checks::CheckResult> run_and_check(const Plant<Model>& plant, const 
     const auto est = checks::integration_check(run, simulate(plant, ctrl, traj, q0, q0_dot, fine));
     ctx.integration_error = est.max_dxi;
     ctx.integration_why = est.why;
+    ctx.integration_error_at = est.dxi;
   }
   ctx.stated = kb;
   ctx.constants = checks::theorem_constants(observed.params(), kb);

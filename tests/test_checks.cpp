@@ -169,6 +169,32 @@ TEST(Checks, Theorem1ReachingAndEnvelope) {
   expect_fails_outside(get(w, "theorem1_15"), "‖f̃‖ > h_f");
 }
 
+// Issue 17: with the local sliding band, (13) and (15) fail outside their assumptions when
+// ‖f̃‖ = 2 h_f (worst case) keeps ξ out of the band. Not shown to fail (recorded, so that a sharper
+// check shows here): (b) the law running K_ξ / 10 while the bound is stated with (14)'s c1 ten times
+// too large still holds (margins 0.056 s and 0.0043 rad/s: from ξ(0) = (3, −2) the reaching is driven
+// by the switching term (h + ε), not by K_ξ); (c) one sample of delay in the sampled loop at
+// ΔT = 20 ms (the held torque makes ξ̇, and so the band 2 h max‖ξ̇‖, large: margin 423 rad/s).
+TEST(Checks, Theorem1FailsOutsideItsAssumptions) {
+  Base b;
+  b.opt.integrator.substeps = 20;
+  b.opt.T_f = 2.0;
+  auto p = preset("SMC");
+  const auto d0 = b.traj(0.0);
+  p.z0 = Vec<2>(-d0.q_d_dot[0] + 3.0, -d0.q_d_dot[1] - 2.0);  // ξ(0) = (3, −2)
+  Base f = b;
+  f.plant.effects.disturbances = {worst_case(2.0)};
+  const auto w = f.run(p);
+  expect_fails_outside(get(w, "theorem1_13"), "‖f̃‖ > h_f");
+  expect_fails_outside(get(w, "theorem1_15"), "‖f̃‖ > h_f");
+  auto weak = p;
+  weak.K_xi /= 10.0;
+  const auto k = b.run(weak, [](checks::TheoremConstants& c) { c.c1 *= 10.0; });
+  expect_holds(get(k, "theorem1_13"));
+  EXPECT_LT(get(k, "theorem1_13").min_margin, 0.1);
+  expect_holds(get(k, "theorem1_15"));
+}
+
 // Theorem 2 (19) with V_s0 > 0, and the pointwise (20); delay 2 in the sampled loop breaks both.
 TEST(Checks, Theorem2XiBall) {
   Base b;

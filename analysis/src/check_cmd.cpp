@@ -1,11 +1,13 @@
 #include "sasmc/analysis/check_cmd.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
+#include "sasmc/analysis/source_paths.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {
@@ -20,6 +22,20 @@ std::string num(double v, const char* f = "%.4g") {
 }
 
 nlohmann::json to_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The last mutation table kept in the repository (tests/mutation/kills.json, written by
+// tests/mutation/run.sh): which seeded faults each check caught. Null when the file is not there (an
+// installed sasmc without its sources) or unreadable.
+nlohmann::json mutation_kills(std::string& path) {
+  path = default_scenario_dir() + "/../tests/mutation/kills.json";
+  std::ifstream f(path);
+  if (!f) return nullptr;
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
 
 }  // namespace
 
@@ -78,9 +94,38 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
   const auto t = checks::tally(results);
   out << "verdicts: " << t.holds << " hold, " << t.violated << " violated, " << t.not_applicable
       << " not applicable (" << t.failed_outside << " of them with the bound failing outside its assumptions)\n";
+  {
+    std::string kills_path;
+    const nlohmann::json mk = mutation_kills(kills_path);
+    if (!mk.is_null() && mk.contains("kills")) {
+      std::vector<std::string> held, never;
+      for (const auto& cc : results)
+        for (const auto& r : cc.checks)
+          if (r.verdict == checks::Verdict::holds && std::find(held.begin(), held.end(), r.name) == held.end())
+            held.push_back(r.name);
+      for (const auto& h : held)
+        if (!mk["kills"].contains(h)) never.push_back(h);
+      out << "mutation table (" << mk.value("table", std::string("tests/mutation/TABLE.md")) << ", "
+          << mk.value("generated", std::string("?")) << "): " << held.size() - never.size() << " of the " << held.size()
+          << " checks that held here were seen to fail under a seeded fault";
+      if (!never.empty()) {
+        out << "; never:";
+        for (const auto& nm : never) out << " " << nm;
+      }
+      out << "\n";
+    }
+  }
   if (!o.json_path.empty()) {
     nlohmann::json j;
     j["scenario"] = scenario_path;
+    std::string kills_path;
+    const nlohmann::json mk = mutation_kills(kills_path);
+    if (mk.is_null()) {
+      j["mutation_table"] = {{"path", kills_path}, {"found", false}};
+    } else {
+      j["mutation_table"] = {{"path", kills_path}, {"found", true}, {"generated", mk.value("generated", "")},
+                             {"score", mk.value("score", 0.0)}, {"table", mk.value("table", "")}};
+    }
     for (const auto& cc : results) {
       nlohmann::json c;
       c["case"] = cc.case_name;
@@ -99,6 +144,18 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
         x["t_first_violation"] = to_json(r.t_first_violation);
         x["max_tightness"] = to_json(r.max_tightness);
         x["units"] = r.units;
+        // What it is, what it assumed (the assumptions that failed make it n/a), and whether a seeded
+        // fault has been seen to make it fail.
+        x["source"] = r.source;
+        x["statement"] = r.statement;
+        x["assumptions_failed"] = r.verdict == checks::Verdict::not_applicable ? r.reason : "";
+        if (!mk.is_null()) {
+          const auto& kills = mk["kills"];
+          const nlohmann::json killed = kills.contains(r.name) ? kills[r.name] : nlohmann::json::array();
+          x["mutation"] = {{"killed", killed}, {"shown_able_to_fail", !killed.empty()}};
+        } else {
+          x["mutation"] = nullptr;
+        }
         c["checks"][r.name] = x;
       }
       j["results"].push_back(c);

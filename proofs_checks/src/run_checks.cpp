@@ -39,6 +39,7 @@ CaseCheck check_case(const RunSetup& s, const RunCase& c, LoopMode mode, const C
     const auto est = integration_check(run, simulate(s.plant, ctrl, s.trajectory, s.q0, s.q0_dot, fine));
     ctx.integration_error = est.max_dxi;
     ctx.integration_why = est.why;
+    ctx.integration_error_at = est.dxi;
   }
   ctx.plant = s.plant;
   ctx.controller = &ctrl;

@@ -28,15 +28,26 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SCENARIOS = ["scenarios/paper-sim.toml", "scenarios/paper-experiment-rk4.toml", "scenarios/paper-experiment.toml"]
+SCENARIOS = ["scenarios/paper-sim.toml", "scenarios/paper-experiment-rk4.toml", "scenarios/paper-experiment.toml",
+             "scenarios/remark5-modification.toml"]
 PROPERTIES = ("Theorem1.Bounds13And15:Theorem2.XiBall19AndLyapunov20:Theorem3.XiBall23AndPointwise24:"
               "Theorem5.XiBall43WithProjection:Theorem4.LyapunovEquality31:"
               "Modification42.ConditionsAndBound41InClosedLoop:Remark9.ConsistentReadingHolds")
 RC_PARAMS = "max_success=20 seed=17 noshrink=1"
 # The CI subset: one scenario, a few mutants across the parts (each must be killed).
-SUBSET = ["robust_sign", "projection_adapts_27", "z0_zero", "coriolis_no_q2_dot", "regressor_m_p_scaled"]
+SUBSET = ["s1_no_alpha1_h", "projection_adapts_27", "z0_zero", "coriolis_no_q2_dot", "delay_dropped"]
 
 # Mutants that cannot change any result, with the argument. A killed "equivalent" mutant is an error.
+# Survivors with the reason no check catches them (not equivalent: they are gaps, stated in TABLE.md).
+EXPLAINED = {
+    "record_f_tilde_zero": "A gap, not an equivalence: the monitors take f̃ from the plant's report "
+                           "(RealPlant::lumped_f_tilde) and compute V̇_s = ξᵀ(τ − Yβ − f̃) from it, so a report "
+                           "of 0 makes (3) and the f̃ = 0 assumptions hold vacuously and the pointwise "
+                           "inequalities stay identities. Catching it needs a measured derivative of V_s "
+                           "(finite differences of the record) against (8), which friction's steep band "
+                           "makes noisy at ΔT = 1 ms; not built.",
+}
+
 EQUIVALENT = {
     "s2_outer_lt": "At the outer edge ‖ξ‖ = (1 + ε2) φ_h the band's c3 = (‖ξ‖ − φ_h)/(ε2 φ_h) is 1 "
                    "and its value −(1 − c3) K_τs ξ − c3 h ξ/‖ξ‖ is the outer −h ξ/‖ξ‖: (22) is "
@@ -191,6 +202,9 @@ def main():
             equivalent += 1
             state = "equivalent"
             by = EQUIVALENT[n]
+        elif n in EXPLAINED:
+            state = "**survived** (explained)"
+            by = EXPLAINED[n]
         else:
             state = "**survived**"
             by = "nothing failed"
@@ -231,6 +245,8 @@ def main():
     print("mutation score %.1f %% (%d / %d); table in %s" % (100.0 * score, killed, non_eq, a.out))
     for p in problems:
         print("  " + p)
+    if problems:
+        sys.exit(1)
 
 
 if __name__ == "__main__":

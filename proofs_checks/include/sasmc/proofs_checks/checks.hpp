@@ -85,10 +85,14 @@ struct CheckContext {
   // and when it is gross the checks that follow the dynamics are not applicable, with this reason.
   double integration_error = 0.0;
   std::string integration_why;
+  // The same per sample, ‖ξ(t_k) − ξ_refined(t_k)‖ (empty when not estimated): the local sliding
+  // band of (13), (15).
+  std::vector<double> integration_error_at;
 };
 
 struct IntegrationEstimate {
   double max_dxi = 0.0;  // max over samples of ‖ξ − ξ_refined‖: the error estimate of the run
+  std::vector<double> dxi;  // ‖ξ − ξ_refined‖ per sample (empty when the runs differ in length)
   double max_xi = 0.0;
   std::string why;       // non-empty when the error exceeds `gross` · max‖ξ‖: not resolved
 };
@@ -109,6 +113,7 @@ IntegrationEstimate integration_check(const RunResult<N, Nc, KE>& run, const Run
   for (const auto& r : run.series) est.max_xi = std::max(est.max_xi, r.xi_true.norm());
   for (std::size_t i = 0; i < run.series.size(); ++i) {
     const double d = (run.series[i].xi_true - refined.series[i].xi_true).norm();
+    est.dxi.push_back(d);
     if (!(d <= est.max_dxi)) { est.max_dxi = d; t_worst = run.series[i].t; }
   }
   if (!(est.max_dxi <= gross * est.max_xi + 1e-9)) {

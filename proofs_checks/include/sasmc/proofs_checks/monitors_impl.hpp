@@ -287,31 +287,55 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
   } else {
     const double h_s = ctx.options.integrator.stepper == StepperKind::rk4
                            ? ctx.options.dt / ctx.options.integrator.substeps : ctx.options.dt;
-    double max_xid = 0.0;
-    for (const auto& o : obs) max_xid = std::max(max_xid, o.xi_dot_norm);
-    const double delta_num = 2.0 * h_s * max_xid;  // width of the discrete-time sliding band
+    // The discrete sliding band: under (11) at a fixed step ξ chatters about 0 instead of staying on
+    // it. Issue 17: the band is local in time, δ(t_k) = max{2 h_step max‖ξ̇‖, 4 max‖ξ − ξ_refined‖},
+    // both maxima over t_k ± 5 samples: the chatter from the local derivative, and the integration
+    // error actually estimated (the refined run at half the step; 4 = Richardson's 2 for a
+    // first-order error, times 2). The maximum over the whole run, as before, let the reaching phase
+    // set it (2.75 rad/s at 1 ms for ξ(0) = (3, −2)). The estimated error alone is too small in the
+    // chattering: it failed (15) inside the assumptions in 57 of 262 property cases (tightness
+    // 1.27), as the coarse and refined runs chatter alike; hence the derivative term.
+    const bool local_err = continuous && ctx.integration_error_at.size() == Ns;
+    std::vector<double> band(Ns);
+    {
+      constexpr std::size_t w = 5;
+      for (std::size_t i = 0; i < Ns; ++i) {
+        double m = 0.0, xd = 0.0;
+        for (std::size_t j = i >= w ? i - w : 0; j <= std::min(Ns - 1, i + w); ++j) {
+          if (local_err) m = std::max(m, ctx.integration_error_at[j]);
+          xd = std::max(xd, obs[j].xi_dot_norm);
+        }
+        band[i] = std::max(4.0 * m, 2.0 * h_s * xd);
+      }
+    }
+    const double max_band = *std::max_element(band.begin(), band.end());
     const double V_s0 = obs.front().V_s;
     const double t_r = K.reaching_time_bound(V_s0);
-    // The discrete sliding band is in the bound; an integration error within it does not disqualify.
+    // The sliding band is in the bound; an integration error within it does not disqualify.
     std::string integ_why = sampled_why;
-    if (continuous && !ctx.integration_why.empty() && int_err <= 0.05 * max_xi + 2.0 * delta_num) integ_why.clear();
+    if (continuous && !ctx.integration_why.empty() && int_err <= 0.05 * max_xi + 2.0 * max_band) integ_why.clear();
     const std::vector<std::string> needs = {integ_why, elastic_why, f_exceeds, ybeta_exceeds, beta_step_why};
+    double band_at_reach = std::numeric_limits<double>::quiet_NaN();
     {
       auto tr = track(ctx.options.dt);
       double t_obs = std::numeric_limits<double>::quiet_NaN();
-      for (const auto& o : obs)
-        if (o.xi.norm() <= delta_num) { t_obs = o.t; break; }
+      for (std::size_t i = 0; i < Ns; ++i)
+        if (obs[i].xi.norm() <= band[i]) { t_obs = obs[i].t; band_at_reach = band[i]; break; }
       if (std::isnan(t_obs)) tr.add(t_end, t_r - t_end, t_end, t_r);
       else tr.add(t_obs, t_r - t_obs, t_obs, t_r);
       CheckResult c = start("theorem1_13");
       finish(std::move(c), tr, needs, "s");
       results.back().note += (results.back().note.empty() ? "" : "; ") + std::string("t_r bound ") + fmt(t_r) +
-                             " s, sliding band ‖ξ‖ <= " + fmt(delta_num);
+                             " s, local sliding band ‖ξ‖ <= " +
+                             fmt(std::isnan(band_at_reach) ? max_band : band_at_reach) + " at reaching, at most " +
+                             fmt(max_band);
     }
     {
-      auto tr = track(1e-6 * max_xi + 1e-12 + 2.0 * int_err);
-      for (const auto& o : obs) {
-        const double b = std::max(K.envelope_15(V_s0, o.t), 0.0) + delta_num;
+      // With the local band the integration error is in the bound, sample by sample.
+      auto tr = track(1e-6 * max_xi + 1e-12 + (local_err ? 0.0 : 2.0 * int_err));
+      for (std::size_t i = 0; i < Ns; ++i) {
+        const auto& o = obs[i];
+        const double b = std::max(K.envelope_15(V_s0, o.t), 0.0) + band[i];
         tr.add(o.t, b - o.xi.norm(), o.xi.norm(), b);
       }
       finish(start("theorem1_15"), tr, needs, "rad/s");
