@@ -16,5 +16,21 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSASMC_MUTATIO
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
 t1=$(date +%s)
 echo "mutation build: $(( t1 - t0 )) s"
+# The mutation build's own guards: an unknown mutant is refused with the list (exit 2), the banner
+# names the active one, and the build cannot be installed.
+set +e
+msg=$(SASMC_MUTANT=no_such_mutant "$build/analysis/sasmc" --version 2>&1); rc=$?
+set -e
+if [ "$rc" -ne 2 ] || ! grep -q 'SASMC_MUTANT = "no_such_mutant": expected none or one of robust_sign, ' <<<"$msg"; then
+  echo "mutation build: an unknown SASMC_MUTANT was not refused with the list (exit $rc): $msg" >&2; exit 1
+fi
+msg=$(SASMC_MUTANT=z0_zero "$build/analysis/sasmc" --version 2>&1)
+if ! grep -q "MUTATION BUILD.*active mutant z0_zero" <<<"$msg"; then
+  echo "mutation build: no banner naming the active mutant" >&2; exit 1
+fi
+if cmake --install "$build" --prefix "$build/install-must-fail" >/dev/null 2>&1; then
+  echo "mutation build: cmake --install succeeded; it must refuse" >&2; exit 1
+fi
+echo "mutation build guards: unknown name refused (exit 2), banner, install refused"
 python3 "$root/tests/mutation/table.py" --build "$build" "$@"
 echo "mutation runs: $(( $(date +%s) - t1 )) s"
