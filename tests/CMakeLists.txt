@@ -125,6 +125,10 @@ sasmc_cli_test(check_paper_sim_continuous 0 "SASMC I — continuous loop.*theore
 # by a relative 1.7e-6 (a finding; Checks.Assumption9PaperBoxExceedsBetaMax): exit 1.
 sasmc_cli_test(check_paper_sim_sampled 1 "SASMC I — sampled loop.*assumption_9 +violated"
                "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|sampled|--controller|SASMC I")
+# Issue 17, item 3: check reads the committed mutation table and says which held checks were seen to fail.
+sasmc_cli_test(check_mutation_provenance 0
+               "mutation table \\(tests/mutation/TABLE.md, [0-9-]+\\): [0-9]+ of the [0-9]+ checks that held here were seen to fail under a seeded fault"
+               "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|continuous")
 sasmc_cli_test(check_bad_mode 2 "--mode = \"hybrid\": expected both, continuous or sampled"
                "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|hybrid")
 sasmc_cli_test(check_unknown_controller 2 "--controller = \"SASMC III\""

@@ -21,6 +21,9 @@ done
 "$sasmc" report --db "$work/checks.db" --out "$work/checks" > /dev/null
 "$check" "$work/checks" --min-figures 20
 ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness figure"; exit 1; }
+# Issue 17, item 3: per stored check its statement and whether the mutation table shows it able to fail.
+grep -q "whether it was shown able to fail" "$work/checks/index.html" || { echo "no mutation provenance table"; exit 1; }
+grep -q "yes: [0-9]* of the seeded faults" "$work/checks/index.html" || { echo "no check shown able to fail"; exit 1; }
 "$sasmc" report --db "$work/b.db" --db "$work/a.db" --out "$work/trend" --allow-different-sweeps > /dev/null   # two sweep files
 "$check" "$work/trend" --min-figures 30
 [ -f "$work/trend/trend_L2_e.png" ] || { echo "no trend figure"; exit 1; }

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {
@@ -22,20 +22,6 @@ std::string num(double v, const char* f = "%.4g") {
 }
 
 nlohmann::json to_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-// The last mutation table kept in the repository (tests/mutation/kills.json, written by
-// tests/mutation/run.sh): which seeded faults each check caught. Null when the file is not there (an
-// installed sasmc without its sources) or unreadable.
-nlohmann::json mutation_kills(std::string& path) {
-  path = default_scenario_dir() + "/../tests/mutation/kills.json";
-  std::ifstream f(path);
-  if (!f) return nullptr;
-  try {
-    return nlohmann::json::parse(f);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
-  }
-}
 
 }  // namespace
 
@@ -94,20 +80,18 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
   const auto t = checks::tally(results);
   out << "verdicts: " << t.holds << " hold, " << t.violated << " violated, " << t.not_applicable
       << " not applicable (" << t.failed_outside << " of them with the bound failing outside its assumptions)\n";
+  const MutationTable mk = load_mutation_table();
   {
-    std::string kills_path;
-    const nlohmann::json mk = mutation_kills(kills_path);
-    if (!mk.is_null() && mk.contains("kills")) {
+    if (mk.found) {
       std::vector<std::string> held, never;
       for (const auto& cc : results)
         for (const auto& r : cc.checks)
           if (r.verdict == checks::Verdict::holds && std::find(held.begin(), held.end(), r.name) == held.end())
             held.push_back(r.name);
       for (const auto& h : held)
-        if (!mk["kills"].contains(h)) never.push_back(h);
-      out << "mutation table (" << mk.value("table", std::string("tests/mutation/TABLE.md")) << ", "
-          << mk.value("generated", std::string("?")) << "): " << held.size() - never.size() << " of the " << held.size()
-          << " checks that held here were seen to fail under a seeded fault";
+        if (!mk.killed_by(h)) never.push_back(h);
+      out << "mutation table (" << mk.table << ", " << mk.generated << "): " << held.size() - never.size() << " of the "
+          << held.size() << " checks that held here were seen to fail under a seeded fault";
       if (!never.empty()) {
         out << "; never:";
         for (const auto& nm : never) out << " " << nm;
@@ -118,13 +102,11 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
   if (!o.json_path.empty()) {
     nlohmann::json j;
     j["scenario"] = scenario_path;
-    std::string kills_path;
-    const nlohmann::json mk = mutation_kills(kills_path);
-    if (mk.is_null()) {
-      j["mutation_table"] = {{"path", kills_path}, {"found", false}};
+    if (!mk.found) {
+      j["mutation_table"] = {{"path", mk.path}, {"found", false}};
     } else {
-      j["mutation_table"] = {{"path", kills_path}, {"found", true}, {"generated", mk.value("generated", "")},
-                             {"score", mk.value("score", 0.0)}, {"table", mk.value("table", "")}};
+      j["mutation_table"] = {{"path", mk.path}, {"found", true}, {"generated", mk.generated}, {"score", mk.score},
+                             {"table", mk.table}};
     }
     for (const auto& cc : results) {
       nlohmann::json c;
@@ -149,10 +131,10 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
         x["source"] = r.source;
         x["statement"] = r.statement;
         x["assumptions_failed"] = r.verdict == checks::Verdict::not_applicable ? r.reason : "";
-        if (!mk.is_null()) {
-          const auto& kills = mk["kills"];
-          const nlohmann::json killed = kills.contains(r.name) ? kills[r.name] : nlohmann::json::array();
-          x["mutation"] = {{"killed", killed}, {"shown_able_to_fail", !killed.empty()}};
+        if (mk.found) {
+          const auto* k = mk.killed_by(r.name);
+          const nlohmann::json killed = k ? nlohmann::json(*k) : nlohmann::json::array();
+          x["mutation"] = {{"killed", killed}, {"shown_able_to_fail", k != nullptr}};
         } else {
           x["mutation"] = nullptr;
         }

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
@@ -283,6 +284,28 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
 
   // Theorem checks: tightness (observed / bound) histograms.
   if (!t.checks.empty()) {
+    // What each stored check states and whether a seeded fault has been seen to make it fail
+    // (issue 17, item 3: the last mutation table kept in the repository).
+    {
+      const MutationTable mt = load_mutation_table();
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& ci : checks::check_catalogue()) {
+        bool stored = false;
+        for (const auto& c : cs) stored = stored || (t.checks.count(c) && t.checks.at(c).count(ci.name));
+        if (!stored) continue;
+        std::string shown = "no mutation table found (" + mt.path + ")";
+        if (mt.found) {
+          const auto* k = mt.killed_by(ci.name);
+          shown = k ? "yes: " + std::to_string(k->size()) + " of the seeded faults (" + k->front() + (k->size() > 1 ? ", ..." : "") + ")"
+                    : "not yet: no seeded fault made it fail";
+        }
+        rows.push_back({ci.name, ci.source, ci.statement, shown});
+      }
+      page.heading("Theorem checks: what each states, and whether it was shown able to fail");
+      page.table({"check", "paper", "statement", "shown able to fail"}, rows,
+                 mt.found ? "mutation table " + mt.table + " of " + mt.generated + ", score " + g4(100 * mt.score) + " %"
+                          : std::string("no mutation table"));
+    }
     page.heading("Theorem checks: violation rates");
     // verdict codes: 0 holds, 1 violated (applies), 2 n/a and the bound holds, 3 n/a and it fails.
     for (const bool outside : {false, true}) {
