@@ -34,8 +34,9 @@ PROPERTIES = ("Theorem1.Bounds13And15:Theorem2.XiBall19AndLyapunov20:Theorem3.Xi
               "Theorem5.XiBall43WithProjection:Theorem4.LyapunovEquality31:"
               "Modification42.ConditionsAndBound41InClosedLoop:Remark9.ConsistentReadingHolds")
 RC_PARAMS = "max_success=20 seed=17 noshrink=1"
-# The CI subset: one scenario, a few mutants across the parts (each must be killed).
-SUBSET = ["s1_no_alpha1_h", "projection_adapts_27", "z0_zero", "coriolis_no_q2_dot", "delay_dropped"]
+# The CI subset: one scenario, a few mutants across the parts (each must be killed there; z0_zero is
+# not one: paper-sim starts with e(0) = ė(0) = 0, where (17) gives z(0) = 0 anyway).
+SUBSET = ["s1_no_alpha1_h", "projection_adapts_27", "q_d_ddot_sign", "coriolis_no_q2_dot", "delay_dropped"]
 
 # Mutants that cannot change any result, with the argument. A killed "equivalent" mutant is an error.
 # Survivors with the reason no check catches them (not equivalent: they are gaps, stated in TABLE.md).
