@@ -150,15 +150,24 @@ TEST(Checks, Corollary1) {
   expect_fails_outside(get(b.run(p), "corollary1_17"), "z(0) is given explicitly");
 }
 
+// The ideal law (11) from ξ(0) = ė(0) + z(0) = (3, −2), continuous loop at RK4 x 20 over 2 s.
+struct Theorem1Case {
+  Base b;
+  ControllerParams<Scara2> p = preset("SMC");
+  Theorem1Case() {
+    b.opt.integrator.substeps = 20;
+    b.opt.T_f = 2.0;
+    const auto d0 = b.traj(0.0);
+    p.z0 = Vec<2>(-d0.q_d_dot[0] + 3.0, -d0.q_d_dot[1] - 2.0);
+  }
+};
+
 // Theorem 1 (13), (15): the ideal law from ξ(0) ≠ 0 reaches the sliding band in time and stays under
 // the envelope; a worst-case disturbance of 2 h_f breaks (3) and pushes ξ out of the band.
 TEST(Checks, Theorem1ReachingAndEnvelope) {
-  Base b;
-  b.opt.integrator.substeps = 20;
-  b.opt.T_f = 2.0;
-  auto p = preset("SMC");
-  const auto d0 = b.traj(0.0);
-  p.z0 = Vec<2>(-d0.q_d_dot[0] + 3.0, -d0.q_d_dot[1] - 2.0);  // ξ(0) = ė(0) + z(0) = (3, −2)
+  Theorem1Case c;
+  Base& b = c.b;
+  const auto& p = c.p;
   const auto r = b.run(p);
   expect_holds(get(r, "theorem1_13"));
   expect_holds(get(r, "theorem1_15"));
@@ -176,12 +185,9 @@ TEST(Checks, Theorem1ReachingAndEnvelope) {
 // by the switching term (h + ε), not by K_ξ); (c) one sample of delay in the sampled loop at
 // ΔT = 20 ms (the held torque makes ξ̇, and so the band 2 h max‖ξ̇‖, large: margin 423 rad/s).
 TEST(Checks, Theorem1FailsOutsideItsAssumptions) {
-  Base b;
-  b.opt.integrator.substeps = 20;
-  b.opt.T_f = 2.0;
-  auto p = preset("SMC");
-  const auto d0 = b.traj(0.0);
-  p.z0 = Vec<2>(-d0.q_d_dot[0] + 3.0, -d0.q_d_dot[1] - 2.0);  // ξ(0) = (3, −2)
+  Theorem1Case t1;
+  const Base& b = t1.b;
+  const auto& p = t1.p;
   Base f = b;
   f.plant.effects.disturbances = {worst_case(2.0)};
   const auto w = f.run(p);

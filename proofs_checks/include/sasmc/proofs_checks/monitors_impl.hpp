@@ -649,6 +649,11 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     xi_ball("remark9_literal", 0.0, K.a_phi_remark9_literal(), {xi0_nonzero});
   }
   // ---- conformance (issue 17): what the theorems take for granted about the implementation.
+  // The law at every recorded sample, once (law_oracle.hpp): both conformance checks use it.
+  std::vector<LawValue<n, Nc, kE>> law;
+  law.reserve(run.series.size());
+  for (const auto& r : run.series)
+    law.push_back(law_of_paper<Model, Nc>(P, r.t, r.z, r.beta_hat_E, r.q_meas, r.q_dot_meas, ctx.trajectory(r.t)));
   {
     double s_tau = 0.0, s_rate = 0.0;
     for (const auto& r : run.series) {
@@ -657,8 +662,9 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
     }
     auto tr = track(0.0);
     double worst_tau = 0.0, worst_rate = 0.0;
-    for (const auto& r : run.series) {
-      const auto v = law_of_paper<Model, Nc>(P, r.t, r.z, r.beta_hat_E, r.q_meas, r.q_dot_meas, ctx.trajectory(r.t));
+    for (std::size_t i = 0; i < run.series.size(); ++i) {
+      const auto& r = run.series[i];
+      const auto& v = law[i];
       const double dtau = (v.tau - r.tau_cmd).norm() / (1.0 + s_tau);
       const double drate = (v.beta_rate - r.beta_hat_E_dot).norm() / (1.0 + s_rate);
       worst_tau = std::max(worst_tau, dtau);
@@ -684,8 +690,7 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
         m = su - (r.u - expect).norm();
         if (i + 1 < S.size()) {
           const auto& nx = S[i + 1];
-          const auto v = law_of_paper<Model, Nc>(P, r.t, r.z, r.beta_hat_E, r.q_meas, r.q_dot_meas, ctx.trajectory(r.t));
-          const Vec<Nc> z1 = r.z + ctx.options.dt * v.z_dot;
+          const Vec<Nc> z1 = r.z + ctx.options.dt * law[i].z_dot;
           Vec<kE> b1 = r.beta_hat_E + ctx.options.dt * r.beta_hat_E_dot;
           if (ak == AdaptationKind::projection) b1 = b1.cwiseMax(P.adaptation.beta_min).cwiseMin(P.adaptation.beta_max);
           m = std::min({m, 1e-12 * (1.0 + z1.norm()) - (nx.z - z1).norm(), 1e-12 * (1.0 + b1.norm()) - (nx.beta_hat_E - b1).norm()});
