@@ -42,6 +42,11 @@ void expect_holds(const CheckResult& r) {
   EXPECT_EQ(r.verdict, Verdict::holds) << r.name << ": " << r.reason << " min margin " << r.min_margin << " at t = "
                                        << r.t_min << " (tolerance " << r.tolerance << ")";
 }
+// Within the bound, whatever the assumptions say: the margin is at least `m`.
+void expect_holds_or_na_with_margin(const CheckResult& r, double m) {
+  EXPECT_FALSE(r.bound_failed()) << r.name << ": min margin " << r.min_margin;
+  EXPECT_GT(r.min_margin, m) << r.name;
+}
 void expect_violated(const CheckResult& r) {
   EXPECT_EQ(r.verdict, Verdict::violated) << r.name << ": " << r.reason << " min margin " << r.min_margin;
 }
@@ -193,12 +198,39 @@ TEST(Checks, Theorem1FailsOutsideItsAssumptions) {
   const auto w = f.run(p);
   expect_fails_outside(get(w, "theorem1_13"), "‖f̃‖ > h_f");
   expect_fails_outside(get(w, "theorem1_15"), "‖f̃‖ > h_f");
+  // The law's K_ξ 100x smaller than the one the bound is stated for (check_params). The difference of
+  // the two laws is a torque the stated plant does not have, so it counts as f̃ and (3) fails. From
+  // ξ(0) = (3, −2) the ε term alone reaches before (13)'s bound (0.70 s against 0.72 s, at any K_ξ):
+  // (13) cannot fail there, (15) does. From ξ(0) = (30, −20) both fail (reaching at 1.47 s against 1.12 s).
   auto weak = p;
-  weak.K_xi /= 10.0;
-  const auto k = b.run(weak, [](checks::TheoremConstants& c) { c.c1 *= 10.0; });
-  expect_holds(get(k, "theorem1_13"));
-  EXPECT_LT(get(k, "theorem1_13").min_margin, 0.1);
-  expect_holds(get(k, "theorem1_15"));
+  weak.K_xi /= 100.0;
+  const auto k = b.run(weak, {}, &p);
+  expect_holds_or_na_with_margin(get(k, "theorem1_13"), 0.05);
+  expect_fails_outside(get(k, "theorem1_15"), "‖f̃‖ > h_f");
+  Theorem1Case far;
+  const auto d0 = far.b.traj(0.0);
+  far.p.z0 = Vec<2>(-d0.q_d_dot[0] + 30.0, -d0.q_d_dot[1] - 20.0);
+  far.b.opt.T_f = 4.0;
+  auto far_weak = far.p;
+  far_weak.K_xi /= 100.0;
+  const auto kf = far.b.run(far_weak, {}, &far.p);
+  expect_fails_outside(get(kf, "theorem1_13"), "‖f̃‖ > h_f");
+  expect_fails_outside(get(kf, "theorem1_15"), "‖f̃‖ > h_f");
+  // One sample of delay at 3x the gain: the sampled loop without delay stays bounded, with one sample
+  // it diverges at 0.08 s and (15) fails. (13) still holds there: ξ enters the band (0.41 s) before
+  // the loop blows up; (13) states when ξ reaches the band, (15) that it stays.
+  Theorem1Case fast;
+  fast.b.opt.mode = LoopMode::sampled;
+  fast.b.opt.delay = 0;
+  auto stiff = fast.p;
+  stiff.K_xi *= 3.0;
+  const auto d_0 = fast.b.run(stiff);
+  EXPECT_EQ(get(d_0, "theorem1_13").note.find("diverged"), std::string::npos) << get(d_0, "theorem1_13").note;
+  fast.b.opt.delay = 1;
+  const auto d_1 = fast.b.run(stiff);
+  EXPECT_NE(get(d_1, "theorem1_13").note.find("run ended diverged"), std::string::npos) << get(d_1, "theorem1_13").note;
+  expect_fails_outside(get(d_1, "theorem1_15"), "sampled data (ΔT = 1 ms, delay 1 samples)");
+  EXPECT_FALSE(get(d_1, "theorem1_13").bound_failed());
 }
 
 // Theorem 2 (19) with V_s0 > 0, and the pointwise (20); delay 2 in the sampled loop breaks both.
@@ -335,6 +367,36 @@ TEST(Checks, ContinuousModificationConditions) {
   EXPECT_EQ(get(loose, "bound_41").verdict, Verdict::not_applicable);
   EXPECT_NE(get(loose, "bound_41").reason.find("ξ(0) ≠ 0"), std::string::npos);
   EXPECT_GT(get(loose, "bound_41").min_margin, 100.0);
+}
+
+// (41) failing outside its assumptions. The bound is sqrt(2 V_amax λmax(Γ)) with V_amax set by α5/λ_Va,
+// and λ_Va falls as the true plant's k'' grows, so the bound grows like sqrt(payload) while ‖β̃‖
+// grows like the payload. With a narrow Ω_βE = (2.9, 3.1) and γ_β = 10 it holds at the true 3 kg
+// (margin about 68 kg); at a true 500 kg, far outside Ω_βE, ‖β̃‖ ≈ 497 kg passes it by about 167 kg
+// with the integration resolved. (At 200 kg it still holds, margin 80 kg.)
+TEST(Checks, Bound41FailsOutsideOmegaBeta) {
+  auto p = preset("SASMC I");
+  ScaraDesign d;
+  d.m_p_min = 2.9;
+  d.m_p_max_box = 3.1;
+  use_continuous_modification(p, d, 10.0);
+  p.adaptation.beta_min[0] = 2.9;
+  p.adaptation.beta_max[0] = 3.1;
+  p.beta_nominal[Scara2::estimated[0]] = 3.0;
+  auto at = [&](double payload) {
+    Base b;
+    b.plant.model = Scara2::with_payload(payload);
+    b.kb = inertia_bounds(b.plant.model);
+    b.opt.integrator.substeps = 10;  // the ramp of (42) at δ_β = 0.1 is stiff for RK4 at 1 ms
+    return b.run(p);
+  };
+  const auto in = at(3.0);
+  expect_holds(get(in, "bound_41"));
+  EXPECT_GT(get(in, "bound_41").min_margin, 10.0);
+  const auto out = at(500.0);
+  expect_fails_outside(get(out, "bound_41"), "the true β_E is outside Ω_βE");
+  EXPECT_EQ(get(out, "bound_41").reason.find("integration not resolved"), std::string::npos) << get(out, "bound_41").reason;
+  EXPECT_LT(get(out, "bound_41").min_margin, -100.0);
 }
 
 // (37)'s constants are Appendix 2's, (50)-(52): k'_β = (γ_β − α6) λmin²(Γ_w) and
