@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -169,7 +170,8 @@ class WorstReport : public ::testing::Environment {
 // state without a rate, so a random case may sit above it at 2 s without contradicting Theorems 4
 // and 5 (found: SASMC I with (42), γ_β = 0.1, ratio at 0.1 exactly, RC seed 12624419956461424882).
 // Its fixed cases are in test_checks.cpp (it holds on 6-4's case and fails with f̃ ≠ 0).
-void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const std::vector<std::string>& tag) {
+void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const std::vector<std::string>& tag,
+                             const std::vector<std::string>& may_fail = {}) {
   for (const auto& x : r) {
     if (x.verdict != checks::Verdict::not_applicable && x.evaluated()) {
       auto& w = worst_seen()[x.name];
@@ -178,7 +180,8 @@ void assert_nothing_violated(const std::vector<checks::CheckResult>& r, const st
       w.margin = std::min(w.margin, x.min_margin);
       if (std::isfinite(x.max_tightness)) w.tightness = std::max(w.tightness, x.max_tightness);
     }
-    if (x.verdict == checks::Verdict::violated && x.name != "remark9_literal" && x.name != "theorem4_convergence")
+    if (x.verdict == checks::Verdict::violated && x.name != "remark9_literal" && x.name != "theorem4_convergence" &&
+        std::find(may_fail.begin(), may_fail.end(), x.name) == may_fail.end())
       RC_FAIL(x.name + " violated: min margin " + std::to_string(x.min_margin) + " at t = " + std::to_string(x.t_min) +
               " (tolerance " + std::to_string(x.tolerance) + ")");
   }
@@ -224,7 +227,42 @@ RC_GTEST_PROP(Theorem4, LyapunovEquality31, ()) {
 RC_GTEST_PROP(Modification42, ConditionsAndBound41InClosedLoop, ()) {
   LoopCase c = *loop_case({"SASMC I"});
   c.gamma_beta = *real_in(0.1, 100.0, 10.0);
-  assert_nothing_violated(run_case(c), {"condition_iv_37", "bound_41", "theorem5_43"});
+  // (42) does not keep β̂ in Ω_β: it lets it into the ramp and, in general, into the ball of (41).
+  // The paper's design for (42) takes h_β over that ball (after (41): "Ω_β̂ ... condition iii"); this
+  // suite's design takes it over Ω_β (β_max = 6.00001), so (9) can fail, and the checks that assume
+  // it then say "not applicable". Found at 3000 cases: Modification42.Assumption9OutsideOmegaBeta.
+  assert_nothing_violated(run_case(c), {"condition_iv_37", "bound_41", "theorem5_43"}, {"assumption_9"});
+}
+
+// The case the property above shrank to (RapidCheck, 606 tests and 62 shrinks, max_success=3000):
+// γ_β = 0.1 and m̂_p(0) = 5.987 near Ω's edge; β̂ rises past 6.00001 into (42)'s ramp, so
+// ‖Y_E β̃_E‖ exceeds h_β = ‖Y_E‖ β_max (margin −4e-5 at t = 0.017 s) and Theorem 5's (43) is not
+// applicable there. (41) and condition iv (37) still hold.
+TEST(Modification42, Assumption9OutsideOmegaBeta) {
+  LoopCase c;
+  c.preset = "SASMC I";
+  c.m_p_hat0 = 5.98714;
+  c.K_xi = Vec<2>(5, 5.82343);
+  c.K_tau_s = Vec<2>(10, 2);
+  c.phi = 0.857697;
+  c.alpha1 = 0.002;
+  c.epsilon2 = 0.1;
+  c.e0 = Vec<2>(-0.0215265, 0.0437788);
+  c.e0_dot = Vec<2>(-0.0314421, 0.0620522);
+  c.disturbed = true;
+  c.dist = static_cast<DisturbanceKind>(4);
+  c.scale = 0.581113;
+  c.freq = 0.1;
+  c.gamma_beta = 0.1;
+  const auto r = run_case(c);
+  const auto& a9 = testing::get(r, "assumption_9");
+  EXPECT_EQ(a9.verdict, checks::Verdict::violated);
+  EXPECT_LT(a9.min_margin, -1e-5);
+  const auto& t5 = testing::get(r, "theorem5_43");
+  EXPECT_EQ(t5.verdict, checks::Verdict::not_applicable);
+  EXPECT_NE(t5.reason.find("‖Yβ̃‖ > h_β"), std::string::npos) << t5.reason;
+  EXPECT_EQ(testing::get(r, "bound_41").verdict, checks::Verdict::holds);
+  EXPECT_EQ(testing::get(r, "condition_iv_37").verdict, checks::Verdict::holds);
 }
 
 // Remark 9, consistent reading (2/k')(1 + ε2), for SASMC II.
