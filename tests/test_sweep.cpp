@@ -2,6 +2,7 @@
 // any thread count.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "source_dir.hpp"
+#include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
@@ -247,4 +249,83 @@ TEST(SweepEngine, OneWorkerAndTheWriterThread) {
                   (std::isnan(rows[0][i].metrics[m].second) && std::isnan(rows[1][i].metrics[m].second)));
   }
   fs::remove_all(d);
+}
+
+// Key paths (issue 18, item 1): a sample set at key paths is the scenario file with those values
+// written in by hand, bit for bit: the simulation's ΔT, the integer delay, one element of an array the
+// base does not give (friction.F_c[1], from the parser's default), one controller's φ and one
+// element of every controller's K_ξ (from each preset's value).
+TEST(KeyPaths, SampleEqualsTheScenarioFileEditedByHand) {
+  const fs::path d = temp_dir("key_paths");
+  const std::string base = src + "/scenarios/paper-sim.toml";
+  std::ofstream(d / "s.toml") << "[sweep]\nname = \"kp\"\nbase = \"" << base << "\"\nsamples = 2\nseed = 3\n"
+                              << "[[parameter]]\nname = \"simulation.dt\"\ndistribution = \"fixed\"\nvalue = 0.0005\n"
+                              << "[[parameter]]\nname = \"actuator.delay\"\ndistribution = \"choice\"\nvalues = [3]\n"
+                              << "[[parameter]]\nname = \"friction.F_c[1]\"\ndistribution = \"fixed\"\nvalue = 0.3\n"
+                              << "[[parameter]]\nname = 'controller.\"SSMC II\".phi'\ndistribution = \"fixed\"\nvalue = 10.0\n"
+                              << "[[parameter]]\nname = \"controller.*.K_xi[1]\"\ndistribution = \"fixed\"\nvalue = 25.0\n";
+  const Sweep s = load_sweep((d / "s.toml").string());
+  const RunSetup a = sample_setup(s, 1, sample_point(s, 1));
+  std::ifstream in(base);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("dt = 0.001 ", "dt = 0.0005 ");
+  replace("delay = 1 ", "delay = 3 ");
+  for (const char* c : {"SASMC I", "SSMC I(i)", "SSMC I(ii)", "SASMC II", "SSMC II", "AC(i)", "AC(ii)"}) {
+    const std::string k0 = std::string(c) == "AC(ii)" ? "650.0" : "300.0";
+    const std::string name = std::string("name = \"") + c + "\"";
+    replace(name, name + "\nK_xi = [" + k0 + ", 25.0]" + (std::string(c) == "SSMC II" ? "\nphi = 10.0" : ""));
+  }
+  text += "\n[friction]\nF_c = [0.0, 0.3]\n";
+  Scenario edited = parse_scenario(text, "edited");
+  edited.effects.seed = s.seed;
+  edited.effects.sample = 1;
+  const RunSetup b = make_setup(edited);
+  EXPECT_EQ(a.options.dt, 0.0005);
+  EXPECT_EQ(a.options.delay, 3);
+  EXPECT_EQ(a.plant.effects.friction.F_c[1], 0.3);
+  ASSERT_EQ(a.cases.size(), b.cases.size());
+  for (std::size_t c = 0; c < a.cases.size(); ++c) {
+    EXPECT_EQ(a.cases[c].controller.K_xi(1, 1), 25.0) << a.cases[c].name;
+    const auto ra = run_case(a, a.cases[c], a.options), rb = run_case(b, b.cases[c], b.options);
+    EXPECT_EQ(ra.status, rb.status) << a.cases[c].name;
+    const auto fa = flatten(ra.indices), fb = flatten(rb.indices);
+    for (std::size_t k = 0; k < fa.size(); ++k)
+      EXPECT_TRUE(same_bits(fa[k].second, fb[k].second)) << a.cases[c].name << " " << fa[k].first;
+  }
+}
+
+// integer_uniform draws integers in [low, high], each of them; same_as copies another parameter's value
+// and takes no design axis (the untied parameters' values do not change when a tie is added).
+TEST(KeyPaths, IntegerUniformAndTies) {
+  const fs::path d = temp_dir("key_paths_ties");
+  const std::string base = src + "/scenarios/paper-sim.toml";
+  const std::string head = "[sweep]\nname = \"kp\"\nbase = \"" + base + "\"\nsamples = 200\nseed = 5\n";
+  const std::string p1 = "[[parameter]]\nname = \"actuator.delay\"\ndistribution = \"integer_uniform\"\nlow = 0\nhigh = 3\n";
+  const std::string p2 = "[[parameter]]\nname = \"robot.payload\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 6.0\n";
+  const std::string p3 = "[[parameter]]\nname = \"design.m_p_hat0\"\nsame_as = \"robot.payload\"\n";
+  for (const char* design : {"random", "lhs", "sobol"}) {
+    const std::string dl = std::string("design = \"") + design + "\"\n";
+    std::ofstream(d / "a.toml") << head << dl << p1 << p2;
+    std::ofstream(d / "b.toml") << head << dl << p1 << p2 << p3;
+    const Sweep a = load_sweep((d / "a.toml").string()), b = load_sweep((d / "b.toml").string());
+    std::set<double> delays;
+    for (long i = 0; i < a.samples; ++i) {
+      const auto pa = sample_point(a, i), pb = sample_point(b, i);
+      EXPECT_EQ(pa[0], std::floor(pa[0]));
+      EXPECT_TRUE(pa[0] >= 0 && pa[0] <= 3);
+      delays.insert(pa[0]);
+      EXPECT_TRUE(same_bits(pa[0], pb[0]) && same_bits(pa[1], pb[1])) << design << " sample " << i;
+      EXPECT_TRUE(same_bits(pb[2], pb[1]));
+    }
+    EXPECT_EQ(delays.size(), 4u) << design;
+    const RunSetup st = sample_setup(b, 7, sample_point(b, 7));
+    EXPECT_EQ(st.options.delay, static_cast<int>(sample_point(b, 7)[0]));
+    EXPECT_EQ(st.true_payload, sample_point(b, 7)[1]);
+    EXPECT_EQ(st.design.m_p_hat0, sample_point(b, 7)[1]);
+  }
 }

@@ -89,27 +89,58 @@ Distribution parse_distribution(const Located& L, const toml::node& n, const std
   static const std::map<std::string, Distribution> m = {
       {"fixed", Distribution::fixed},         {"uniform", Distribution::uniform},
       {"normal", Distribution::normal},       {"truncated_normal", Distribution::truncated_normal},
-      {"log_uniform", Distribution::log_uniform}, {"choice", Distribution::choice}, {"grid", Distribution::grid}};
+      {"log_uniform", Distribution::log_uniform}, {"choice", Distribution::choice}, {"grid", Distribution::grid},
+      {"integer_uniform", Distribution::integer_uniform}};
   auto s = n.as_string();
   if (!s || !m.count(s->get()))
-    throw L.error(line_of(n), key, show(n), "one of fixed, uniform, normal, truncated_normal, log_uniform, choice, grid");
+    throw L.error(line_of(n), key, show(n),
+                  "one of fixed, uniform, normal, truncated_normal, log_uniform, choice, grid, integer_uniform");
   return m.at(s->get());
 }
 
-SweepParameter parse_parameter(const Located& L, const toml::table& t, int index, int table_line) {
+// Whether every value of p's distribution is an integer.
+bool integer_valued(const SweepParameter& p) {
+  auto integral = [](double x) { return std::floor(x) == x; };
+  return p.distribution == Distribution::integer_uniform || (p.distribution == Distribution::fixed && integral(p.value)) ||
+         ((p.distribution == Distribution::choice || p.distribution == Distribution::grid) &&
+          std::all_of(p.values.begin(), p.values.end(), integral));
+}
+
+// A key path rather than an alias: it has a '.' or an index.
+bool is_key_path(const std::string& name) { return name.find_first_of(".[") != std::string::npos; }
+
+SweepParameter parse_parameter(const Located& L, const toml::table& t, int index, int table_line,
+                               const ScenarioTree& tree) {
   const std::string where = "parameter[" + std::to_string(index) + "].";
-  check_keys(L, t, where, {"name", "distribution", "value", "low", "high", "mean", "sd", "values"});
+  check_keys(L, t, where, {"name", "distribution", "value", "low", "high", "mean", "sd", "values", "same_as"});
   SweepParameter p;
   p.line = table_line;
   const auto* name = t.get("name");
   if (!name) throw L.error(table_line, where + "name", "(missing)", "a parameter name");
   const auto& names = sweep_parameter_names();
-  if (!name->as_string() || std::find(names.begin(), names.end(), name->as_string()->get()) == names.end()) {
+  const auto* name_s = name->as_string();
+  if (!name_s || (!is_key_path(name_s->get()) && std::find(names.begin(), names.end(), name_s->get()) == names.end())) {
     std::string all;
     for (const auto& a : names) all += (all.empty() ? "" : ", ") + a;
-    throw L.error(line_of(*name), where + "name", show(*name), "one of " + all);
+    throw L.error(line_of(*name), where + "name", show(*name),
+                  "a key path of the base scenario (e.g. simulation.dt, actuator.delay, controller.*.K_xi[0]) or one of " + all);
   }
-  p.name = name->as_string()->get();
+  p.name = name_s->get();
+  if (is_key_path(p.name)) {
+    try {
+      p.target = std::make_shared<const KeyTarget>(tree.resolve(p.name));
+    } catch (const std::invalid_argument& e) {
+      throw L.error(line_of(*name), where + "name", show(*name), std::string("a key path of the base scenario (") + e.what() + ")");
+    }
+  }
+  if (const auto* tie = t.get("same_as")) {
+    if (!tie->as_string()) throw L.error(line_of(*tie), where + "same_as", show(*tie), "the name of another parameter");
+    for (const char* k : {"distribution", "value", "low", "high", "mean", "sd", "values"})
+      if (const auto* n = t.get(k))
+        throw L.error(line_of(*n), where + k, show(*n), "no distribution for a tied parameter (same_as takes the other's value)");
+    p.same_as = tie->as_string()->get();
+    return p;
+  }
   const auto* dist = t.get("distribution");
   if (!dist) throw L.error(table_line, where + "distribution", "(missing)", "a distribution");
   p.distribution = parse_distribution(L, *dist, where + "distribution");
@@ -150,6 +181,15 @@ SweepParameter parse_parameter(const Located& L, const toml::table& t, int index
       if (!(p.sd > 0)) throw L.error(line_of(*t.get("sd")), where + "sd", format_value(p.sd), "sd > 0");
       if (!(p.high > p.low)) throw L.error(line_of(*t.get("high")), where + "high", format_value(p.high), "high > low = " + format_value(p.low));
       break;
+    case Distribution::integer_uniform: {
+      forbid({"value", "mean", "sd", "values"});
+      p.low = need("low");
+      p.high = need("high");
+      for (const char* k : {"low", "high"})
+        if (!t.get(k)->is_integer()) throw L.error(line_of(*t.get(k)), where + k, show(*t.get(k)), "an integer for integer_uniform");
+      if (!(p.high >= p.low)) throw L.error(line_of(*t.get("high")), where + "high", format_value(p.high), "high >= low = " + format_value(p.low));
+      break;
+    }
     case Distribution::choice:
     case Distribution::grid: {
       forbid({"value", "low", "high", "mean", "sd"});
@@ -165,7 +205,12 @@ SweepParameter parse_parameter(const Located& L, const toml::table& t, int index
       break;
     }
   }
-  (void)dl;
+  if (p.target && p.target->integer) {
+    if (!integer_valued(p))
+      throw L.error(dl, where + "distribution", show(*dist),
+                    "an integer distribution for the integer key " + p.name +
+                        " (integer_uniform, or fixed, choice or grid with integer values)");
+  }
   return p;
 }
 
@@ -296,17 +341,53 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     const auto* arr = ps->as_array();
     if (!arr) throw L.error(line_of(*ps), "parameter", show(*ps), "[[parameter]] tables");
     int i = 0;
+    const auto tree = std::make_shared<const ScenarioTree>(s.base_text, s.base_path);
+    // The scenario key an alias sets, so that a key path cannot set it a second time.
+    static const std::map<std::string, std::string> alias_key = {
+        {"payload", "robot.payload"}, {"m_p_hat0", "design.m_p_hat0"}, {"h_f", "design.h_f"},
+        {"omega_f", "flexible_mode.omega_f"}, {"zeta_f", "flexible_mode.zeta_f"},
+        {"velocity_cutoff_hz", "sensor.velocity_cutoff_hz"}};
+    std::map<std::string, std::string> set_by;  // parser key (element) -> the parameter that sets it
     for (const auto& e : *arr) {
       if (!e.is_table()) throw L.error(line_of(e), "parameter[" + std::to_string(i) + "]", show(e), "a table");
-      auto p = parse_parameter(L, *e.as_table(), i, line_of(e));
+      auto p = parse_parameter(L, *e.as_table(), i, line_of(e), *tree);
       for (const auto& q : s.parameters)
         if (q.name == p.name) throw L.error(p.line, "parameter[" + std::to_string(i) + "].name", "\"" + p.name + "\"", "each parameter once");
+      std::vector<std::string> keys;
+      if (p.target)
+        for (const auto& k : p.target->keys) keys.push_back(k + (p.target->element >= 0 ? "[" + std::to_string(p.target->element) + "]" : ""));
+      else if (alias_key.count(p.name))
+        keys.push_back(alias_key.at(p.name));
+      for (const auto& k : keys) {
+        if (const auto it = set_by.find(k); it != set_by.end())
+          throw L.error(p.line, "parameter[" + std::to_string(i) + "].name", "\"" + p.name + "\"",
+                        "a key no other parameter sets (" + k + " is set by " + it->second + ")");
+        set_by.emplace(k, p.name);
+      }
+      if (p.target) s.tree = tree;
       if (s.design == Design::grid && p.distribution != Distribution::grid && p.distribution != Distribution::fixed)
         throw L.error(p.line, "parameter[" + std::to_string(i) + "].distribution", "(not grid)", "grid or fixed with design = \"grid\"");
       if (s.design != Design::grid && p.distribution == Distribution::grid)
         throw L.error(p.line, "parameter[" + std::to_string(i) + "].distribution", "\"grid\"", "design = \"grid\" in [sweep] for grid parameters");
       s.parameters.push_back(std::move(p));
       ++i;
+    }
+    // Ties: to a parameter with a distribution of its own.
+    for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+      auto& p = s.parameters[j];
+      if (p.same_as.empty()) continue;
+      std::string all;
+      for (std::size_t k = 0; k < s.parameters.size(); ++k) {
+        if (k == j || !s.parameters[k].same_as.empty()) continue;
+        all += (all.empty() ? "" : ", ") + s.parameters[k].name;
+        if (s.parameters[k].name == p.same_as) p.tied_to = static_cast<int>(k);
+      }
+      if (p.tied_to < 0)
+        throw L.error(p.line, "parameter[" + std::to_string(j) + "].same_as", "\"" + p.same_as + "\"",
+                      "the name of another parameter with a distribution" + (all.empty() ? std::string() : " (" + all + ")"));
+      if (p.target && p.target->integer && !integer_valued(s.parameters[static_cast<std::size_t>(p.tied_to)]))
+        throw L.error(p.line, "parameter[" + std::to_string(j) + "].same_as", "\"" + p.same_as + "\"",
+                      "a parameter with integer values for the integer key " + p.name);
     }
   }
   // Samples: given, or the grid's size.
@@ -358,6 +439,10 @@ double map_unit(const SweepParameter& p, double u) {
       const double a = boost::math::cdf(nd, p.low), b = boost::math::cdf(nd, p.high);
       return std::clamp(boost::math::quantile(nd, std::clamp(a + u * (b - a), 1e-16, 1.0 - 1e-16)), p.low, p.high);
     }
+    case Distribution::integer_uniform: {
+      const double n = p.high - p.low + 1.0;
+      return p.low + std::min(n - 1.0, std::floor(u * n));
+    }
     case Distribution::choice:
     case Distribution::grid: {
       const auto k = std::min(p.values.size() - 1, static_cast<std::size_t>(u * static_cast<double>(p.values.size())));
@@ -369,20 +454,32 @@ double map_unit(const SweepParameter& p, double u) {
 
 }  // namespace
 
+namespace {
+void tie(const Sweep& s, std::vector<double>& out) {
+  for (std::size_t j = 0; j < s.parameters.size(); ++j)
+    if (s.parameters[j].tied_to >= 0) out[j] = out[static_cast<std::size_t>(s.parameters[j].tied_to)];
+}
+}  // namespace
+
 std::vector<double> sample_point(const Sweep& s, long i) {
   std::vector<double> out(s.parameters.size());
   if (s.design == Design::grid) {
     long r = i;  // mixed-radix index, the first parameter varying fastest
     for (std::size_t j = 0; j < s.parameters.size(); ++j) {
       const auto& p = s.parameters[j];
+      if (p.tied_to >= 0) continue;
       if (p.distribution == Distribution::fixed) { out[j] = p.value; continue; }
       const long m = static_cast<long>(p.values.size());
       out[j] = p.values[static_cast<std::size_t>(r % m)];
       r /= m;
     }
+    tie(s, out);
     return out;
   }
-  const auto d = static_cast<unsigned>(std::max<std::size_t>(1, s.parameters.size()));
+  // The design's axes: the parameters with a distribution of their own (ties copy theirs).
+  std::size_t axes = 0;
+  for (const auto& p : s.parameters) axes += p.tied_to < 0;
+  const auto d = static_cast<unsigned>(std::max<std::size_t>(1, axes));
   std::vector<double> u(s.parameters.size());
   if (s.design == Design::sobol) {
     // Point i of Sobol's sequence (skipping the origin), randomly shifted by the seed
@@ -390,6 +487,7 @@ std::vector<double> sample_point(const Sweep& s, long i) {
     boost::random::sobol q(d);
     q.seed(static_cast<boost::uintmax_t>(i + 1));
     for (std::size_t j = 0; j < u.size(); ++j) {
+      if (s.parameters[j].tied_to >= 0) continue;
       const double x = static_cast<double>(q()) / 18446744073709551616.0;  // 2^64
       const double shift = RandomStream(s.seed, 0, "sobol/" + s.parameters[j].name).uniform(0);
       u[j] = std::fmod(x + shift, 1.0);
@@ -398,6 +496,7 @@ std::vector<double> sample_point(const Sweep& s, long i) {
     // Latin hypercube: stratum π_j(i) of n for parameter j, π_j a seeded permutation computed
     // from sorting per-stratum keys (independent of thread and order), jittered in the stratum.
     for (std::size_t j = 0; j < u.size(); ++j) {
+      if (s.parameters[j].tied_to >= 0) continue;
       const RandomStream perm(s.seed, 0, "lhs/" + s.parameters[j].name);
       // rank of key(i) among keys(0..n-1): O(n) per call
       const std::uint64_t ki = perm.bits(static_cast<std::uint64_t>(i));
@@ -411,14 +510,36 @@ std::vector<double> sample_point(const Sweep& s, long i) {
     }
   } else {
     for (std::size_t j = 0; j < u.size(); ++j)
-      u[j] = RandomStream(s.seed, static_cast<std::uint64_t>(i), "design/" + s.parameters[j].name).uniform(0);
+      if (s.parameters[j].tied_to < 0)
+        u[j] = RandomStream(s.seed, static_cast<std::uint64_t>(i), "design/" + s.parameters[j].name).uniform(0);
   }
-  for (std::size_t j = 0; j < u.size(); ++j) out[j] = map_unit(s.parameters[j], u[j]);
+  for (std::size_t j = 0; j < u.size(); ++j)
+    if (s.parameters[j].tied_to < 0) out[j] = map_unit(s.parameters[j], u[j]);
+  tie(s, out);
   return out;
 }
 
 RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values) {
+  // Key paths first, through the scenario parser; the aliases then act on its result.
+  std::vector<const KeyTarget*> targets;
+  std::vector<double> target_values;
+  std::vector<std::size_t> target_param;
+  for (std::size_t j = 0; j < s.parameters.size(); ++j)
+    if (s.parameters[j].target) {
+      targets.push_back(s.parameters[j].target.get());
+      target_values.push_back(values[j]);
+      target_param.push_back(j);
+    }
   Scenario sc = s.base;
+  if (!targets.empty()) {
+    try {
+      sc = s.tree->with(targets, target_values);
+    } catch (const KeyValueError& e) {
+      const int line = s.parameters[target_param[e.target() < targets.size() ? e.target() : 0]].line;
+      throw InputError(s.path + ":" + std::to_string(line) + ": sample " + std::to_string(i) + ": " + e.field(), e.value(),
+                       e.expected());
+    }
+  }
   sc.effects.seed = s.seed;  // common random numbers: every controller of sample i sees one realisation
   sc.effects.sample = static_cast<std::uint64_t>(i);
   bool redo_controllers = false;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "sasmc/scenarios/scenario.hpp"
+#include "scenario_tree.hpp"
 
 namespace sasmc {
 namespace {
@@ -367,7 +368,7 @@ class Parser {
  public:
   explicit Parser(std::string path) : path_(std::move(path)) {}
 
-  Scenario parse(const std::string& text) {
+  static toml::table read(const std::string& text, const std::string& path_) {
     toml::table root;
     if (const AsciiProblem bad = non_ascii_outside_strings(text); bad.line > 0) {
       const std::string where = path_ + ":" + std::to_string(bad.line) + ": TOML syntax";
@@ -383,6 +384,16 @@ class Parser {
       const std::string desc(e.description());
       throw ScenarioFileError(where, "(invalid)", "valid TOML: " + desc, where + ": " + desc);
     }
+    return root;
+  }
+
+  Scenario parse(const std::string& text) { return parse(read(text, path_)); }
+
+  // The tree of a scenario file (read()), parsed and validated. With `schema`, every key the parser
+  // reads or allows is recorded there with its kind and the value it had before the file's (the
+  // default), whether or not the file gives it (scenarios/key_path.hpp).
+  Scenario parse(const toml::table& root, detail::KeySchema* schema = nullptr) {
+    schema_ = schema;
     Scenario s;
     s.path = path_;
     check_root(root);
@@ -407,6 +418,15 @@ class Parser {
 
  private:
   std::string path_;
+  detail::KeySchema* schema_ = nullptr;
+
+  void note(const Table& t, std::string_view k, detail::KeyKind kind, std::vector<double> def = {}) const {
+    if (!schema_) return;
+    auto& e = (*schema_)[t.sub(k)];
+    if (e.kind == detail::KeyKind::forbidden) return;  // forbid() came first: the key does not apply
+    e.kind = kind;
+    e.defaults = std::move(def);
+  }
   std::map<std::string, int> lines_;  // dotted key (or table key) -> line, for rethrown core errors
 
   std::string loc(int line) const { return path_ + ":" + std::to_string(line) + ": "; }
@@ -510,6 +530,8 @@ class Parser {
 
   // Unknown keys: the first one in the file is the error.
   void check_keys(const Table& t, std::initializer_list<std::string_view> allowed, const std::string& what = {}) const {
+    if (schema_)
+      for (const auto k : allowed) schema_->emplace(t.sub(k), detail::KeyInfo{});
     if (!t.t) return;
     const toml::node* worst = nullptr;
     std::string worst_key;
@@ -528,12 +550,18 @@ class Parser {
 
   // A key that is valid in the table but not used by the kind chosen: an error, never ignored.
   void forbid(const Table& t, std::string_view k, const std::string& why) const {
+    if (schema_) {
+      auto& e = (*schema_)[t.sub(k)];
+      e.kind = detail::KeyKind::forbidden;
+      e.why = why;
+    }
     if (const toml::node* n = t.get(k)) fail(line_of(*n), t.sub(k), fmt(*n), why);
   }
 
   // -- scalar keys ----------------------------------------------------------------------------
 
   bool real(const Table& t, std::string_view k, double& out, Bound b, std::string_view unit = {}) {
+    note(t, k, detail::KeyKind::real, {out});
     const toml::node* n = t.get(k);
     if (!n) return false;
     const auto v = as_number(*n);
@@ -549,6 +577,7 @@ class Parser {
 
   bool integer(const Table& t, std::string_view k, std::int64_t& out, std::int64_t lo, std::int64_t hi,
                const std::string& expected) {
+    note(t, k, detail::KeyKind::integer, {static_cast<double>(out)});
     const toml::node* n = t.get(k);
     if (!n) return false;
     const auto* i = n->as_integer();
@@ -559,6 +588,7 @@ class Parser {
   }
 
   bool string(const Table& t, std::string_view k, std::string& out, bool non_empty = false) {
+    note(t, k, detail::KeyKind::text);
     const toml::node* n = t.get(k);
     if (!n) return false;
     const auto* s = n->as_string();
@@ -571,6 +601,7 @@ class Parser {
 
   // One of the listed strings; returns its index, or -1 when absent.
   int choice(const Table& t, std::string_view k, const std::vector<std::string_view>& choices) {
+    note(t, k, detail::KeyKind::text);
     const toml::node* n = t.get(k);
     if (!n) return -1;
     const auto* s = n->as_string();
@@ -586,6 +617,7 @@ class Parser {
 
   // An array of exactly two numbers, each within the bound.
   bool vec2(const Table& t, std::string_view k, Vec<2>& out, Bound b, std::string_view unit = {}) {
+    note(t, k, detail::KeyKind::vector, {out[0], out[1]});
     const toml::node* n = t.get(k);
     if (!n) return false;
     const auto* arr = n->as_array();
@@ -616,6 +648,9 @@ class Parser {
 
   // [a, b] (diagonal) or [[a, b], [c, d]] (full), symmetric positive definite.
   bool spd2(const Table& t, std::string_view k, Mat<2, 2>& out) {
+    // The default as its diagonal [a, b] when `out` is diagonal (an element [i] of K_xi is then settable).
+    if (out(0, 1) == 0.0 && out(1, 0) == 0.0) note(t, k, detail::KeyKind::vector, {out(0, 0), out(1, 1)});
+    else note(t, k, detail::KeyKind::matrix);
     const toml::node* n = t.get(k);
     if (!n) return false;
     const std::string shape = "[a, b] (the diagonal) or [[a, b], [c, d]] (the full matrix), symmetric positive definite";
@@ -686,8 +721,8 @@ class Parser {
 
   void parse_payload_step(const toml::table& root, Scenario& s) {
     const Table t = table(root, "payload_step");
-    if (!t.present()) return;
     check_keys(t, {"time", "payload"});
+    if (!t.present()) return;
     PayloadStep p;
     required_real(t, "time", p.time, Bound::nonnegative, "s");
     required_real(t, "payload", p.payload, Bound::nonnegative, "kg");
@@ -848,8 +883,8 @@ class Parser {
 
   void parse_flexible_mode(const toml::table& root, Scenario& s) {
     const Table t = table(root, "flexible_mode");
-    if (!t.present()) return;
     check_keys(t, {"omega_f", "zeta_f"});
+    if (!t.present()) return;
     auto& f = s.effects.flexible_mode;
     f.enabled = true;
     required_real(t, "omega_f", f.omega_f, Bound::positive, "rad/s");
@@ -858,8 +893,8 @@ class Parser {
 
   void parse_joint_elasticity(const toml::table& root, Scenario& s) {
     const Table t = table(root, "joint_elasticity");
-    if (!t.present()) return;
     check_keys(t, {"motor_inertia", "stiffness", "damping"});
+    if (!t.present()) return;
     auto& j = s.effects.elasticity;
     j.enabled = true;
     required_vec2(t, "motor_inertia", j.motor_inertia, Bound::positive, "kg·m²");
@@ -1063,6 +1098,13 @@ class Parser {
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& path) { return Parser(path).parse(text); }
+
+namespace detail {
+toml::table read_scenario_tree(const std::string& text, const std::string& path) { return Parser::read(text, path); }
+Scenario parse_scenario_tree(const toml::table& root, const std::string& path, KeySchema* schema) {
+  return Parser(path).parse(root, schema);
+}
+}  // namespace detail
 
 void check_toml_text(const std::string& text, const std::string& path) {
   if (const AsciiProblem bad = non_ascii_outside_strings(text); bad.line > 0)

@@ -19,19 +19,26 @@
 #include <vector>
 
 #include "sasmc/analysis/store.hpp"
+#include "sasmc/scenarios/key_path.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 
 namespace sasmc {
 
-enum class Distribution { fixed, uniform, normal, truncated_normal, log_uniform, choice, grid };
+enum class Distribution { fixed, uniform, normal, truncated_normal, log_uniform, choice, grid, integer_uniform };
 enum class Design { random, lhs, sobol, grid };
 
 struct SweepParameter {
-  std::string name;  // one of sweep_parameter_names()
+  // One of sweep_parameter_names() (an alias), or a key path of the base scenario as its file spells
+  // it (sasmc/scenarios/key_path.hpp: simulation.dt, actuator.delay, controller.*.K_xi[0], ...).
+  std::string name;
   Distribution distribution = Distribution::fixed;
-  double value = 0, low = 0, high = 1, mean = 0, sd = 1;
+  double value = 0, low = 0, high = 1, mean = 0, sd = 1;  // integer_uniform: low..high inclusive
   std::vector<double> values;  // choice, grid
   int line = 0;                // in the sweep file, for messages
+  // same_as = "NAME": the value of that parameter (tied; no distribution of its own, no design axis).
+  std::string same_as;
+  int tied_to = -1;            // its index in Sweep::parameters
+  std::shared_ptr<const KeyTarget> target;  // a key path's keys; null for an alias
 };
 
 struct Sweep {
@@ -59,11 +66,14 @@ struct Sweep {
     int line = 0;
   };
   std::vector<Limit> limits;
+  // The base scenario's tree, where key-path parameters are set (null when there are none).
+  std::shared_ptr<const ScenarioTree> tree;
   // q_d on the base scenario's grid, shared read-only by every sample (paper_sim.hpp).
   std::shared_ptr<const PaperReference> reference;
 };
 
-// The parameters a sweep may vary, with what each sets:
+// The parameters a sweep may vary: any numeric key of the base scenario by its key path, and these
+// aliases, with what each sets:
 //   payload [kg]            true m_p of the plant
 //   m_p_hat0 [kg]           initial payload estimate of every controller
 //   h_f [N·m]               the controllers' bound on ‖f̃‖
