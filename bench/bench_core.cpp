@@ -15,6 +15,8 @@
 //                                         of SMC on the same set-up, and of DFKI SASMC I (swing, no delay)
 //   BM_SweepThroughput/threads:<T>        sasmc sweep of tests/sweeps/small.toml (96 samples x 2
 //                                         controllers) into a fresh SQLite store; samples/s
+//   BM_SampleSetup/<aliases|key paths>   one sample's set-up for bench/sweeps/paper_sim_sasmc2*.toml
+//   BM_SweepPaperSimSasmc2[Paths]         those sweeps (200 samples of SASMC II) into a fresh store
 //   BM_ReproducePaperSim                  the seven 6-4 cases, as `sasmc reproduce paper-sim` runs them
 //   BM_ExperimentClosedLoop10s/<case>     one 10-s run of scenarios/paper-experiment.toml (6-5 gains)
 //   BM_CheckCase/<case>/<loop>            sasmc check for one 6-4 case: the recorded run (and, in
@@ -456,6 +458,17 @@ void BM_SweepThroughput(benchmark::State& state, const Sweep* sweep) {
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
 }
 
+// One sample's set-up (sample_setup): the base scenario with the sample's values applied, from the
+// aliases (on the parsed scenario) or from key paths (on its TOML tree, parsed again per sample).
+void BM_SampleSetup(benchmark::State& state, const Sweep* sweep) {
+  long i = 0;
+  for (auto _ : state) {
+    const RunSetup st = sample_setup(*sweep, i, sample_point(*sweep, i));
+    benchmark::DoNotOptimize(st.true_payload);
+    i = (i + 1) % sweep->samples;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -635,6 +648,10 @@ int main(int argc, char** argv) {
   };
   const Sweep paper_sweep = load_sweep(sasmc::test::source_dir() + "/bench/sweeps/paper_sim_sasmc2.toml");
   register_sweep("BM_SweepPaperSimSasmc2", &paper_sweep);
+  const Sweep paths_sweep = load_sweep(sasmc::test::source_dir() + "/bench/sweeps/paper_sim_sasmc2_paths.toml");
+  register_sweep("BM_SweepPaperSimSasmc2Paths", &paths_sweep);
+  benchmark::RegisterBenchmark("BM_SampleSetup/aliases", BM_SampleSetup, &paper_sweep)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_SampleSetup/key paths", BM_SampleSetup, &paths_sweep)->Unit(benchmark::kMicrosecond);
 
   Sweep sweep = load_sweep(sasmc::test::source_dir() + "/tests/sweeps/small.toml");
   sweep.samples = 96;

@@ -341,7 +341,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
     const auto* arr = ps->as_array();
     if (!arr) throw L.error(line_of(*ps), "parameter", show(*ps), "[[parameter]] tables");
     int i = 0;
-    const auto tree = std::make_shared<const ScenarioTree>(s.base_text, s.base_path);
+    const auto tree = std::make_shared<const ScenarioTree>(s.base_text, s.base_path, s.controllers);
     // The scenario key an alias sets, so that a key path cannot set it a second time.
     static const std::map<std::string, std::string> alias_key = {
         {"payload", "robot.payload"}, {"m_p_hat0", "design.m_p_hat0"}, {"h_f", "design.h_f"},

@@ -114,6 +114,7 @@ struct ScenarioTree::Impl {
   toml::table root;
   detail::KeySchema schema;
   Scenario base;
+  std::vector<std::string> file_names;  // every controller of the file, in its order (before pruning)
 
   // "controller[1].K_xi" -> "controller.\"SASMC II\".K_xi", as a user writes it.
   std::string user_spelling(const std::string& key) const {
@@ -155,9 +156,22 @@ struct ScenarioTree::Impl {
   }
 };
 
-ScenarioTree::ScenarioTree(const std::string& text, const std::string& path) : impl_(std::make_unique<Impl>()) {
+ScenarioTree::ScenarioTree(const std::string& text, const std::string& path, const std::vector<std::string>& controllers)
+    : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->root = detail::read_scenario_tree(text, path);
+  {
+    const Scenario full = detail::parse_scenario_tree(impl_->root, path);
+    for (const auto& c : full.controllers) impl_->file_names.push_back(c.name);
+  }
+  if (!controllers.empty()) {
+    const auto& names = impl_->file_names;
+    if (toml::array* a = impl_->root.get_as<toml::array>("controller")) {
+      for (std::size_t i = names.size(); i-- > 0;)
+        if (std::find(controllers.begin(), controllers.end(), names[i]) == controllers.end())
+          a->erase(a->cbegin() + static_cast<long>(i));
+    }
+  }
   impl_->base = detail::parse_scenario_tree(impl_->root, path, &impl_->schema);
 }
 
@@ -196,10 +210,16 @@ KeyTarget ScenarioTree::resolve(const std::string& path) const {
     for (const auto& c : cs) names += (names.empty() ? "" : ", ") + quote_key(c.name);
     prefixes.clear();
     if (!segs[0].index.empty()) {
-      if (segs[0].index.size() != 1 || segs[0].index[0] >= static_cast<long>(cs.size()))
-        bad(path, "the base scenario has " + std::to_string(cs.size()) + " controllers (controller[0] to controller[" +
-                      std::to_string(cs.size() - 1) + "]): " + names);
-      prefixes.push_back("controller[" + std::to_string(segs[0].index[0]) + "]");
+      // controller[i]: the i-th [[controller]] of the file, wherever it is among the kept ones.
+      const auto& fn = I.file_names;
+      if (segs[0].index.size() != 1 || segs[0].index[0] >= static_cast<long>(fn.size()))
+        bad(path, "the base scenario has " + std::to_string(fn.size()) + " controllers (controller[0] to controller[" +
+                      std::to_string(fn.size() - 1) + "])");
+      const std::string& want = fn[static_cast<std::size_t>(segs[0].index[0])];
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        if (cs[i].name == want) prefixes.push_back("controller[" + std::to_string(i) + "]");
+      if (prefixes.empty()) bad(path, "controller[" + std::to_string(segs[0].index[0]) + "] (" + quote_key(want) +
+                                          ") is not among the sweep's controllers (" + names + ")");
       start = 1;
     } else {
       if (segs.size() < 3) bad(path, "expected controller.NAME.KEY, controller.*.KEY or controller[i].KEY");
@@ -207,7 +227,11 @@ KeyTarget ScenarioTree::resolve(const std::string& path) const {
       if (!sel.index.empty()) bad(path, "a controller is named by controller.NAME or controller[i], not controller.NAME[i]");
       for (std::size_t i = 0; i < cs.size(); ++i)
         if (sel.star || cs[i].name == sel.name) prefixes.push_back("controller[" + std::to_string(i) + "]");
-      if (prefixes.empty()) bad(path, "the base scenario has no controller named \"" + sel.name + "\" (it has " + names + ")");
+      if (prefixes.empty()) {
+        if (std::find(I.file_names.begin(), I.file_names.end(), sel.name) != I.file_names.end())
+          bad(path, "controller \"" + sel.name + "\" is not among the sweep's controllers (" + names + ")");
+        bad(path, "the base scenario has no controller named \"" + sel.name + "\" (it has " + names + ")");
+      }
       every = sel.star;
       start = 2;
     }

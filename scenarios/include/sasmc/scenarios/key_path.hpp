@@ -46,8 +46,9 @@ class KeyValueError : public InputError {
 
 class ScenarioTree {
  public:
-  // The scenario's text, parsed as parse_scenario() does (same errors).
-  ScenarioTree(const std::string& text, const std::string& path);
+  // The scenario's text, parsed as parse_scenario() does (same errors). With `controllers`, only the
+  // controllers of those names are kept (a sweep's; the others would be parsed for every sample).
+  ScenarioTree(const std::string& text, const std::string& path, const std::vector<std::string>& controllers = {});
   ~ScenarioTree();
   ScenarioTree(const ScenarioTree&) = delete;
   ScenarioTree& operator=(const ScenarioTree&) = delete;
