@@ -25,6 +25,24 @@ set -e
 [ "$rc" -eq 2 ] || { echo "summary of a missing store exited $rc, expected 2"; exit 1; }
 echo "sweep/summary/export/compare: ok"
 
+# sasmc sample (issue 18): a sample's file runs, and gives the stored row's L2[e] to the printed digits;
+# an index outside the store names its range (exit 2) and writes nothing.
+"$sasmc" sample "$work/a.db" 3 --out "$work/s3.toml" > /dev/null
+"$sasmc" run "$work/s3.toml" > "$work/s3.txt"
+want="$(awk -F, '$1 == 3 && $4 == "SASMC II" { printf "%.3e", $8 }' "$work/a.csv")"
+grep -Eq "^SASMC II +ok +$want " "$work/s3.txt" || { echo "sample 3: expected L2[e] $want"; cat "$work/s3.txt"; exit 1; }
+set +e
+"$sasmc" sample "$work/a.db" 24 --out "$work/s24.toml" 2>"$work/err.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "sample 24 exited $rc, expected 2"; exit 1; }
+grep -q "sample INDEX = 24: expected a sample of .*a.db (it holds 24 of the sweep's 24 samples, indices 0 to 23)" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+[ ! -e "$work/s24.toml" ] || { echo "sample 24 wrote a file"; exit 1; }
+set +e
+"$sasmc" sample "$work/a.db" 3 --out "$work/s3.toml" 2>"$work/err.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "a file that does not exist yet (or --force" "$work/err.txt" || { echo "sample over an existing file"; exit 1; }
+echo "sample: ok"
+
 # compare --paired (issue 16, item 4): the same design on another integration (RK4 x 2 instead of
 # x 1) agrees sample by sample; a design with another seed cannot be paired; a plant that moves
 # every run (h_f 7 -> 3.5: other controllers) is MOVED, exit 1.

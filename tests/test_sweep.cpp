@@ -2,6 +2,7 @@
 // any thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "source_dir.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
@@ -328,4 +330,58 @@ TEST(KeyPaths, IntegerUniformAndTies) {
     EXPECT_EQ(st.true_payload, sample_point(b, 7)[1]);
     EXPECT_EQ(st.design.m_p_hat0, sample_point(b, 7)[1]);
   }
+}
+
+// sasmc sample (issue 18, item 3): the file written for a sample, run on its own, gives that sample's
+// stored rows bit for bit, with every alias and key paths, random effects (sensor noise: the sample
+// stream simulation.sample) and the lanes' path; an index not in the store names its range.
+TEST(KeyPaths, SampleFilesReproduceTheRows) {
+  const fs::path d = temp_dir("sample_files");
+  const Sweep s = load_sweep(src + "/tests/sweeps/sample_files.toml");
+  SweepOptions o;
+  o.db_path = (d / "s.db").string();
+  o.quiet = true;
+  std::ostringstream progress;
+  run_sweep(s, o, progress);
+  const auto store = ResultStore::open(o.db_path);
+  const auto rows = store.results();
+  const auto samples = store.samples();
+  for (const auto& sr : samples) {
+    SampleCommandOptions so;
+    so.db = o.db_path;
+    so.index = sr.index;
+    so.out = (d / ("sample" + std::to_string(sr.index) + ".toml")).string();
+    std::ostringstream msg;
+    ASSERT_EQ(sample_command(so, msg), 0);
+    const RunSetup setup = make_setup(load_scenario(so.out));
+    ASSERT_EQ(setup.cases.size(), s.controllers.size());
+    for (const auto& c : setup.cases) {
+      const auto r = run_case(setup, c, setup.options);
+      const auto it = std::find_if(rows.begin(), rows.end(), [&](const ResultRow& x) { return x.sample == sr.index && x.controller == c.name; });
+      ASSERT_NE(it, rows.end());
+      EXPECT_EQ(to_string(r.status), it->status) << c.name;
+      const auto f = flatten(r.indices);
+      for (const auto& [k, v] : it->metrics) {
+        const auto m = std::find_if(f.begin(), f.end(), [&](const auto& p) { return p.first == k; });
+        ASSERT_NE(m, f.end()) << k;
+        EXPECT_TRUE(same_bits(m->second, v) || (std::isnan(m->second) && std::isnan(v)))
+            << "sample " << sr.index << " " << c.name << " " << k << ": " << m->second << " vs stored " << v;
+      }
+    }
+  }
+  SampleCommandOptions bad;
+  bad.db = o.db_path;
+  bad.index = 6;
+  bad.out = (d / "x.toml").string();
+  std::ostringstream msg;
+  try {
+    sample_command(bad, msg);
+    ADD_FAILURE() << "sample 6 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("it holds 6 of the sweep's 6 samples, indices 0 to 5"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(bad.out));
+  bad.index = 0;
+  bad.out = (d / "sample0.toml").string();  // exists
+  EXPECT_THROW(sample_command(bad, msg), InputError);
 }

@@ -23,6 +23,7 @@
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -248,6 +249,13 @@ int main(int argc, char** argv) {
                 "Compare stores of different sweeps (sweep file, base scenario, seed, samples or parameters); "
                 "the differences are printed first");
 
+  auto* smp = app.add_subcommand("sample", "Write one sample of a sweep's store as a standalone scenario file (sasmc run reproduces its rows)");
+  sasmc::SampleCommandOptions smpo;
+  smp->add_option("db", smpo.db, "Results store")->required();
+  smp->add_option("index", smpo.index, "Sample index")->required();
+  smp->add_option("--out", smpo.out, "Scenario file to write (TOML)")->required();
+  smp->add_flag("--force", smpo.force, "Replace --out if it exists");
+
   auto* exp = app.add_subcommand("export", "Export a results store as CSV or JSON");
   std::string exp_db, exp_csv, exp_json;
   exp->add_option("db", exp_db, "Results store")->required();
@@ -429,6 +437,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmp->parsed()) return sasmc::compare_command(cmp_old, cmp_new, cmpo, std::cout);
+    if (smp->parsed()) return sasmc::sample_command(smpo, std::cout);
     if (exp->parsed()) {
       if (exp_csv.empty() && exp_json.empty())
         throw sasmc::InputError("export", "(no output)", "--csv FILE and/or --json FILE");

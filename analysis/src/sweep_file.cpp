@@ -216,7 +216,9 @@ SweepParameter parse_parameter(const Located& L, const toml::table& t, int index
 
 }  // namespace
 
-Sweep parse_sweep(const std::string& text, const std::string& path) {
+Sweep parse_sweep(const std::string& text, const std::string& path) { return parse_sweep(text, path, StoredBase{}); }
+
+Sweep parse_sweep(const std::string& text, const std::string& path, const StoredBase& stored) {
   const Located L{path};
   check_toml_text(text, path);
   toml::table root;
@@ -248,10 +250,16 @@ Sweep parse_sweep(const std::string& text, const std::string& path) {
   const std::string base = str("base", true);
   s.base_path = (std::filesystem::path(path).parent_path() / base).lexically_normal().string();
   try {
-    s.base = load_scenario(s.base_path);
-    std::ifstream bf(s.base_path, std::ios::binary);
-    s.base_text.assign(std::istreambuf_iterator<char>(bf), std::istreambuf_iterator<char>());
-    if (!bf && !bf.eof()) throw InputError(s.base_path, "(unreadable)", "a readable scenario file");
+    if (!stored.text.empty()) {  // the store's copy
+      s.base_path = stored.path;
+      s.base_text = stored.text;
+      s.base = parse_scenario(s.base_text, s.base_path);
+    } else {
+      s.base = load_scenario(s.base_path);
+      std::ifstream bf(s.base_path, std::ios::binary);
+      s.base_text.assign(std::istreambuf_iterator<char>(bf), std::istreambuf_iterator<char>());
+      if (!bf && !bf.eof()) throw InputError(s.base_path, "(unreadable)", "a readable scenario file");
+    }
   } catch (const InputError& e) {
     throw InputError(path + ":" + std::to_string(line_of(*t.get("base"))) + ": sweep.base", "\"" + base + "\"",
                      std::string("a valid scenario file (") + e.what() + ")");
@@ -587,6 +595,101 @@ RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values)
       if (c.name == name) cases.push_back(c);
   setup.cases = std::move(cases);
   return setup;
+}
+
+}  // namespace sasmc
+
+namespace sasmc {
+
+std::string sample_scenario_text(const Sweep& s, long i, const std::vector<double>& values) {
+  // The tree the key paths act on; a sweep of aliases alone has none yet.
+  std::shared_ptr<const ScenarioTree> tree = s.tree;
+  if (!tree) tree = std::make_shared<const ScenarioTree>(s.base_text, s.base_path, s.controllers);
+  // The key paths first, as sample_setup applies them; the aliases act on what they give.
+  std::vector<const KeyTarget*> targets;
+  std::vector<double> vals;
+  for (std::size_t j = 0; j < s.parameters.size(); ++j)
+    if (s.parameters[j].target) {
+      targets.push_back(s.parameters[j].target.get());
+      vals.push_back(values[j]);
+    }
+  const Scenario sc = targets.empty() ? s.base : tree->with(targets, vals);
+  std::vector<KeyTarget> alias_targets;  // owned here; `targets` points into it after the loop
+  std::vector<double> alias_vals;
+  std::string appended;
+  auto key = [&](const std::string& k, int element, double v) {
+    alias_targets.push_back(KeyTarget{k, {k}, element, false});
+    alias_vals.push_back(v);
+  };
+  auto full = [](double v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    std::string t = os.str();
+    if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+    return t;
+  };
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+    const auto& p = s.parameters[j];
+    if (p.target) continue;
+    const double v = values[j];
+    const std::string& k = p.name;
+    if (k == "payload") key("robot.payload", -1, v);
+    else if (k == "m_p_hat0") key("design.m_p_hat0", -1, v);
+    else if (k == "h_f") {
+      key("design.h_f", -1, v);
+      // sample_setup sets every controller's h_f, also where the scenario overrides it.
+      try {
+        const KeyTarget every = tree->resolve("controller.*.h_f");
+        for (const auto& ck : every.keys) key(ck, -1, v);
+      } catch (const std::invalid_argument&) {
+      }
+    } else if (k == "rho") {
+      const auto& ds = sc.effects.disturbances;
+      const auto it = std::find_if(ds.begin(), ds.end(), [](const auto& d) { return d.kind == DisturbanceKind::worst_case; });
+      if (it != ds.end()) key("disturbance[" + std::to_string(it - ds.begin()) + "].rho", -1, v);
+      else appended += "[[disturbance]]\nkind = \"worst_case\"\nrho = " + full(v) + "\n";
+    } else if (k == "noise_std") {
+      key("sensor.noise_std", 0, v);
+      key("sensor.noise_std", 1, v);
+    } else if (k == "omega_f" || k == "zeta_f") {
+      key("flexible_mode." + k, -1, v);
+      const bool other_swept = std::any_of(s.parameters.begin(), s.parameters.end(), [&](const SweepParameter& q) {
+        return q.name == (k == "omega_f" ? "zeta_f" : "omega_f");
+      });
+      if (!other_swept && !sc.effects.flexible_mode.enabled) {  // the alias enables the mode with the other's default
+        if (k == "zeta_f") key("flexible_mode.omega_f", -1, sc.effects.flexible_mode.omega_f);
+      }
+    } else if (k == "friction_scale") {
+      const auto& f = sc.effects.friction;
+      for (int e = 0; e < 2; ++e) {
+        key("friction.F_v", e, f.F_v[e] * v);
+        key("friction.F_c", e, f.F_c[e] * v);
+      }
+    } else if (k == "velocity_cutoff_hz") {
+      // Without a filtered velocity the cutoff has no effect (and the scenario file may not name it).
+      if (sc.effects.sensor.velocity == VelocitySource::filtered_difference) key("sensor.velocity_cutoff_hz", -1, v);
+    }
+  }
+  for (std::size_t a = 0; a < alias_targets.size(); ++a) {
+    targets.push_back(&alias_targets[a]);
+    vals.push_back(alias_vals[a]);
+  }
+  std::string text;
+  try {
+    text = tree->text_with(targets, vals,
+                           {{"simulation.seed", static_cast<std::int64_t>(s.seed)}, {"simulation.sample", static_cast<std::int64_t>(i)}},
+                           appended);
+  } catch (const KeyValueError& e) {
+    throw InputError(s.path + ": sample " + std::to_string(i) + ": " + e.field(), e.value(), e.expected());
+  }
+  std::ostringstream head;
+  head.precision(17);
+  head << "# Sample " << i << " of sweep \"" << s.name << "\" (" << s.path << "), seed " << s.seed
+       << ", written by sasmc sample.\n# The base scenario " << s.base_path << " with";
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) head << (j ? ", " : " ") << s.parameters[j].name << " = " << values[j];
+  head << (s.parameters.empty() ? " nothing changed" : "") << ";\n# `sasmc run` of this file gives the sample's rows of the store.\n\n";
+  return head.str() + text;
 }
 
 }  // namespace sasmc

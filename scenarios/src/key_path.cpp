@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <sstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -115,6 +117,9 @@ struct ScenarioTree::Impl {
   detail::KeySchema schema;
   Scenario base;
   std::vector<std::string> file_names;  // every controller of the file, in its order (before pruning)
+
+  // The tree with the values set (tables created as needed; see key_path.hpp).
+  toml::table tree_with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values) const;
 
   // "controller[1].K_xi" -> "controller.\"SASMC II\".K_xi", as a user writes it.
   std::string user_spelling(const std::string& key) const {
@@ -290,15 +295,28 @@ KeyTarget ScenarioTree::resolve(const std::string& path) const {
   return t;
 }
 
-Scenario ScenarioTree::with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values) const {
-  const Impl& I = *impl_;
-  toml::table root = I.root;
+namespace {
+// The parser's refusal of a set value, as a KeyValueError naming the target it is about.
+[[noreturn]] void refused(const InputError& e, const std::string& path, const std::vector<const KeyTarget*>& targets,
+                          const std::function<std::string(const std::string&)>& spell) {
+  const std::string field = strip_location(e.field(), path);
+  std::size_t which = static_cast<std::size_t>(-1);
+  for (std::size_t j = 0; j < targets.size() && which == static_cast<std::size_t>(-1); ++j)
+    for (const auto& key : targets[j]->keys)
+      if (field == key || field.compare(0, key.size() + 1, key + "[") == 0) which = j;
+  throw KeyValueError(InputError(spell(field), e.value(), e.expected()), which);
+}
+}  // namespace
+
+toml::table ScenarioTree::Impl::tree_with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values) const {
+  const Impl& I = *this;
+  toml::table out = I.root;
   for (std::size_t j = 0; j < targets.size(); ++j) {
     const KeyTarget& t = *targets[j];
     const double v = values[j];
     for (const auto& key : t.keys) {
       const std::vector<Segment> segs = tokenize(key);
-      toml::table* cur = &root;
+      toml::table* cur = &out;
       for (std::size_t k = 0; k + 1 < segs.size(); ++k) {
         if (segs[k].index.empty()) {
           cur = child_table(*cur, segs[k].name);
@@ -337,16 +355,37 @@ Scenario ScenarioTree::with(const std::vector<const KeyTarget*>& targets, const 
       else a->insert(a->cbegin() + t.element, v);
     }
   }
+  return out;
+}
+
+Scenario ScenarioTree::with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values) const {
+  const toml::table root = impl_->tree_with(targets, values);
   try {
-    return detail::parse_scenario_tree(root, I.path);
+    return detail::parse_scenario_tree(root, impl_->path);
   } catch (const InputError& e) {
-    const std::string field = strip_location(e.field(), I.path);
-    std::size_t which = static_cast<std::size_t>(-1);
-    for (std::size_t j = 0; j < targets.size() && which == static_cast<std::size_t>(-1); ++j)
-      for (const auto& key : targets[j]->keys)
-        if (field == key || field.compare(0, key.size() + 1, key + "[") == 0) which = j;
-    throw KeyValueError(InputError(I.user_spelling(field), e.value(), e.expected()), which);
+    refused(e, impl_->path, targets, [&](const std::string& f) { return impl_->user_spelling(f); });
   }
+}
+
+std::string ScenarioTree::text_with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values,
+                                    const std::vector<std::pair<std::string, std::int64_t>>& integers,
+                                    const std::string& appended) const {
+  toml::table tree = impl_->tree_with(targets, values);
+  for (const auto& [key, v] : integers) {
+    const std::vector<Segment> segs = tokenize(key);
+    toml::table* cur = &tree;
+    for (std::size_t k = 0; k + 1 < segs.size(); ++k) cur = child_table(*cur, segs[k].name);
+    cur->insert_or_assign(segs.back().name, v);
+  }
+  std::ostringstream os;
+  os << toml::toml_formatter(tree) << "\n" << appended;
+  const std::string text = os.str();
+  try {
+    (void)parse_scenario(text, impl_->path);
+  } catch (const InputError& e) {
+    refused(e, impl_->path, targets, [&](const std::string& f) { return impl_->user_spelling(f); });
+  }
+  return text;
 }
 
 }  // namespace sasmc

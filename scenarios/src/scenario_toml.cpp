@@ -744,7 +744,7 @@ class Parser {
 
   void parse_simulation(const toml::table& root, Scenario& s) {
     const Table t = table(root, "simulation");
-    check_keys(t, {"T_f", "dt", "mode", "seed", "q_bound", "q_dot_bound"});
+    check_keys(t, {"T_f", "dt", "mode", "seed", "sample", "q_bound", "q_dot_bound"});
     auto& o = s.sim;
     const bool has_T = real(t, "T_f", o.T_f, Bound::positive, "s");
     const bool has_dt = real(t, "dt", o.dt, Bound::positive, "s");
@@ -769,6 +769,10 @@ class Parser {
     std::int64_t seed = 0;
     if (integer(t, "seed", seed, 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"))
       s.effects.seed = static_cast<std::uint64_t>(seed);
+    // The sample stream of the random effects (a sweep's sample index; sasmc sample writes it).
+    std::int64_t sample = 0;
+    if (integer(t, "sample", sample, 0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0"))
+      s.effects.sample = static_cast<std::uint64_t>(sample);
     real(t, "q_bound", o.q_bound, Bound::positive, "rad");
     real(t, "q_dot_bound", o.q_dot_bound, Bound::positive, "rad/s");
   }

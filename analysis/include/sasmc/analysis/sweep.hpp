@@ -88,6 +88,12 @@ const std::vector<std::string>& sweep_parameter_names();
 // Parse and validate; errors are InputError "FILE:LINE: key = value: expected ...".
 Sweep load_sweep(const std::string& path);
 Sweep parse_sweep(const std::string& text, const std::string& path);
+// The same from a store's copy of the base scenario (its path as the store records it, and its text)
+// instead of the file the sweep names, which may have changed or gone since.
+struct StoredBase {
+  std::string path, text;
+};
+Sweep parse_sweep(const std::string& text, const std::string& path, const StoredBase& base);
 
 // Parameter values of sample i (in Sweep::parameters order).
 std::vector<double> sample_point(const Sweep& s, long i);
@@ -102,6 +108,12 @@ std::string sweep_hash(const Sweep& s);
 // The run set-up of sample i: the base scenario with the values applied; throws InputError when a
 // value is not admissible (the engine records that sample as "failed").
 RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values);
+
+// Sample i as a standalone scenario file (sasmc sample; issue 18, item 3): the base scenario with the
+// sample's values set as keys (key paths as they are, aliases as the keys they act on), its seed and
+// sample stream (simulation.seed, simulation.sample) fixed and only the sweep's controllers, so that
+// `sasmc run` of it gives the sample's rows bit for bit. Throws InputError as sample_setup does.
+std::string sample_scenario_text(const Sweep& s, long i, const std::vector<double>& values);
 
 struct SweepOptions {
   std::string db_path;

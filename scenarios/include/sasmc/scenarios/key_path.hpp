@@ -16,6 +16,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +62,14 @@ class ScenarioTree {
   // The scenario with values[j] set at targets[j], parsed and validated; throws KeyValueError with
   // the parser's message (its field without the file prefix) when the parser refuses it.
   Scenario with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values) const;
+
+  // The scenario file with values[j] set at targets[j] and `appended` (TOML text) after it, as TOML
+  // text that parses to what with() returns (checked; the same KeyValueError otherwise). Comments and
+  // layout of the base are not kept.
+  // `integers` sets integer keys exactly (parser keys, e.g. simulation.seed), after the targets.
+  std::string text_with(const std::vector<const KeyTarget*>& targets, const std::vector<double>& values,
+                        const std::vector<std::pair<std::string, std::int64_t>>& integers = {},
+                        const std::string& appended = {}) const;
 
   // Every numeric key path of this scenario, as a sweep file spells it (for messages and docs).
   std::vector<std::string> paths() const;

@@ -1,0 +1,57 @@
+// sasmc sample (sample_cmd.hpp): the store's copy of the sweep file and of its base scenario, the
+// sample's stored parameter values, and sample_scenario_text() (sweep.hpp).
+#include "sasmc/analysis/sample_cmd.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/errors.hpp"
+
+namespace sasmc {
+
+int sample_command(const SampleCommandOptions& o, std::ostream& out) {
+  const ResultStore store = ResultStore::open(o.db);
+  const RunInfo info = store.run_info();
+  if (info.base_text.empty())
+    throw InputError(o.db, "(no base scenario)", "a store written by sasmc 0.15 or later (it keeps the base scenario's text)");
+  const std::vector<SampleRow> rows = store.samples();
+  const auto it = std::find_if(rows.begin(), rows.end(), [&](const SampleRow& r) { return r.index == o.index; });
+  if (it == rows.end()) {
+    std::string range = rows.empty() ? std::string("none") : std::to_string(rows.front().index) + " to " + std::to_string(rows.back().index);
+    throw InputError("sample INDEX", std::to_string(o.index),
+                     "a sample of " + o.db + " (it holds " + std::to_string(rows.size()) + " of the sweep's " +
+                         std::to_string(info.n_samples) + " samples, indices " + range + ")");
+  }
+  const Sweep s = parse_sweep(info.sweep_text, o.db + " (its sweep file)", StoredBase{info.base_path, info.base_text});
+  const std::string text = sample_scenario_text(s, o.index, it->params);
+  std::error_code ec;
+  if (!o.force && std::filesystem::exists(o.out, ec))
+    throw InputError("--out", "\"" + o.out + "\"", "a file that does not exist yet (or --force to replace it)");
+  // Whole or not at all: a temporary file next to it, renamed over it.
+  const std::string tmp = o.out + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError("--out", "\"" + o.out + "\"", "a writable path (cannot create " + tmp + ")");
+    f << text;
+    f.close();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw InputError("--out", "\"" + o.out + "\"", "a writable path (write failed)");
+    }
+  }
+  std::filesystem::rename(tmp, o.out, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InputError("--out", "\"" + o.out + "\"", "a writable path (" + ec.message() + ")");
+  }
+  out << "sample " << o.index << " of " << o.db << " -> " << o.out << " (sasmc run " << o.out
+      << " reproduces its rows)\n";
+  return 0;
+}
+
+}  // namespace sasmc
