@@ -16,6 +16,7 @@
 #include "sasmc/core/mutation.hpp"
 #include "sasmc/analysis/source_paths.hpp"
 #include "sasmc/analysis/check_cmd.hpp"
+#include "sasmc/analysis/estimate.hpp"
 #include "sasmc/analysis/falsify_cmd.hpp"
 #include "sasmc/analysis/latency_cmd.hpp"
 #include "sasmc/analysis/merge.hpp"
@@ -249,6 +250,27 @@ int main(int argc, char** argv) {
                 "Compare stores of different sweeps (sweep file, base scenario, seed, samples or parameters); "
                 "the differences are printed first");
 
+  auto* est = app.add_subcommand("estimate", "Estimate the probability that a sample fails ([[failure]] in the sweep file): "
+                                              "Monte Carlo with a sequential stop, subset simulation or cross-entropy importance sampling");
+  std::string est_file, est_method = "monte_carlo", est_sprt;
+  sasmc::EstimateOptions esto;
+  est->add_option("sweep", est_file, "Sweep file (TOML) with [[failure]] or [limits]")->required();
+  est->add_option("--db", esto.db_path, "Results store for the points (SQLite) to create, or to continue with --resume")->required();
+  est->add_option("--method", est_method, "monte_carlo (mc), subset or cross_entropy (ce)")->capture_default_str();
+  est->add_option("--budget", esto.budget, "Most points to evaluate (0: the sweep's samples)")->capture_default_str();
+  est->add_option("--rel-precision", esto.rel_precision,
+                  "monte_carlo: stop when the Clopper-Pearson half-width is below this fraction of the estimate")->capture_default_str();
+  est->add_option("--sprt", est_sprt, "monte_carlo: Wald's test of p <= p0 against p >= p1: p0,p1,alpha,beta");
+  est->add_option("--batch", esto.batch, "monte_carlo: points between stopping decisions")->capture_default_str();
+  est->add_option("--level-size", esto.level_size, "subset, cross_entropy: points per level or iteration")->capture_default_str();
+  est->add_option("--p-level", esto.p_level, "subset: conditional probability per level; cross_entropy: elite fraction")
+      ->capture_default_str();
+  est->add_option("--max-levels", esto.max_levels, "subset, cross_entropy: most levels or iterations")->capture_default_str();
+  est->add_option("--confidence", esto.confidence, "Level of the interval")->capture_default_str();
+  est->add_flag("--resume", esto.resume, "Continue the estimate in --db (same sweep file, method and options)");
+  est->add_option("--threads", esto.threads, "Worker threads (0: all cores)")->capture_default_str();
+  est->add_flag("--quiet", esto.quiet, "No progress on stderr");
+
   auto* smp = app.add_subcommand("sample", "Write one sample of a sweep's store as a standalone scenario file (sasmc run reproduces its rows)");
   sasmc::SampleCommandOptions smpo;
   smp->add_option("db", smpo.db, "Results store")->required();
@@ -438,6 +460,13 @@ int main(int argc, char** argv) {
     }
     if (cmp->parsed()) return sasmc::compare_command(cmp_old, cmp_new, cmpo, std::cout);
     if (smp->parsed()) return sasmc::sample_command(smpo, std::cout);
+    if (est->parsed()) {
+      esto.method = sasmc::parse_estimate_method("--method", est_method);
+      if (!est_sprt.empty()) sasmc::parse_sprt(est_sprt, esto);
+      if (!(esto.confidence > 0 && esto.confidence < 1))
+        throw sasmc::InputError("--confidence", sasmc::format_value(esto.confidence), "a level in (0, 1)");
+      return sasmc::estimate_command(est_file, esto, std::cout, std::cerr);
+    }
     if (exp->parsed()) {
       if (exp_csv.empty() && exp_json.empty())
         throw sasmc::InputError("export", "(no output)", "--csv FILE and/or --json FILE");

@@ -736,6 +736,70 @@ void ResultStore::set_status(const std::string& status) {
   s.run(st.get(), what);
 }
 
+void ResultStore::write_estimate_points(const std::vector<EstimatePoint>& points) {
+  Impl& s = live(impl_);
+  const std::string what = "writing the estimator's points";
+  s.exec("CREATE TABLE IF NOT EXISTS estimate_points (sample INTEGER PRIMARY KEY REFERENCES samples (idx), "
+         "stage INTEGER NOT NULL, weight REAL NOT NULL, y REAL)",
+         what);
+  s.exec("BEGIN IMMEDIATE", what);
+  try {
+    const Stmt st = s.prepare("INSERT OR REPLACE INTO estimate_points (sample, stage, weight, y) VALUES (?1, ?2, ?3, ?4)", what);
+    for (const auto& p : points) {
+      sqlite3_reset(st.get());
+      s.bind(st.get(), 1, p.sample, what);
+      s.bind(st.get(), 2, static_cast<long>(p.stage), what);
+      s.bind(st.get(), 3, p.weight, what);
+      s.bind(st.get(), 4, p.y, what);
+      s.run(st.get(), what);
+    }
+    s.exec("COMMIT", what);
+  } catch (...) {
+    sqlite3_exec(s.db.p, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<ResultStore::EstimatePoint> ResultStore::estimate_points() const {
+  Impl& s = live(impl_);
+  const std::string what = "reading the estimator's points";
+  std::vector<EstimatePoint> out;
+  {
+    const Stmt t = s.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'estimate_points'", what);
+    if (!s.step(t.get(), what) || sqlite3_column_int64(t.get(), 0) == 0) return out;
+  }
+  const Stmt st = s.prepare("SELECT sample, stage, weight, y FROM estimate_points ORDER BY sample", what);
+  while (s.step(st.get(), what)) {
+    EstimatePoint p;
+    p.sample = static_cast<long>(sqlite3_column_int64(st.get(), 0));
+    p.stage = static_cast<int>(sqlite3_column_int64(st.get(), 1));
+    p.weight = sqlite3_column_double(st.get(), 2);
+    p.y = sqlite3_column_type(st.get(), 3) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
+                                                           : sqlite3_column_double(st.get(), 3);
+    out.push_back(p);
+  }
+  return out;
+}
+
+void ResultStore::set_meta(const std::string& key, const std::string& value) {
+  Impl& s = live(impl_);
+  const std::string what = "writing meta." + key;
+  const Stmt st = s.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES (?1, ?2)", what);
+  s.bind(st.get(), 1, key, what);
+  s.bind(st.get(), 2, value, what);
+  s.run(st.get(), what);
+}
+
+std::string ResultStore::meta(const std::string& key) const {
+  Impl& s = live(impl_);
+  const std::string what = "reading meta." + key;
+  const Stmt st = s.prepare("SELECT value FROM meta WHERE key = ?1", what);
+  s.bind(st.get(), 1, key, what);
+  if (!s.step(st.get(), what)) return {};
+  const auto* t = sqlite3_column_text(st.get(), 0);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
 void ResultStore::append_store(const std::string& path) {
   Impl& s = live(impl_);
   const std::string what = "copying the samples of " + in_quotes(path);

@@ -127,13 +127,15 @@ void run_checked(const Sweep& s, const RunSetup& setup, long i, SampleOutcome& o
 // batches of W lanes (runs of one batch key, in sample order), the others through the generic loop
 // (run_case). A run's row does not depend on W or on the other samples of the chunk: each lane's
 // bits are its own (sasmc/core/lanes.hpp), and which path a run takes depends on that run alone.
-std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count, int W, PathCount& pc) {
+// `values` (count of them): the samples' parameter values instead of the design's (run_points).
+std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count, int W, PathCount& pc,
+                                     const std::vector<double>* values = nullptr) {
   std::vector<SampleOutcome> out(static_cast<std::size_t>(count));
   std::vector<std::optional<RunSetup>> setups(static_cast<std::size_t>(count));
   for (int j = 0; j < count; ++j) {
     auto& o = out[static_cast<std::size_t>(j)];
     o.sample.index = idx[j];
-    o.sample.params = sample_point(s, idx[j]);
+    o.sample.params = values ? values[j] : sample_point(s, idx[j]);
     try {
       setups[static_cast<std::size_t>(j)] = sample_setup(s, idx[j], o.sample.params);
     } catch (const std::exception& e) {
@@ -265,14 +267,7 @@ std::pair<long, long> parse_shard(const std::string& field, const std::string& t
 
 long shard_size(long n, long i, long N) { return n > i ? (n - i + N - 1) / N : 0; }
 
-SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (o.threads < 0) throw InputError("--threads", std::to_string(o.threads), "an integer >= 0 (0: all cores)");
-  if (o.batch < 0) throw InputError("--batch", std::to_string(o.batch), "an integer >= 0");
-  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    throw InputError("--shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count),
-                     "i/N with integers 0 <= i < N");
-  const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+RunInfo sweep_run_info(const Sweep& s) {
   RunInfo info;
   info.sweep_text = s.text;
   info.sweep_hash = sweep_hash(s);
@@ -283,10 +278,40 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   info.n_samples = s.samples;
   info.controllers = s.controllers;
   for (const auto& p : s.parameters) info.parameters.push_back(p.name);
+  info.math_path = "lanes: " + lanes::math_path() + "; generic loop: glibc " + gnu_get_libc_version();
+  return info;
+}
+
+std::vector<std::vector<ResultRow>> run_points(const Sweep& s, const std::vector<long>& ids,
+                                               const std::vector<std::vector<double>>& values, int lanes_option) {
+  if (ids.size() != values.size()) throw std::logic_error("run_points: one value vector per id");
+  const int W = lanes::resolve(lanes_option, "--lanes");
+  std::vector<std::vector<ResultRow>> out(ids.size());
+  PathCount paths;
+  const std::size_t chunk = static_cast<std::size_t>(W);
+  const std::size_t n_chunks = (ids.size() + chunk - 1) / chunk;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t c = r.begin(); c < r.end(); ++c) {
+      const std::size_t b = c * chunk, e = std::min(ids.size(), b + chunk);
+      auto got = run_chunk(s, ids.data() + b, static_cast<int>(e - b), W, paths, values.data() + b);
+      for (std::size_t j = b; j < e; ++j) out[j] = std::move(got[j - b].results);
+    }
+  });
+  return out;
+}
+
+SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.threads < 0) throw InputError("--threads", std::to_string(o.threads), "an integer >= 0 (0: all cores)");
+  if (o.batch < 0) throw InputError("--batch", std::to_string(o.batch), "an integer >= 0");
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw InputError("--shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count),
+                     "i/N with integers 0 <= i < N");
+  const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+  RunInfo info = sweep_run_info(s);
   info.shard_index = o.shard_index;
   info.shard_count = o.shard_count;
   const int W = lanes::resolve(o.lanes, "--lanes");
-  info.math_path = "lanes: " + lanes::math_path() + "; generic loop: glibc " + gnu_get_libc_version();
 
   if (!o.resume && std::filesystem::exists(o.db_path))
     throw InputError("--db " + o.db_path, "a file that already exists",

@@ -2,6 +2,7 @@
 // (random, Latin hypercube, Sobol, grid) and the mapping of design points to parameter values.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -96,6 +97,13 @@ Distribution parse_distribution(const Located& L, const toml::node& n, const std
     throw L.error(line_of(n), key, show(n),
                   "one of fixed, uniform, normal, truncated_normal, log_uniform, choice, grid, integer_uniform");
   return m.at(s->get());
+}
+
+// A threshold as a person writes it (6 significant digits), for the failure conditions' text.
+std::string short_value(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
 }
 
 // Whether every value of p's distribution is an integer.
@@ -228,12 +236,12 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(text)",
                      std::string(e.description()));
   }
-  check_keys(L, root, "", {"sweep", "parameter", "limits"});
+  check_keys(L, root, "", {"sweep", "parameter", "limits", "failure"});
   const auto* sw = root.get("sweep");
   if (!sw || !sw->is_table()) throw L.error(1, "sweep", "(missing)", "a [sweep] table");
   const auto& t = *sw->as_table();
   const int tl = line_of(*sw);
-  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers", "checks"});
+  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers", "checks", "failure"});
   Sweep s;
   s.path = path;
   s.text = text;
@@ -412,6 +420,110 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     if (!i || i->get() < 1 || i->get() > 100000000) throw L.error(line_of(*n), "sweep.samples", show(*n), "an integer in [1, 1e8]");
     s.samples = static_cast<long>(i->get());
   }
+  // Failure definitions (sasmc estimate).
+  if (const auto* f = t.get("failure")) {
+    const auto* fs = f->as_string();
+    if (!fs || (fs->get() != "any" && fs->get() != "all")) throw L.error(line_of(*f), "sweep.failure", show(*f), "\"any\" or \"all\" (how the [[failure]] conditions combine)");
+    s.failure_all = fs->get() == "all";
+  }
+  for (const auto& l : s.limits) {
+    Sweep::Failure c;
+    c.kind = Sweep::Failure::Kind::index;
+    c.metric = l.metric;
+    c.above = l.above;
+    c.line = l.line;
+    c.text = l.metric + " > " + short_value(l.above) + " (limits." + l.key + ")";
+    s.failures.push_back(c);
+  }
+  if (const auto* fa = root.get("failure")) {
+    const auto* arr = fa->as_array();
+    if (!arr) throw L.error(line_of(*fa), "failure", show(*fa), "[[failure]] tables");
+    std::vector<std::string> index_names;
+    for (const auto& [k, v] : flatten(ScaraIndices::nan())) index_names.push_back(k);
+    int fi = 0;
+    for (const auto& e : *arr) {
+      const std::string where = "failure[" + std::to_string(fi) + "].";
+      if (!e.is_table()) throw L.error(line_of(e), "failure[" + std::to_string(fi) + "]", show(e), "a table");
+      const auto& ft = *e.as_table();
+      check_keys(L, ft, where, {"index", "above", "status", "check", "parameter", "controller"});
+      Sweep::Failure c;
+      c.line = line_of(e);
+      int kinds = 0;
+      for (const char* k : {"index", "status", "check", "parameter"}) kinds += ft.get(k) != nullptr;
+      if (kinds != 1)
+        throw L.error(c.line, where + "index", kinds == 0 ? "(missing)" : "(several)",
+                      "exactly one of index (with above), status, check or parameter (with above)");
+      auto text_of = [&](const char* k) -> std::string {
+        const auto* node = ft.get(k);
+        if (!node->as_string() || node->as_string()->get().empty()) throw L.error(line_of(*node), where + k, show(*node), "a non-empty string");
+        return node->as_string()->get();
+      };
+      auto above = [&]() {
+        const auto* node = ft.get("above");
+        if (!node) throw L.error(c.line, where + "above", "(missing)", "a finite number (the failure is a value above it)");
+        const double v = number(L, *node, where + "above");
+        if (!std::isfinite(v)) throw L.error(line_of(*node), where + "above", show(*node), "a finite number");
+        return v;
+      };
+      if (ft.get("index")) {
+        c.kind = Sweep::Failure::Kind::index;
+        c.metric = text_of("index");
+        if (std::find(index_names.begin(), index_names.end(), c.metric) == index_names.end()) {
+          std::string all;
+          for (const auto& k : index_names) all += (all.empty() ? "" : ", ") + k;
+          throw L.error(line_of(*ft.get("index")), where + "index", show(*ft.get("index")), "an index of the store: " + all);
+        }
+        c.above = above();
+        c.text = c.metric + " > " + short_value(c.above);
+      } else if (ft.get("status")) {
+        c.kind = Sweep::Failure::Kind::status;
+        c.status = text_of("status");
+        if (c.status != "diverged" && c.status != "failed")
+          throw L.error(line_of(*ft.get("status")), where + "status", show(*ft.get("status")), "\"diverged\" or \"failed\"");
+        if (ft.get("above")) throw L.error(line_of(*ft.get("above")), where + "above", show(*ft.get("above")), "no above with status");
+        c.text = "status " + c.status;
+      } else if (ft.get("check")) {
+        c.kind = Sweep::Failure::Kind::check;
+        c.check = text_of("check");
+        if (!checks::find_check(c.check)) {
+          std::string all;
+          for (const auto& ci : checks::check_catalogue()) all += (all.empty() ? "" : ", ") + std::string(ci.name);
+          throw L.error(line_of(*ft.get("check")), where + "check", show(*ft.get("check")), "a check name: " + all);
+        }
+        if (std::find(s.checks.begin(), s.checks.end(), c.check) == s.checks.end())
+          throw L.error(line_of(*ft.get("check")), where + "check", show(*ft.get("check")),
+                        "a check the sweep runs (add it to sweep.checks)");
+        if (ft.get("above")) throw L.error(line_of(*ft.get("above")), where + "above", show(*ft.get("above")), "no above with check");
+        c.text = c.check + " violated";
+      } else {
+        c.kind = Sweep::Failure::Kind::parameter;
+        const std::string name = text_of("parameter");
+        std::string all;
+        for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+          all += (all.empty() ? "" : ", ") + s.parameters[j].name;
+          if (s.parameters[j].name == name) c.parameter = static_cast<int>(j);
+        }
+        if (c.parameter < 0)
+          throw L.error(line_of(*ft.get("parameter")), where + "parameter", show(*ft.get("parameter")),
+                        "a parameter of the sweep" + (all.empty() ? std::string() : " (" + all + ")"));
+        c.above = above();
+        c.text = name + " > " + short_value(c.above);
+      }
+      if (const auto* cn = ft.get("controller")) {
+        if (c.kind == Sweep::Failure::Kind::parameter)
+          throw L.error(line_of(*cn), where + "controller", show(*cn), "no controller for a parameter condition");
+        c.controller = text_of("controller");
+        if (std::find(s.controllers.begin(), s.controllers.end(), c.controller) == s.controllers.end()) {
+          std::string all;
+          for (const auto& n2 : s.controllers) all += (all.empty() ? "" : ", ") + n2;
+          throw L.error(line_of(*cn), where + "controller", show(*cn), "a controller of the sweep: " + all);
+        }
+        c.text += " (" + c.controller + ")";
+      }
+      s.failures.push_back(std::move(c));
+      ++fi;
+    }
+  }
   // Every sample must be admissible at least at the nominal point: check sample 0 now.
   (void)sample_setup(s, 0, sample_point(s, 0));
   return s;
@@ -426,6 +538,58 @@ std::string limits_exceeded(const Sweep& s, const std::vector<std::pair<std::str
       if (k == l.metric && std::isfinite(v) && v > l.above)
         out += (out.empty() ? "" : "; ") + k + " = " + format_value(v) + " > " + format_value(l.above) + " (limits." + l.key + ")";
   return out;
+}
+
+bool failure_on_parameters_only(const Sweep& s) {
+  return !s.failures.empty() && std::all_of(s.failures.begin(), s.failures.end(), [](const Sweep::Failure& f) {
+           return f.kind == Sweep::Failure::Kind::parameter;
+         });
+}
+
+namespace {
+// 1 + (v − above) / |above| (1 exactly at the threshold; |above| = 1 for a threshold of 0).
+double relative_to(double v, double above) { return 1.0 + (v - above) / (above != 0.0 ? std::abs(above) : 1.0); }
+}  // namespace
+
+double failure_performance(const Sweep& s, const std::vector<double>& values, const std::vector<ResultRow>& rows) {
+  if (s.failures.empty())
+    throw InputError(s.path, "(no failure defined)", "[[failure]] tables or [limits] saying what a failed sample is");
+  const double inf = std::numeric_limits<double>::infinity();
+  double combined = s.failure_all ? inf : -inf;
+  for (const auto& f : s.failures) {
+    double y = -inf;
+    if (f.kind == Sweep::Failure::Kind::parameter) {
+      y = relative_to(values[static_cast<std::size_t>(f.parameter)], f.above);
+    } else {
+      for (const auto& r : rows) {
+        if (!f.controller.empty() && r.controller != f.controller) continue;
+        double yr = 0.0;
+        switch (f.kind) {
+          case Sweep::Failure::Kind::index: {
+            if (r.status != "ok" && r.status != "failed_limit") { yr = inf; break; }  // no indices to bound
+            const auto m = std::find_if(r.metrics.begin(), r.metrics.end(), [&](const auto& p) { return p.first == f.metric; });
+            yr = m == r.metrics.end() || std::isnan(m->second) ? inf : relative_to(m->second, f.above);
+            break;
+          }
+          case Sweep::Failure::Kind::status: yr = r.status == f.status ? 1.0 : 0.0; break;
+          case Sweep::Failure::Kind::check: {
+            double verdict = std::numeric_limits<double>::quiet_NaN(), margin = verdict;
+            for (const auto& [k, v] : r.metrics) {
+              if (k == "check." + f.check + ".verdict") verdict = v;
+              if (k == "check." + f.check + ".margin") margin = v;
+            }
+            if (verdict == 1.0) yr = 1.0 + std::tanh(std::isnan(margin) ? 1.0 : std::max(0.0, -margin));
+            else yr = std::min(1.0 - 1e-12, std::isnan(margin) ? 0.0 : 1.0 - std::tanh(std::max(0.0, margin)));
+            break;
+          }
+          case Sweep::Failure::Kind::parameter: break;
+        }
+        y = std::max(y, yr);
+      }
+    }
+    combined = s.failure_all ? std::min(combined, y) : std::max(combined, y);
+  }
+  return combined;
 }
 
 std::string sweep_hash(const Sweep& s) { return digest_hex(s.text + std::string("\0base scenario\0", 15) + s.base_text); }
@@ -525,6 +689,30 @@ std::vector<double> sample_point(const Sweep& s, long i) {
     if (s.parameters[j].tied_to < 0) out[j] = map_unit(s.parameters[j], u[j]);
   tie(s, out);
   return out;
+}
+
+std::vector<std::size_t> design_axes(const Sweep& s) {
+  std::vector<std::size_t> a;
+  for (std::size_t j = 0; j < s.parameters.size(); ++j)
+    if (s.parameters[j].tied_to < 0 && s.parameters[j].distribution != Distribution::fixed) a.push_back(j);
+  return a;
+}
+
+std::vector<double> values_at(const Sweep& s, const std::vector<double>& u_axes) {
+  const auto axes = design_axes(s);
+  std::vector<double> out(s.parameters.size());
+  for (std::size_t j = 0; j < s.parameters.size(); ++j)
+    if (s.parameters[j].tied_to < 0) out[j] = s.parameters[j].value;  // fixed (the axes are set below)
+  for (std::size_t a = 0; a < axes.size(); ++a) out[axes[a]] = map_unit(s.parameters[axes[a]], u_axes[a]);
+  tie(s, out);
+  return out;
+}
+
+std::vector<double> random_unit_point(const Sweep& s, long i) {
+  std::vector<double> u;
+  for (std::size_t j : design_axes(s))
+    u.push_back(RandomStream(s.seed, static_cast<std::uint64_t>(i), "design/" + s.parameters[j].name).uniform(0));
+  return u;
 }
 
 RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values) {

@@ -82,6 +82,21 @@ class ResultStore {
   void append_store(const std::string& path);
 
   std::vector<SampleRow> samples() const;       // by index
+
+  // Rare-event estimates (sasmc estimate, issue 18): per point (a sample of the store) its stage of
+  // the estimator (subset level, cross-entropy iteration; 0 for plain Monte Carlo), its importance
+  // weight (1 but for cross-entropy) and its performance y (failure: y >= 1); in a table of their own
+  // (estimate_points), written with the points' batch. And the estimate itself, as a JSON text
+  // (meta key "estimate"). Tables are created on first use, so sweep stores are unchanged.
+  struct EstimatePoint {
+    long sample = 0;
+    int stage = 0;
+    double weight = 1.0, y = 0.0;
+  };
+  void write_estimate_points(const std::vector<EstimatePoint>& points);
+  std::vector<EstimatePoint> estimate_points() const;  // by sample
+  void set_meta(const std::string& key, const std::string& value);
+  std::string meta(const std::string& key) const;      // "" when absent
   std::vector<ResultRow> results() const;       // by (sample, controller order of RunInfo)
 
   // Exports: CSV with one row per (sample, controller): sample, the parameters, controller,

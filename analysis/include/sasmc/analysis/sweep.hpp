@@ -66,6 +66,25 @@ struct Sweep {
     int line = 0;
   };
   std::vector<Limit> limits;
+  // What counts as a failed sample for `sasmc estimate` (issue 18, item 4): [[failure]] tables, each
+  // one condition, combined by [sweep] failure = "any" (default) or "all"; the [limits] count as
+  // conditions too (an index above its limit), so compare and estimate share one definition.
+  //   index = "eF[2]", above = 2e-3    an index of a run above a value (a run that did not end ok fails it)
+  //   status = "diverged"              a run ending with that status ("diverged", "failed")
+  //   check = "theorem2_19"            that check violated inside its assumptions (needs it in sweep.checks)
+  //   parameter = "payload", above = x a sample's parameter value above x (no simulation needed when
+  //                                    every condition is one: for validating the estimators)
+  // `controller = "NAME"` limits a run condition to one controller (default: any of the sweep's).
+  struct Failure {
+    enum class Kind { index, status, check, parameter } kind = Kind::index;
+    std::string metric, status, check, controller;
+    int parameter = -1;  // index in `parameters`
+    double above = 0;
+    int line = 0;
+    std::string text;    // as the file spells it, for output
+  };
+  std::vector<Failure> failures;
+  bool failure_all = false;
   // The base scenario's tree, where key-path parameters are set (null when there are none).
   std::shared_ptr<const ScenarioTree> tree;
   // q_d on the base scenario's grid, shared read-only by every sample (paper_sim.hpp).
@@ -94,6 +113,22 @@ struct StoredBase {
   std::string path, text;
 };
 Sweep parse_sweep(const std::string& text, const std::string& path, const StoredBase& base);
+
+// The performance of a sample for the failure definition: y >= 1 exactly when it fails (per condition:
+// 1 + (value − above)/|above| for an index or a parameter, 1 or 0 for the status, for a check
+// 1 + tanh(−margin) when violated and below 1 else; max over controllers, then max (any) or min (all) over conditions). The
+// rows are the sample's, one per controller. InputError when the sweep defines no failure.
+double failure_performance(const Sweep& s, const std::vector<double>& values, const std::vector<ResultRow>& rows);
+// Whether every condition is on parameters alone (the estimators then run no simulation).
+bool failure_on_parameters_only(const Sweep& s);
+
+// The design's axes for the estimators: the parameters with a distribution of their own (neither
+// fixed nor tied), in order; and the values of a point given u ∈ (0, 1) on each axis (fixed
+// parameters keep their value, ties copy theirs). values_at(s, random_unit_point(s, i)) is
+// sample_point(s, i) for design = "random".
+std::vector<std::size_t> design_axes(const Sweep& s);
+std::vector<double> values_at(const Sweep& s, const std::vector<double>& u_axes);
+std::vector<double> random_unit_point(const Sweep& s, long i);
 
 // Parameter values of sample i (in Sweep::parameters order).
 std::vector<double> sample_point(const Sweep& s, long i);
@@ -152,6 +187,16 @@ struct SweepReport {
   long lane_runs = 0, generic_runs = 0;
   std::string generic_reason;
 };
+
+// What a store of this sweep records about it (sweep text and hash, base, seed, controllers,
+// parameters, math path); the whole sweep, not a shard.
+RunInfo sweep_run_info(const Sweep& s);
+
+// The rows of points with explicit parameter values (sasmc estimate): point k runs as sample ids[k]
+// (its random streams), every controller of the sweep, in parallel (oneTBB's current arena) and
+// through the lanes as a sweep's samples do; the rows do not depend on the thread count.
+std::vector<std::vector<ResultRow>> run_points(const Sweep& s, const std::vector<long>& ids,
+                                               const std::vector<std::vector<double>>& values, int lanes = 0);
 
 // Runs the sweep into the store (creates it, or resumes it), with progress on `progress`.
 SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progress);
