@@ -102,6 +102,9 @@ sasmc_cli_test(sweep_bad_lanes 2 "--lanes = \"3\": expected auto, 1, 4, 8 or 16"
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
+# sasmc estimate (issue 18): the estimators on failures of known probability, stops, resume, bad input.
+add_test(NAME estimate.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
+set_tests_properties(estimate.cli PROPERTIES LABELS cli TIMEOUT 300)
 # The nightly gate (issue 15): compare's status rates and sweep identity, the base scenario in the
 # store, Ctrl-C, command-line errors.
 add_test(NAME sweep.nightly_gate

@@ -4,6 +4,7 @@
 #include "sasmc/analysis/estimate.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <filesystem>
@@ -34,6 +35,12 @@ double Phi_inv(double u) {
   return boost::math::quantile(n01, std::clamp(u, kUMin, kUMax));
 }
 double log_phi(double z) { return -0.5 * z * z - 0.9189385332046727; }  // ln N(z; 0, 1)
+
+std::string short_value(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
 
 const char* method_name(EstimateMethod m) {
   switch (m) {
@@ -154,7 +161,7 @@ EstimateResult monte_carlo(const Sweep& s, const EstimateOptions& o, Points& pts
     if (!o.quiet)
       progress << "estimate: " << n << " points, " << k << " failed, p = " << ph << " [" << ci.lo << ", " << ci.hi << "]\n";
     if (o.rel_precision > 0 && k > 0 && 0.5 * (ci.hi - ci.lo) <= o.rel_precision * ph) {
-      r.stop = "the interval's half-width is below " + format_value(o.rel_precision) + " of the estimate";
+      r.stop = "the interval's half-width is below " + short_value(o.rel_precision) + " of the estimate";
       break;
     }
     if (o.sprt) {
@@ -197,9 +204,6 @@ EstimateResult subset_simulation(const Sweep& s, const EstimateOptions& o, Point
   r.method = "subset";
   const long N = o.level_size;
   const long Nc = std::lround(o.p_level * static_cast<double>(N));
-  if (Nc < 1 || N % Nc != 0 || std::abs(static_cast<double>(Nc) - o.p_level * static_cast<double>(N)) > 1e-9)
-    throw InputError("--level-size", std::to_string(N), "a number of points per level that p_level = " + format_value(o.p_level) +
-                                                            " divides into whole chains (e.g. 1000 at 0.1)");
   const long Ns = N / Nc;
   const std::size_t m = design_axes(s).size();
   if (m == 0) throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for subset simulation");
@@ -236,7 +240,7 @@ EstimateResult subset_simulation(const Sweep& s, const EstimateOptions& o, Point
       r.stop = b >= 1.0 ? "the failure threshold was reached at level " + std::to_string(level)
                : !(b > b_prev)
                    ? "the threshold stopped rising at level " + std::to_string(level) +
-                         " (b = " + format_value(b) + "): the performance is flat there (a failure on a status or another "
+                         " (b = " + short_value(b) + "): the performance is flat there (a failure on a status or another "
                          "discontinuous index), where subset simulation cannot rank points; use --method monte_carlo"
                    : "the last level (--max-levels " + std::to_string(o.max_levels) + ") was reached below the threshold";
       if (!o.quiet) progress << "estimate: level " << level << ", " << nf << " of " << N << " points fail; p = " << r.p << "\n";
@@ -359,7 +363,7 @@ EstimateResult cross_entropy(const Sweep& s, const EstimateOptions& o, Points& p
       break;
     }
     if (!(g > g_prev)) {
-      r.stop = "the elite threshold stopped rising at iteration " + std::to_string(it) + " (" + format_value(g) +
+      r.stop = "the elite threshold stopped rising at iteration " + std::to_string(it) + " (" + short_value(g) +
                "): the performance is flat there (a failure on a status or another discontinuous index); use --method monte_carlo";
       break;
     }
@@ -436,6 +440,17 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
   if (!(o.p_level > 0 && o.p_level < 0.5)) throw InputError("--p-level", format_value(o.p_level), "a probability in (0, 0.5)");
   if (o.max_levels < 1 || o.max_levels > 100) throw InputError("--max-levels", std::to_string(o.max_levels), "an integer in [1, 100]");
   if (!(o.rel_precision >= 0 && o.rel_precision < 1)) throw InputError("--rel-precision", format_value(o.rel_precision), "a number in [0, 1)");
+  if (o.method == EstimateMethod::subset) {
+    const long N = o.level_size, Nc = std::lround(o.p_level * static_cast<double>(N));
+    if (Nc < 1 || N % Nc != 0 || std::abs(static_cast<double>(Nc) - o.p_level * static_cast<double>(N)) > 1e-9)
+      throw InputError("--level-size", std::to_string(N), "a number of points per level that p_level = " + short_value(o.p_level) +
+                                                              " divides into whole chains (e.g. 1000 at 0.1)");
+  }
+  if (design_axes(s).empty() && o.method != EstimateMethod::monte_carlo)
+    throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for --method " +
+                                                                       std::string(method_name(o.method)));
+  if (o.method == EstimateMethod::monte_carlo && s.design != Design::random)
+    throw InputError(s.path + ": sweep.design", "(not random)", "design = \"random\" for --method monte_carlo (its samples are the sweep's)");
   if (o.method != EstimateMethod::monte_carlo && (o.sprt || o.rel_precision > 0))
     throw InputError(o.sprt ? "--sprt" : "--rel-precision", "(given)", "only with --method monte_carlo");
   std::unique_ptr<tbb::global_control> gc;

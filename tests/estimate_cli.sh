@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# sasmc estimate (issue 18, item 4): the three estimators on failures of known probability (on the
+# parameters alone: no simulation), Monte Carlo's stops, --resume replaying the store, bad input.
+set -euo pipefail
+sasmc="$1"; dir="$2"; work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+# The interval printed must contain the known p; and at most `max_points` points may be used.
+within() {  # file p max_points
+  python3 - "$@" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read(); p = float(sys.argv[2]); most = int(sys.argv[3])
+m = re.search(r"p = ([0-9.e+-]+), 95 % interval \[([0-9.e+-]+), ([0-9.e+-]+)\]", text)
+n = int(re.search(r"points (\d+)", text).group(1))
+assert m, text
+est, lo, hi = map(float, m.groups())
+if not (lo <= p <= hi): sys.exit(f"{sys.argv[1]}: p = {p} outside [{lo}, {hi}] (estimate {est})\n{text}")
+if n > most: sys.exit(f"{sys.argv[1]}: {n} points, more than {most}\n{text}")
+PY
+}
+# P(payload > 5.94) = 0.01 under U[0, 6].
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/mc.db" --quiet > "$work/mc.txt"
+within "$work/mc.txt" 0.01 20000
+grep -q "simulations 0 (the failure is on parameters alone" "$work/mc.txt"
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/ss.db" --method subset --quiet > "$work/ss.txt"
+within "$work/ss.txt" 0.01 2000
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/ce.db" --method ce --quiet > "$work/ce.txt"
+within "$work/ce.txt" 0.01 5000
+# 1e-5 (a product of two events): plain Monte Carlo's 20,000 points see none; the rare-event
+# estimators find it within their intervals in about 4,000 and 10,000 points.
+"$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/mc5.db" --quiet > "$work/mc5.txt"
+grep -q "p = 0, 95 % interval \[0, 0.0001844\]" "$work/mc5.txt" || { cat "$work/mc5.txt"; exit 1; }
+"$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ss5.db" --method subset --quiet > "$work/ss5.txt"
+within "$work/ss5.txt" 1e-5 5000
+"$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ce5.db" --method ce --quiet > "$work/ce5.txt"
+within "$work/ce5.txt" 1e-5 12000
+# Sequential stops: the relative precision, and SPRT deciding both ways.
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/rel.db" --rel-precision 0.3 --batch 500 --quiet > "$work/rel.txt"
+grep -q "stopped: the interval's half-width is below 0.3 of the estimate" "$work/rel.txt" || { cat "$work/rel.txt"; exit 1; }
+within "$work/rel.txt" 0.01 19999
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/sprt1.db" --sprt 0.002,0.005,0.05,0.05 --batch 200 --quiet > "$work/sprt1.txt"
+grep -q "SPRT (p0 0.002, p1 0.005): p >= p1" "$work/sprt1.txt" || { cat "$work/sprt1.txt"; exit 1; }
+"$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/sprt2.db" --sprt 0.02,0.05,0.05,0.05 --batch 200 --quiet > "$work/sprt2.txt"
+grep -q "SPRT (p0 0.02, p1 0.05): p <= p0" "$work/sprt2.txt" || { cat "$work/sprt2.txt"; exit 1; }
+# --resume replays the store: the same estimate; other options are refused.
+"$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ss5.db" --method subset --quiet --resume > "$work/ss5b.txt"
+diff "$work/ss5.txt" "$work/ss5b.txt"
+set +e
+"$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ss5.db" --method subset --level-size 500 --resume 2>"$work/err.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "expected the store of this estimate" "$work/err.txt" || { echo "resume with other options: rc $rc"; cat "$work/err.txt"; exit 1; }
+# Bad input: each a located error, exit 2, nothing written.
+bad() {  # expected-message args...
+  local want="$1"; shift
+  set +e
+  "$sasmc" estimate "$@" --db "$work/bad.db" 2>"$work/err.txt"; local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "estimate $*: exit $rc, expected 2"; cat "$work/err.txt"; exit 1; }
+  grep -qF -- "$want" "$work/err.txt" || { echo "estimate $*: expected '$want'"; cat "$work/err.txt"; exit 1; }
+  [ ! -e "$work/bad.db" ] || { echo "estimate $*: wrote a store"; exit 1; }
+}
+bad "--sprt = \"0.05,0.01,0.05,0.05\": expected p0,p1,alpha,beta with 0 < p0 < p1 < 1" "$dir/known_1e-2.toml" --sprt 0.05,0.01,0.05,0.05
+bad "--method = \"mcmc\": expected monte_carlo (mc), subset or cross_entropy (ce)" "$dir/known_1e-2.toml" --method mcmc
+bad "--sprt = (given): expected only with --method monte_carlo" "$dir/known_1e-2.toml" --method subset --sprt 0.01,0.02,0.05,0.05
+bad "--level-size = 1005: expected a number of points per level that p_level = 0.1 divides" "$dir/known_1e-2.toml" --method subset --level-size 1005
+for f in "$dir"/bad_*.toml; do
+  bad "$(sed -n '1s/^# expect: //p' "$f")" "$f"
+done
+echo "estimate: ok"
