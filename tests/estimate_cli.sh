@@ -65,4 +65,16 @@ bad "--level-size = 1005: expected a number of points per level that p_level = 0
 for f in "$dir"/bad_*.toml; do
   bad "$(sed -n '1s/^# expect: //p' "$f")" "$f"
 done
+# Nightly depth: the real rare case (real_1e-3.toml, simulations through the controllers): plain Monte
+# Carlo at 100,000 samples is the reference; subset simulation and cross-entropy must contain its
+# estimate in their intervals with at most 10,000 simulations each (10x fewer).
+if [ "${SASMC_CI_DEPTH:-}" = nightly ]; then
+  "$sasmc" estimate "$dir/real_1e-3.toml" --db "$work/real_mc.db" --batch 20000 --quiet > "$work/real_mc.txt"
+  p_mc="$(sed -n 's/^  p = \([0-9.e+-]*\),.*/\1/p' "$work/real_mc.txt")"
+  for m in subset ce; do
+    "$sasmc" estimate "$dir/real_1e-3.toml" --db "$work/real_$m.db" --method $m --quiet > "$work/real_$m.txt"
+    within "$work/real_$m.txt" "$p_mc" 10000
+  done
+  cat "$work"/real_*.txt
+fi
 echo "estimate: ok"
