@@ -1,7 +1,7 @@
 add_library(sasmc_analysis src/claims.cpp src/reproduce.cpp src/output.cpp src/sweep_file.cpp src/sweep_engine.cpp
             src/summary.cpp src/stats.cpp src/store.cpp src/check_cmd.cpp src/falsify_cmd.cpp src/replay_cmd.cpp
             src/latency_cmd.cpp src/merge.cpp src/report_page.cpp src/report_sweep.cpp src/report_reproduce.cpp
-            src/source_paths.cpp src/mutation_table.cpp src/sample_cmd.cpp src/estimate.cpp)
+            src/source_paths.cpp src/mutation_table.cpp src/sample_cmd.cpp src/estimate.cpp src/by_parameter.cpp)
 add_library(sasmc::analysis ALIAS sasmc_analysis)
 target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

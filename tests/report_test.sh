@@ -42,6 +42,13 @@ for gp in "$work"/trend/data/*.gp "$work"/repro/data/*.gp; do
   fi
 done
 grep -q '#0072B2' "$work/trend/data/box_L2_e.gp" || { echo "not the colour-blind-safe palette"; exit 1; }
+# Issue 18: --by draws each metric and the divergence rate against a parameter; the worst samples are
+# linked as scenario files that run.
+"$sasmc" report --db "$work/a.db" --out "$work/by" --by rho --metrics L2_e > /dev/null
+for f in by_rho_L2_e by_rho_diverged; do [ -f "$work/by/$f.png" ] || { echo "no $f figure"; exit 1; }; done
+grep -q 'set xlabel "rho \[1\]"' "$work/by/data/by_rho_L2_e.gp" || { echo "no unit on the --by axis"; exit 1; }
+first="$(grep -o 'samples/sample_[0-9]*\.toml' "$work/by/index.html" | head -1)"
+[ -n "$first" ] && "$sasmc" run "$work/by/$first" > /dev/null || { echo "no runnable worst-sample file linked"; exit 1; }
 "$sasmc" sweep "$dir/gate_delay2_ac.toml" --db "$work/d2.db" --quiet >/dev/null
 "$sasmc" report --db "$work/d2.db" --out "$work/d2" > /dev/null
 grep -q "SASMC II (none: diverged 8/8, failed 0/8)" "$work/d2/data/box_L2_e.gp" || { echo "an empty box does not say why"; exit 1; }

@@ -43,6 +43,18 @@ set -e
 [ "$rc" -eq 2 ] && grep -q "a file that does not exist yet (or --force" "$work/err.txt" || { echo "sample over an existing file"; exit 1; }
 echo "sample: ok"
 
+# summary --by (issue 18, item 5): per value of a parameter (rho: 4 choices) and in bins (payload).
+"$sasmc" summary "$work/a.db" --by rho --metrics eM[2] > "$work/by.txt"
+grep -q "By rho (4 values" "$work/by.txt" || { cat "$work/by.txt"; exit 1; }
+[ "$(grep -c '^SASMC II .*eM\[2\]' "$work/by.txt")" -eq 4 ] || { echo "--by rho: expected 4 rows for SASMC II"; cat "$work/by.txt"; exit 1; }
+"$sasmc" summary "$work/a.db" --by payload --bins 3 --metrics eM[2] > "$work/by2.txt"
+grep -q "By payload (3 bins of equal counts" "$work/by2.txt" || { cat "$work/by2.txt"; exit 1; }
+set +e
+"$sasmc" summary "$work/a.db" --by mass 2>"$work/err.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q -- '--by = "mass": expected a parameter of the store: payload, rho' "$work/err.txt" || { echo "--by mass: rc $rc"; cat "$work/err.txt"; exit 1; }
+echo "summary --by: ok"
+
 # compare --paired (issue 16, item 4): the same design on another integration (RK4 x 2 instead of
 # x 1) agrees sample by sample; a design with another seed cannot be paired; a plant that moves
 # every run (h_f 7 -> 3.5: other controllers) is MOVED, exit 1.

@@ -215,6 +215,9 @@ int main(int argc, char** argv) {
   sum->add_option("--metrics", sumo.metrics, "Metrics to report")->delimiter(',');
   auto* sum_chatter = sum->add_option("--chatter-threshold", sumo.chatter_threshold,
                                       "max_i L[du_i] above which a run chatters [N*m] (default: 5 x the nominal run's)");
+  sum->add_option("--by", sumo.by, "A parameter of the sweep (e.g. actuator.delay): the metrics per value or bin of it");
+  sum->add_option("--bins", sumo.bins, "Bins of equal counts for --by on a parameter with more than 12 values")
+      ->capture_default_str();
   sum->add_flag("--full", sumo.full, "Every statistic (mean, sd, quantiles), every controller pair, sensitivity from 10 samples");
 
   auto* rpt = app.add_subcommand("report", "A report (index.html, PNG/SVG figures by gnuplot) of sweep stores, newest first");
@@ -227,6 +230,11 @@ int main(int argc, char** argv) {
   rpt->add_option("--chatter-threshold", rpto.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
       ->capture_default_str();
   rpt->add_flag("--allow-different-sweeps", rpto.allow_different_sweeps, "A trend over stores of different sweeps");
+  rpt->add_option("--by", rpto.by, "A parameter of the sweep: each metric and the divergence rate against it");
+  rpt->add_option("--bins", rpto.bins, "Bins of equal counts for --by on a parameter with more than 12 values")->capture_default_str();
+  rpt->add_option("--worst-samples", rpto.worst_samples,
+                  "Per controller this many samples of largest L2_e as scenario files (sasmc sample) linked from the page")
+      ->capture_default_str();
 
   auto* cmp = app.add_subcommand("compare", "Compare two sweeps' stores; exit 1 on a regression");
   std::string cmp_old, cmp_new;

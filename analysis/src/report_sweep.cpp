@@ -3,6 +3,10 @@
 // trend, from one or more results stores; the numbers behind every figure are in its data file and
 // the page's tables mirror `sasmc summary`.
 #include <algorithm>
+#include <map>
+#include <functional>
+#include <filesystem>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -12,6 +16,8 @@
 
 #include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/summary.hpp"
@@ -530,6 +536,106 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
                   ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
       page.figure(f);
+    }
+  }
+
+  // Sensitivity along a parameter (--by, issue 18, item 5).
+  if (!o.by.empty()) {
+    const ParameterGroups gr = group_by(t, o.by, o.bins);
+    std::map<std::string, std::map<long, std::string>> status_of;
+    for (const auto& r : ResultStore::open(stores.front()).results()) status_of[r.controller][r.sample] = r.status;
+    page.heading("Along " + o.by);
+    page.paragraph("Each metric's median per " + std::string(gr.binned ? "bin (of equal counts)" : "value") + " of " +
+                   html_escape(o.by) + ", with its bootstrap " + g4(100 * o.level) +
+                   "% interval, per controller; and the share of runs that diverged.");
+    auto along = [&](const std::string& name, const std::string& title, const std::string& ylabel,
+                     const std::function<std::array<double, 3>(const std::string&, std::size_t)>& at) {
+      Figure f;
+      f.enhanced = false;
+      f.name = name;
+      f.title = title;
+      f.xlabel = o.by + " [" + parameter_unit(o.by) + "]";
+      f.ylabel = ylabel;
+      f.caption = title + " (" + what + ").";
+      f.columns = {"x"};
+      for (const auto& c : cs)
+        for (const char* k : {"_mid", "_lo", "_hi"}) f.columns.push_back(stem(c) + k);
+      for (std::size_t k = 0; k < gr.labels.size(); ++k) {
+        std::vector<std::string> row{cell(gr.centers[k])};
+        for (const auto& c : cs) {
+          const auto v = at(c, k);
+          row.insert(row.end(), {cell(v[0]), cell(v[1]), cell(v[2])});
+        }
+        f.rows.push_back(row);
+      }
+      f.plot = "plot ";
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
+                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
+      page.figure(f);
+    };
+    const double nan = std::nan("");
+    for (const auto& m : metrics)
+      along("by_" + stem(o.by) + "_" + stem(m), m + " against " + o.by, "median " + m + " [" + metric_unit(m) + "]",
+            [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
+              std::vector<double> v;
+              if (t.values.count(c) && t.values.at(c).count(m))
+                for (const auto& [i, x] : t.values.at(c).at(m))
+                  if (gr.group_of.count(i) && gr.group_of.at(i) == k) v.push_back(x);
+              if (v.empty()) return {nan, nan, nan};
+              const auto sm = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
+              return {sm.p50, sm.median_ci.lo, sm.median_ci.hi};
+            });
+    along("by_" + stem(o.by) + "_diverged", "Diverged runs against " + o.by, "share diverged [-]",
+          [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
+            std::size_t n = 0, d = 0;
+            for (const auto& [i, st] : status_of[c])
+              if (gr.group_of.count(i) && gr.group_of.at(i) == k) {
+                ++n;
+                d += st == "diverged";
+              }
+            if (n == 0) return {nan, nan, nan};
+            const auto iv = stats::clopper_pearson(d, n, o.level);
+            return {static_cast<double>(d) / static_cast<double>(n), iv.lo, iv.hi};
+          });
+  }
+
+  // The worst samples as files `sasmc run` reproduces (sasmc sample).
+  if (o.worst_samples > 0 && !t.info.base_text.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    std::set<long> written;
+    std::filesystem::create_directories(std::filesystem::path(dir) / "samples");
+    for (const auto& c : cs) {
+      if (!t.values.count(c) || !t.values.at(c).count("L2_e")) continue;
+      std::vector<std::pair<double, long>> by_value;
+      for (const auto& [i, v] : t.values.at(c).at("L2_e")) by_value.emplace_back(v, i);
+      std::sort(by_value.rbegin(), by_value.rend());
+      for (std::size_t k = 0; k < by_value.size() && k < static_cast<std::size_t>(o.worst_samples); ++k) {
+        const long i = by_value[k].second;
+        const std::string file = "samples/sample_" + std::to_string(i) + ".toml";
+        if (!written.count(i)) {
+          SampleCommandOptions so;
+          so.db = stores.front();
+          so.index = i;
+          so.out = (std::filesystem::path(dir) / file).string();
+          so.force = true;
+          std::ostringstream quiet;
+          try {
+            sample_command(so, quiet);
+            written.insert(i);
+          } catch (const std::exception& e) {
+            page.paragraph("Sample " + std::to_string(i) + " could not be written: " + html_escape(e.what()));
+            continue;
+          }
+        }
+        rows.push_back({html_escape(c), std::to_string(i), g4(by_value[k].first), "<a href=\"" + file + "\">" + file + "</a>"});
+      }
+    }
+    if (!rows.empty()) {
+      page.heading("The worst samples, to run alone");
+      page.table({"controller", "sample", "L2_e [rad]", "scenario file (sasmc run FILE)"}, rows,
+                 "Per controller the samples of largest L2_e, each written by sasmc sample: sasmc run of the file gives the "
+                 "sample's rows.");
     }
   }
 

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <set>
 
+#include "sasmc/analysis/by_parameter.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/store.hpp"
@@ -87,6 +88,50 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
   out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "
       << t.samples.size() << "/" << t.info.n_samples << " samples, status " << t.info.status << "\n";
   if (!t.info.base_path.empty()) out << "base scenario " << t.info.base_path << " (hash " << t.info.base_hash << ")\n";
+
+  if (!o.by.empty()) {
+    const ParameterGroups gr = group_by(t, o.by, o.bins);
+    out << "\nBy " << o.by << " (" << gr.labels.size() << (gr.binned ? " bins of equal counts" : " values")
+        << "; runs that ran to the end; median with its " << g(100 * o.level) << "% bootstrap interval; diverged: "
+        << "Clopper-Pearson):\n";
+    std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6s %11s %25s %22s\n", "controller", "metric [unit]", o.by.c_str(), "n",
+                  "median", "interval", "diverged");
+    out << line;
+    std::map<std::string, std::map<long, std::string>> status_of;  // controller -> sample -> status
+    for (const auto& r : ResultStore::open(db).results()) status_of[r.controller][r.sample] = r.status;
+    for (const auto& c : t.info.controllers) {
+      for (const auto& m : o.metrics) {
+        for (std::size_t k = 0; k < gr.labels.size(); ++k) {
+          std::vector<double> v;
+          if (t.values.count(c) && t.values.at(c).count(m))
+            for (const auto& [i, x] : t.values.at(c).at(m))
+              if (gr.group_of.count(i) && gr.group_of.at(i) == k) v.push_back(x);
+          std::size_t n = 0, div = 0;
+          for (const auto& [i, st] : status_of[c])
+            if (gr.group_of.count(i) && gr.group_of.at(i) == k) {
+              ++n;
+              div += st == "diverged";
+            }
+          const auto ci = stats::clopper_pearson(div, n, o.level);
+          char dv[48], iv[64], med[24];
+          std::snprintf(dv, sizeof dv, "%zu/%zu [%.3f, %.3f]", div, n, ci.lo, ci.hi);
+          if (v.empty()) {
+            std::snprintf(med, sizeof med, "—");
+            std::snprintf(iv, sizeof iv, "—");
+          } else {
+            const auto s = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
+            std::snprintf(med, sizeof med, "%.4g", s.p50);
+            std::snprintf(iv, sizeof iv, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
+          }
+          const std::string label = m + " [" + metric_unit(m) + "]";
+          std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6zu %11s %25s %22s\n", c.c_str(), label.c_str(),
+                        gr.labels[k].c_str(), v.size(), med, iv, dv);
+          out << line;
+        }
+      }
+    }
+    return 0;
+  }
 
   if (o.full) {
     out << "\nPer controller and metric (runs that ran to the end: ok and failed_limit):\n";

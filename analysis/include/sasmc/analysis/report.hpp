@@ -62,6 +62,13 @@ struct SweepReportOptions {
   double level = 0.95;
   int bootstrap = 2000;
   bool allow_different_sweeps = false;  // a trend over stores of different sweeps (refused by default)
+  // --by PARAM: each metric's median (with its interval) and the divergence rate against that
+  // parameter, per controller (by_parameter.hpp); --bins for a continuous one.
+  std::string by;
+  int bins = 5;
+  // The worst samples (largest L2_e per controller) as standalone scenario files in DIR/samples/
+  // (sasmc sample), linked from the page; 0: none.
+  int worst_samples = 3;
 };
 std::string sweep_report(const std::vector<std::string>& stores, const std::string& dir, const SweepReportOptions& o);
 

@@ -18,6 +18,10 @@ struct SummaryOptions {
   bool full = false;  // every statistic, every pair, sensitivity from 10 samples (the pre-issue-15 output)
   double level = 0.95;
   int bootstrap = 2000;
+  // --by PARAM: each metric's median and interval, and the divergence rate, per value (or bin) of
+  // that parameter, instead of over the whole sweep (by_parameter.hpp); --bins for a continuous one.
+  std::string by;
+  int bins = 5;
 };
 
 struct CompareOptions {

@@ -92,14 +92,21 @@ inline std::string metric_unit(const std::string& m) {
   return "-";
 }
 
-// The unit of a sweep parameter (sweep_parameter_names()), for axis labels.
-inline std::string parameter_unit(const std::string& p) {
-  if (p == "payload" || p == "m_p_hat0") return "kg";
-  if (p == "h_f") return "N*m";
-  if (p == "noise_std") return "rad";
-  if (p == "omega_f") return "rad/s";
-  if (p == "velocity_cutoff_hz") return "Hz";
-  return "1";  // rho, zeta_f, friction_scale: dimensionless
+// The unit of a sweep parameter, for axis labels: the aliases' and the common key paths' (s, kg,
+// samples, ...; "1" when dimensionless), else "the scenario file's unit" (scenarios/README.md lists
+// every key's).
+inline std::string parameter_unit(const std::string& name) {
+  static const std::map<std::string, std::string> units = {
+      {"payload", "kg"}, {"m_p_hat0", "kg"}, {"h_f", "N*m"}, {"rho", "1"}, {"noise_std", "rad"}, {"omega_f", "rad/s"},
+      {"zeta_f", "1"}, {"friction_scale", "1"}, {"velocity_cutoff_hz", "Hz"}, {"robot.payload", "kg"},
+      {"design.m_p_hat0", "kg"}, {"design.h_f", "N*m"}, {"simulation.dt", "s"}, {"simulation.T_f", "s"},
+      {"actuator.delay", "samples"}, {"flexible_mode.omega_f", "rad/s"}, {"flexible_mode.zeta_f", "1"},
+      {"sensor.velocity_cutoff_hz", "Hz"}, {"payload_step.time", "s"}, {"payload_step.payload", "kg"}};
+  if (const auto it = units.find(name); it != units.end()) return it->second;
+  const auto leaf = name.substr(name.find_last_of('.') + 1);
+  if (leaf.rfind("frequency_hz", 0) == 0) return "Hz";
+  if (leaf.rfind("F_c", 0) == 0 || leaf.rfind("tau_max", 0) == 0) return "N*m";
+  return "the scenario file's unit";
 }
 
 inline std::vector<double> column(const std::map<long, double>& m) {
