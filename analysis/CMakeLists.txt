@@ -1,7 +1,19 @@
-add_library(sasmc_analysis src/claims.cpp src/reproduce.cpp src/output.cpp src/sweep_file.cpp src/sweep_engine.cpp
-            src/summary.cpp src/stats.cpp src/store.cpp src/check_cmd.cpp src/falsify_cmd.cpp src/replay_cmd.cpp
-            src/latency_cmd.cpp src/merge.cpp src/report_page.cpp src/report_sweep.cpp src/report_reproduce.cpp
-            src/source_paths.cpp src/mutation_table.cpp src/sample_cmd.cpp src/estimate.cpp src/by_parameter.cpp)
+# analysis/src in rooms (issue 18, item 6), each using only the rooms below it (cli -> report ->
+# sweep -> stats, run), tested by tests/layering.sh from the headers each room owns:
+#   cli/     the command line: main and one file per command
+#   report/  what a person reads: the HTML reports, `summary` and `compare`, the groups of --by
+#   sweep/   Monte Carlo: sweep files, the engine, the results store, merge, MPI, estimates, samples
+#   stats/   statistics (quantiles, bootstrap, Clopper-Pearson, tests)
+#   run/     runs of a set-up, the paper's claims, output files, the source tree's paths
+add_library(sasmc_analysis
+            src/run/claims.cpp src/run/reproduce.cpp src/run/output.cpp src/run/source_paths.cpp
+            src/stats/stats.cpp
+            src/sweep/sweep_file.cpp src/sweep/sweep_engine.cpp src/sweep/store.cpp src/sweep/merge.cpp
+            src/sweep/estimate.cpp src/sweep/sample_cmd.cpp
+            src/report/summary.cpp src/report/by_parameter.cpp src/report/report_page.cpp src/report/report_sweep.cpp
+            src/report/report_reproduce.cpp src/report/mutation_table.cpp
+            src/cli/reproduce_cmd.cpp src/cli/check_cmd.cpp src/cli/falsify_cmd.cpp src/cli/replay_cmd.cpp
+            src/cli/latency_cmd.cpp)
 add_library(sasmc::analysis ALIAS sasmc_analysis)
 target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -11,16 +23,16 @@ target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_check
 target_compile_definitions(sasmc_analysis PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 
 # The source tree's folders the command line falls back to (the DFKI model file, the shipped
-# scenarios): only in source_paths.cpp, so that no other compile command names the clone's path.
-set_source_files_properties(src/source_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+# scenarios): only in run/source_paths.cpp, so that no other compile command names the clone's path.
+set_source_files_properties(src/run/source_paths.cpp PROPERTIES COMPILE_DEFINITIONS
                             "SASMC_DFKI_DIR=\"${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid\";SASMC_SCENARIO_DIR=\"${PROJECT_SOURCE_DIR}/scenarios\"")
 
 # alloc_counter.cpp: the counting global operator new that `sasmc latency` reads (this binary only).
-add_executable(sasmc src/main.cpp src/alloc_counter.cpp src/mpi_sweep.cpp)
+add_executable(sasmc src/cli/main.cpp src/cli/alloc_counter.cpp src/sweep/mpi_sweep.cpp)
 target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)
 
-# MPI sweeps (mpirun -np N sasmc sweep, src/mpi_sweep.cpp; only the executable links MPI).
+# MPI sweeps (mpirun -np N sasmc sweep, src/sweep/mpi_sweep.cpp; only the executable links MPI).
 # AUTO: when OpenMPI (libopenmpi-dev) is found; ON: required; OFF: never (mpirun then gets an error
 # that names --shard and sasmc merge).
 set(SASMC_MPI AUTO CACHE STRING "MPI sweeps: AUTO (when MPI is found), ON (required) or OFF")

@@ -281,7 +281,7 @@ void BM_ClosedLoop10s(benchmark::State& state, const PaperSim* sim, const Ctrl* 
   state.SetItemsProcessed(state.iterations() * (sim->options.samples() + 1));
 }
 
-// What `sasmc reproduce paper-sim` computes (analysis/src/reproduce.cpp: paper_sim() and run_case
+// What `sasmc reproduce paper-sim` computes (analysis/src/run/reproduce.cpp: paper_sim() and run_case
 // for each case), without the printing, the claim checks or --verify-convergence.
 void BM_ReproducePaperSim(benchmark::State& state) {
   for (auto _ : state) {

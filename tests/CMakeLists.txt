@@ -102,6 +102,9 @@ sasmc_cli_test(sweep_bad_lanes 2 "--lanes = \"3\": expected auto, 1, 4, 8 or 16"
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
+# analysis/'s rooms and their one-way rule (issue 18, item 6).
+add_test(NAME layering.analysis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.analysis PROPERTIES LABELS cli)
 # sasmc estimate (issue 18): the estimators on failures of known probability, stops, resume, bad input.
 add_test(NAME estimate.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
 set_tests_properties(estimate.cli PROPERTIES LABELS cli TIMEOUT 300)

@@ -11,6 +11,7 @@
 #include "sasmc/analysis/claims.hpp"
 #include "sasmc/analysis/output.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/reproduce_cmd.hpp"
 
 using namespace sasmc;
 

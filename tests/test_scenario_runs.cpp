@@ -8,6 +8,7 @@
 #include "source_dir.hpp"
 #include "sasmc/analysis/claims.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/reproduce_cmd.hpp"
 
 using namespace sasmc;
 

@@ -67,9 +67,4 @@ std::vector<NamedRun> run_all(const RunSetup& setup, const SimOptions& opt);
 ConvergenceReport verify_convergence(const RunSetup& setup, const RunCase& c, const SimOptions& opt,
                                      const ScaraRun& base, double contract);
 
-// Each returns the exit code (0 ok, 1 a claim or check failed) and prints to out.
-int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out);
-int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out);
-int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out);
-
 }  // namespace sasmc

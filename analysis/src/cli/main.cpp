@@ -24,6 +24,7 @@
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/reproduce_cmd.hpp"
 #include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
