@@ -33,6 +33,13 @@ grep -q "p = 0, 95 % interval \[0, 0.0001844\]" "$work/mc5.txt" || { cat "$work/
 within "$work/ss5.txt" 1e-5 5000
 "$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ce5.db" --method ce --quiet > "$work/ce5.txt"
 within "$work/ce5.txt" 1e-5 12000
+# Which estimator fails when: with ten parameters the failure ignores, subset simulation still
+# holds its interval; on a status (a flat performance) it stops and says why.
+"$sasmc" estimate "$dir/known_1e-5_12_parameters.toml" --db "$work/ss12.db" --method subset --quiet > "$work/ss12.txt"
+within "$work/ss12.txt" 1e-5 5000
+"$sasmc" estimate "$dir/flat_status.toml" --db "$work/flat.db" --method subset --level-size 20 --quiet > "$work/flat.txt"
+grep -q "stopped: the threshold stopped rising at level 0 (b = 0): the performance is flat there" "$work/flat.txt" || { cat "$work/flat.txt"; exit 1; }
+grep -q "simulations 20," "$work/flat.txt" || { cat "$work/flat.txt"; exit 1; }
 # Sequential stops: the relative precision, and SPRT deciding both ways.
 "$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/rel.db" --rel-precision 0.3 --batch 500 --quiet > "$work/rel.txt"
 grep -q "stopped: the interval's half-width is below 0.3 of the estimate" "$work/rel.txt" || { cat "$work/rel.txt"; exit 1; }

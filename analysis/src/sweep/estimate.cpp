@@ -229,7 +229,10 @@ EstimateResult subset_simulation(const Sweep& s, const EstimateOptions& o, Point
         for (long t = 0; t < Ns; ++t) I[c].push_back(y[c * static_cast<std::size_t>(Ns) + static_cast<std::size_t>(t)] >= threshold);
       return (1.0 - p_cond) / (p_cond * static_cast<double>(N)) * (1.0 + chain_gamma(I, p_cond));
     };
-    const bool last = b >= 1.0 || level + 1 >= o.max_levels || !(b > b_prev);
+    // A tie across the split (the Nc-th and the next value equal) leaves no threshold with p_level above
+    // it: the performance is flat there.
+    const bool flat = !(b > b_prev) || y[order[static_cast<std::size_t>(Nc - 1)]] == y[order[static_cast<std::size_t>(Nc)]];
+    const bool last = b >= 1.0 || level + 1 >= o.max_levels || flat;
     if (last) {
       const long nf = std::count_if(y.begin(), y.end(), [](double v) { return v >= 1.0; });
       const double P = static_cast<double>(nf) / static_cast<double>(N);
@@ -238,7 +241,7 @@ EstimateResult subset_simulation(const Sweep& s, const EstimateOptions& o, Point
       if (P > 0) delta2 += level_delta2(1.0, P);
       r.cov = P > 0 ? std::sqrt(delta2) : std::numeric_limits<double>::infinity();
       r.stop = b >= 1.0 ? "the failure threshold was reached at level " + std::to_string(level)
-               : !(b > b_prev)
+               : flat
                    ? "the threshold stopped rising at level " + std::to_string(level) +
                          " (b = " + short_value(b) + "): the performance is flat there (a failure on a status or another "
                          "discontinuous index), where subset simulation cannot rank points; use --method monte_carlo"
