@@ -361,7 +361,9 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
       ASSERT_NE(it, rows.end());
       EXPECT_EQ(to_string(r.status), it->status) << c.name;
       const auto f = flatten(r.indices);
-      for (const auto& [k, v] : it->metrics) {
+      for (const auto& metric : it->metrics) {
+        const std::string& k = metric.first;
+        const double v = metric.second;
         const auto m = std::find_if(f.begin(), f.end(), [&](const auto& p) { return p.first == k; });
         ASSERT_NE(m, f.end()) << k;
         EXPECT_TRUE(same_bits(m->second, v) || (std::isnan(m->second) && std::isnan(v)))
