@@ -55,6 +55,18 @@ set +e
 "$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ss5.db" --method subset --level-size 500 --resume 2>"$work/err.txt"; rc=$?
 set -e
 [ "$rc" -eq 2 ] && grep -q "expected the store of this estimate" "$work/err.txt" || { echo "resume with other options: rc $rc"; cat "$work/err.txt"; exit 1; }
+# kill -9 during an estimate that simulates, then --resume: the estimate of an uninterrupted run (the
+# points the store holds are read, the rest run). Whether the kill lands mid-run depends on the
+# machine's speed; the comparison holds either way.
+real=(estimate "$dir/real_1e-3.toml" --budget 30000 --batch 2000 --quiet)
+"$sasmc" "${real[@]}" --db "$work/k1.db" > /dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -9 "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+"$sasmc" "${real[@]}" --db "$work/k1.db" --resume | sed 's/k1\.db/X.db/' > "$work/k1.txt"
+"$sasmc" "${real[@]}" --db "$work/k2.db" | sed 's/k2\.db/X.db/' > "$work/k2.txt"
+diff "$work/k1.txt" "$work/k2.txt" || { echo "resume after kill -9 gave another estimate"; exit 1; }
 # Bad input: each a located error, exit 2, nothing written.
 bad() {  # expected-message args...
   local want="$1"; shift
