@@ -80,6 +80,7 @@ bad() {  # expected-message args...
 bad "--sprt = \"0.05,0.01,0.05,0.05\": expected p0,p1,alpha,beta with 0 < p0 < p1 < 1" "$dir/known_1e-2.toml" --sprt 0.05,0.01,0.05,0.05
 bad "--method = \"mcmc\": expected monte_carlo (mc), subset or cross_entropy (ce)" "$dir/known_1e-2.toml" --method mcmc
 bad "--sprt = (given): expected only with --method monte_carlo" "$dir/known_1e-2.toml" --method subset --sprt 0.01,0.02,0.05,0.05
+bad "--budget = 500: expected only with --method monte_carlo" "$dir/known_1e-2.toml" --method subset --budget 500
 bad "--level-size = 1005: expected a number of points per level that p_level = 0.1 divides" "$dir/known_1e-2.toml" --method subset --level-size 1005
 for f in "$dir"/bad_*.toml; do
   bad "$(sed -n '1s/^# expect: //p' "$f")" "$f"

@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
   est->add_option("sweep", est_file, "Sweep file (TOML) with [[failure]] or [limits]")->required();
   est->add_option("--db", esto.db_path, "Results store for the points (SQLite) to create, or to continue with --resume")->required();
   est->add_option("--method", est_method, "monte_carlo (mc), subset or cross_entropy (ce)")->capture_default_str();
-  est->add_option("--budget", esto.budget, "Most points to evaluate (0: the sweep's samples)")->capture_default_str();
+  est->add_option("--budget", esto.budget, "monte_carlo: most points to evaluate (0: the sweep's samples)")->capture_default_str();
   est->add_option("--rel-precision", esto.rel_precision,
                   "monte_carlo: stop when the Clopper-Pearson half-width is below this fraction of the estimate")->capture_default_str();
   est->add_option("--sprt", est_sprt, "monte_carlo: Wald's test of p <= p0 against p >= p1: p0,p1,alpha,beta");

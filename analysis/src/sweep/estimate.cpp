@@ -104,8 +104,7 @@ class Points {
         for (auto& r : rows[m]) results.push_back(std::move(r));
         points.push_back({ids[k], stage, weights[k], y[k]});
       }
-      store_.write_batch(samples, results);
-      store_.write_estimate_points(points);
+      store_.write_batch(samples, results, points);
       simulations_ += params_only_ ? 0 : static_cast<long>(todo.size());
     }
     if (params_only_ == false) resumed_simulations_ += static_cast<long>(u.size() - todo.size());
@@ -454,13 +453,19 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
                                                                        std::string(method_name(o.method)));
   if (o.method == EstimateMethod::monte_carlo && s.design != Design::random)
     throw InputError(s.path + ": sweep.design", "(not random)", "design = \"random\" for --method monte_carlo (its samples are the sweep's)");
+  if (o.method != EstimateMethod::monte_carlo && o.budget > 0)
+    throw InputError("--budget", std::to_string(o.budget),
+                     "only with --method monte_carlo (subset and cross_entropy use --level-size x --max-levels at most)");
   if (o.method != EstimateMethod::monte_carlo && (o.sprt || o.rel_precision > 0))
     throw InputError(o.sprt ? "--sprt" : "--rel-precision", "(given)", "only with --method monte_carlo");
   std::unique_ptr<tbb::global_control> gc;
   if (o.threads > 0)
     gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
   RunInfo info = sweep_run_info(s);
-  info.n_samples = o.budget > 0 ? o.budget : s.samples;
+  // The most points the estimator can ask for: the budget, or for the rare-event methods their levels.
+  info.n_samples = o.method != EstimateMethod::monte_carlo ? (static_cast<long>(o.max_levels) + 1) * o.level_size
+                   : o.budget > 0                           ? o.budget
+                                                            : s.samples;
   const std::string opts = options_text(s, o);
   if (!o.resume && std::filesystem::exists(o.db_path))
     throw InputError("--db " + o.db_path, "a file that already exists",

@@ -208,7 +208,8 @@ std::string result_name(const ResultRow& r) {
 
 }  // namespace
 
-void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results) {
+void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results,
+                              const std::vector<EstimatePoint>& points) {
   Impl& s = live(impl_);
   if (samples.empty() && results.empty()) return;
   auto in_store = [&] { return "results store " + in_quotes(s.path); };
@@ -280,6 +281,21 @@ void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::
     }
     if (!ok) s.fail_sqlite("writing " + result_name(r));
   }
+  if (!points.empty()) {
+    const std::string what = "writing the estimator's points";
+    s.exec("CREATE TABLE IF NOT EXISTS estimate_points (sample INTEGER PRIMARY KEY REFERENCES samples (idx), "
+           "stage INTEGER NOT NULL, weight REAL NOT NULL, y REAL)",
+           what);
+    const Stmt st = s.prepare("INSERT INTO estimate_points (sample, stage, weight, y) VALUES (?1, ?2, ?3, ?4)", what);
+    for (const auto& p : points) {
+      sqlite3_reset(st.get());
+      s.bind(st.get(), 1, p.sample, what);
+      s.bind(st.get(), 2, static_cast<long>(p.stage), what);
+      s.bind(st.get(), 3, p.weight, what);
+      s.bind(st.get(), 4, p.y, what);
+      s.run(st.get(), what);
+    }
+  }
   t.commit();
 }
 
@@ -296,30 +312,6 @@ void ResultStore::set_status(const std::string& status) {
   s.bind(st.get(), 1, status, what);
   if (status == "complete") s.bind(st.get(), 2, finished, what);
   s.run(st.get(), what);
-}
-
-void ResultStore::write_estimate_points(const std::vector<EstimatePoint>& points) {
-  Impl& s = live(impl_);
-  const std::string what = "writing the estimator's points";
-  s.exec("CREATE TABLE IF NOT EXISTS estimate_points (sample INTEGER PRIMARY KEY REFERENCES samples (idx), "
-         "stage INTEGER NOT NULL, weight REAL NOT NULL, y REAL)",
-         what);
-  s.exec("BEGIN IMMEDIATE", what);
-  try {
-    const Stmt st = s.prepare("INSERT OR REPLACE INTO estimate_points (sample, stage, weight, y) VALUES (?1, ?2, ?3, ?4)", what);
-    for (const auto& p : points) {
-      sqlite3_reset(st.get());
-      s.bind(st.get(), 1, p.sample, what);
-      s.bind(st.get(), 2, static_cast<long>(p.stage), what);
-      s.bind(st.get(), 3, p.weight, what);
-      s.bind(st.get(), 4, p.y, what);
-      s.run(st.get(), what);
-    }
-    s.exec("COMMIT", what);
-  } catch (...) {
-    sqlite3_exec(s.db.p, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
 }
 
 std::vector<ResultStore::EstimatePoint> ResultStore::estimate_points() const {

@@ -37,7 +37,7 @@ struct EstimateOptions {
   int threads = 0;  // 0: oneTBB's default
   int lanes = 0;
   EstimateMethod method = EstimateMethod::monte_carlo;
-  long budget = 0;             // most points to evaluate (0: the sweep's samples)
+  long budget = 0;             // monte_carlo: most points to evaluate (0: the sweep's samples)
   // monte_carlo
   double rel_precision = 0.0;  // > 0: stop when the interval's half-width <= rel_precision · p̂
   bool sprt = false;

@@ -73,7 +73,10 @@ class ResultStore {
   std::vector<long> completed_samples() const;  // sorted
   // One transaction: the samples and all their results and metrics. A sample already present is
   // an error (InputError naming the sample).
-  void write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results);
+  // `points` (sasmc estimate, below): the estimator's records of those samples, in the same transaction.
+  struct EstimatePoint;
+  void write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results,
+                   const std::vector<EstimatePoint>& points = {});
   void set_status(const std::string& status);  // also sets finished_at for "complete"
   // Copies every sample of the store at `path` (with its parameters, results and metrics, value
   // for value: the doubles keep their bits) into this one, in one transaction (sasmc merge). The
@@ -86,14 +89,13 @@ class ResultStore {
   // Rare-event estimates (sasmc estimate, issue 18): per point (a sample of the store) its stage of
   // the estimator (subset level, cross-entropy iteration; 0 for plain Monte Carlo), its importance
   // weight (1 but for cross-entropy) and its performance y (failure: y >= 1); in a table of their own
-  // (estimate_points), written with the points' batch. And the estimate itself, as a JSON text
+  // (estimate_points), written with the points' batch (write_batch). And the estimate itself, as a JSON text
   // (meta key "estimate"). Tables are created on first use, so sweep stores are unchanged.
   struct EstimatePoint {
     long sample = 0;
     int stage = 0;
     double weight = 1.0, y = 0.0;
   };
-  void write_estimate_points(const std::vector<EstimatePoint>& points);
   std::vector<EstimatePoint> estimate_points() const;  // by sample
   void set_meta(const std::string& key, const std::string& value);
   std::string meta(const std::string& key) const;      // "" when absent
