@@ -9,6 +9,8 @@
 #include <nlopt.hpp>
 #include <toml++/toml.h>
 
+#include "sasmc/scenarios/toml_write.hpp"
+
 #include "sasmc/core/random.hpp"
 
 namespace sasmc::checks {
@@ -235,7 +237,7 @@ std::string worst_case_toml(const std::string& original_path, const FalsifyPoint
   root.insert_or_assign("controller", ctrl);
   std::ostringstream out;
   out << "# Written by sasmc falsify: the worst case found (see [scenario].description).\n";
-  out << toml::toml_formatter(root) << "\n";
+  out << write_toml(root) << "\n";
   return out.str();
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "sasmc/scenarios/toml_write.hpp"
 #include "scenario_tree.hpp"
 
 namespace sasmc {
@@ -378,7 +379,7 @@ std::string ScenarioTree::text_with(const std::vector<const KeyTarget*>& targets
     cur->insert_or_assign(segs.back().name, v);
   }
   std::ostringstream os;
-  os << toml::toml_formatter(tree) << "\n" << appended;
+  os << write_toml(tree) << "\n" << appended;
   const std::string text = os.str();
   try {
     (void)parse_scenario(text, impl_->path);

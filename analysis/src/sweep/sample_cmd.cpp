@@ -27,7 +27,7 @@ int sample_command(const SampleCommandOptions& o, std::ostream& out) {
                      "a sample of " + o.db + " (it holds " + std::to_string(rows.size()) + " of the sweep's " +
                          std::to_string(info.n_samples) + " samples, indices " + range + ")");
   }
-  const Sweep s = parse_sweep(info.sweep_text, o.db + " (its sweep file)", StoredBase{info.base_path, info.base_text});
+  const Sweep s = parse_sweep(info.sweep_text, "the sweep file kept in " + o.db, StoredBase{info.base_path, info.base_text});
   const std::string text = sample_scenario_text(s, o.index, it->params);
   std::error_code ec;
   if (!o.force && std::filesystem::exists(o.out, ec))
