@@ -79,21 +79,6 @@ std::string quote_key(const std::string& k) {
   return plain ? k : "\"" + k + "\"";
 }
 
-std::size_t levenshtein(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // "PATH:LINE: key" -> "key" (the parser's located field, without the file it parsed).
 std::string strip_location(const std::string& field, const std::string& path) {
   if (field.compare(0, path.size() + 1, path + ":") != 0) return field;
@@ -111,6 +96,21 @@ toml::table* child_table(toml::table& t, const std::string& name) {
 }
 
 }  // namespace
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
 
 struct ScenarioTree::Impl {
   std::string path;
@@ -134,7 +134,7 @@ struct ScenarioTree::Impl {
 
   std::string nearest(const std::string& wanted, const std::vector<std::string>& all) const {
     std::vector<std::pair<std::size_t, std::string>> d;
-    for (const auto& a : all) d.emplace_back(levenshtein(wanted, a), a);
+    for (const auto& a : all) d.emplace_back(edit_distance(wanted, a), a);
     std::stable_sort(d.begin(), d.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     std::string out;
     for (std::size_t k = 0; k < std::min<std::size_t>(4, d.size()); ++k) out += (k ? ", " : "") + d[k].second;

@@ -30,6 +30,7 @@
 #include "sasmc/analysis/summary.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/scenarios/key_path.hpp"
 
 #ifndef SASMC_VERSION
 #define SASMC_VERSION "unknown"
@@ -54,28 +55,12 @@ void stop_on_sigint() {
   sigaction(SIGINT, &sa, nullptr);
 }
 
-// Levenshtein distance, for "did you mean" (issue 15, item 7).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // The candidate nearest to word, if it is near enough to be a typo of it; else "".
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
+    const std::size_t d = sasmc::edit_distance(word, c);  // scenarios/key_path.hpp
     if (d < best_d) best_d = d, best = c;
   }
   return best;

@@ -60,4 +60,26 @@ ParameterGroups group_by(const SweepTable& t, const std::string& parameter, int 
   return g;
 }
 
+std::vector<double> group_values(const SweepTable& t, const ParameterGroups& g, const std::string& controller,
+                                 const std::string& metric, std::size_t k) {
+  std::vector<double> v;
+  if (t.values.count(controller) && t.values.at(controller).count(metric))
+    for (const auto& [i, x] : t.values.at(controller).at(metric))
+      if (const auto it = g.group_of.find(i); it != g.group_of.end() && it->second == k) v.push_back(x);
+  return v;
+}
+
+std::map<std::string, std::vector<GroupRuns>> runs_per_group(const std::string& db, const ParameterGroups& g) {
+  std::map<std::string, std::vector<GroupRuns>> out;
+  for (const auto& r : ResultStore::open(db).results()) {
+    const auto it = g.group_of.find(r.sample);
+    if (it == g.group_of.end()) continue;
+    auto& v = out[r.controller];
+    v.resize(g.labels.size());
+    ++v[it->second].runs;
+    v[it->second].diverged += r.status == "diverged";
+  }
+  return out;
+}
+
 }  // namespace sasmc

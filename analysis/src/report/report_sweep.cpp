@@ -542,8 +542,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // Sensitivity along a parameter (--by, issue 18, item 5).
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
-    std::map<std::string, std::map<long, std::string>> status_of;
-    for (const auto& r : ResultStore::open(stores.front()).results()) status_of[r.controller][r.sample] = r.status;
+    const auto per_group = runs_per_group(stores.front(), gr);
     page.heading("Along " + o.by);
     page.paragraph("Each metric's median per " + std::string(gr.binned ? "bin (of equal counts)" : "value") + " of " +
                    html_escape(o.by) + ", with its bootstrap " + g4(100 * o.level) +
@@ -578,22 +577,15 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     for (const auto& m : metrics)
       along("by_" + stem(o.by) + "_" + stem(m), m + " against " + o.by, "median " + m + " [" + metric_unit(m) + "]",
             [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
-              std::vector<double> v;
-              if (t.values.count(c) && t.values.at(c).count(m))
-                for (const auto& [i, x] : t.values.at(c).at(m))
-                  if (gr.group_of.count(i) && gr.group_of.at(i) == k) v.push_back(x);
+              const std::vector<double> v = group_values(t, gr, c, m, k);
               if (v.empty()) return {nan, nan, nan};
               const auto sm = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
               return {sm.p50, sm.median_ci.lo, sm.median_ci.hi};
             });
     along("by_" + stem(o.by) + "_diverged", "Diverged runs against " + o.by, "share diverged [-]",
           [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
-            std::size_t n = 0, d = 0;
-            for (const auto& [i, st] : status_of[c])
-              if (gr.group_of.count(i) && gr.group_of.at(i) == k) {
-                ++n;
-                d += st == "diverged";
-              }
+            const GroupRuns gn = per_group.count(c) ? per_group.at(c)[k] : GroupRuns{};
+            const std::size_t n = gn.runs, d = gn.diverged;
             if (n == 0) return {nan, nan, nan};
             const auto iv = stats::clopper_pearson(d, n, o.level);
             return {static_cast<double>(d) / static_cast<double>(n), iv.lo, iv.hi};

@@ -97,21 +97,13 @@ int summary_command(const std::string& db, const SummaryOptions& o, std::ostream
     std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6s %11s %25s %22s\n", "controller", "metric [unit]", o.by.c_str(), "n",
                   "median", "interval", "diverged");
     out << line;
-    std::map<std::string, std::map<long, std::string>> status_of;  // controller -> sample -> status
-    for (const auto& r : ResultStore::open(db).results()) status_of[r.controller][r.sample] = r.status;
+    const auto per_group = runs_per_group(db, gr);
     for (const auto& c : t.info.controllers) {
       for (const auto& m : o.metrics) {
         for (std::size_t k = 0; k < gr.labels.size(); ++k) {
-          std::vector<double> v;
-          if (t.values.count(c) && t.values.at(c).count(m))
-            for (const auto& [i, x] : t.values.at(c).at(m))
-              if (gr.group_of.count(i) && gr.group_of.at(i) == k) v.push_back(x);
-          std::size_t n = 0, div = 0;
-          for (const auto& [i, st] : status_of[c])
-            if (gr.group_of.count(i) && gr.group_of.at(i) == k) {
-              ++n;
-              div += st == "diverged";
-            }
+          const std::vector<double> v = group_values(t, gr, c, m, k);
+          const GroupRuns gn = per_group.count(c) ? per_group.at(c)[k] : GroupRuns{};
+          const std::size_t n = gn.runs, div = gn.diverged;
           const auto ci = stats::clopper_pearson(div, n, o.level);
           char dv[48], iv[64], med[24];
           std::snprintf(dv, sizeof dv, "%zu/%zu [%.3f, %.3f]", div, n, ci.lo, ci.hi);

@@ -1,6 +1,7 @@
 // sasmc estimate (estimate.hpp): plain Monte Carlo with sequential stopping, subset simulation
 // (Au & Beck 2001, modified Metropolis) and cross-entropy importance sampling, over the points of a
 // sweep's parameter space, each point stored in a results store.
+#include "short_number.hpp"
 #include "sasmc/analysis/estimate.hpp"
 
 #include <algorithm>
@@ -35,12 +36,6 @@ double Phi_inv(double u) {
   return boost::math::quantile(n01, std::clamp(u, kUMin, kUMax));
 }
 double log_phi(double z) { return -0.5 * z * z - 0.9189385332046727; }  // ln N(z; 0, 1)
-
-std::string short_value(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 const char* method_name(EstimateMethod m) {
   switch (m) {

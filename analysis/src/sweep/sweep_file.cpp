@@ -14,6 +14,7 @@
 #include <boost/random/sobol.hpp>
 #include <toml++/toml.h>
 
+#include "short_number.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -97,13 +98,6 @@ Distribution parse_distribution(const Located& L, const toml::node& n, const std
     throw L.error(line_of(n), key, show(n),
                   "one of fixed, uniform, normal, truncated_normal, log_uniform, choice, grid, integer_uniform");
   return m.at(s->get());
-}
-
-// A threshold as a person writes it (6 significant digits), for the failure conditions' text.
-std::string short_value(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
 }
 
 // Whether every value of p's distribution is an integer.

@@ -22,4 +22,14 @@ struct ParameterGroups {
 // InputError naming the store's parameters when `parameter` is none of them, or bins < 2.
 ParameterGroups group_by(const SweepTable& t, const std::string& parameter, int bins = 5);
 
+// The values of `metric` of `controller`'s runs that ran to the end, in group k.
+std::vector<double> group_values(const SweepTable& t, const ParameterGroups& g, const std::string& controller,
+                                 const std::string& metric, std::size_t k);
+
+// Per controller and group: the runs, and those that diverged (the store's every row, whatever its status).
+struct GroupRuns {
+  std::size_t runs = 0, diverged = 0;
+};
+std::map<std::string, std::vector<GroupRuns>> runs_per_group(const std::string& db, const ParameterGroups& g);
+
 }  // namespace sasmc

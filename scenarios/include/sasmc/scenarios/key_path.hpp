@@ -46,6 +46,9 @@ class KeyValueError : public InputError {
   std::size_t target_;
 };
 
+// Levenshtein distance of two strings (the nearest key paths; the command line's "did you mean").
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
 class ScenarioTree {
  public:
   // The scenario's text, parsed as parse_scenario() does (same errors). With `controllers`, only the
