@@ -50,7 +50,7 @@
 #include "sasmc/core/scara.hpp"
 #include "sasmc/core/trajectory.hpp"
 #include "sasmc/core/dfki_presets.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"

@@ -1,8 +1,10 @@
-add_library(sasmc_scenarios src/paper_sim.cpp src/scenario_toml.cpp src/key_path.cpp src/toml_text.cpp src/toml_write.cpp)
+add_library(sasmc_scenarios src/paper_sim.cpp src/dfki_params.cpp src/scenario_toml.cpp src/key_path.cpp src/toml_text.cpp src/toml_write.cpp)
 add_library(sasmc::scenarios ALIAS sasmc_scenarios)
 target_include_directories(sasmc_scenarios PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(sasmc_scenarios PUBLIC sasmc::core PRIVATE sasmc::warnings)
+# yaml-cpp: the DFKI arm's parameter file (robot.parameters of a scenario, dfki_params.hpp).
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(sasmc_scenarios PUBLIC sasmc::core PRIVATE yaml-cpp sasmc::warnings)
 
 # The TOML files (scenarios, sweeps, column maps, falsify's output) are read with toml++ 3, through
 # sasmc::toml: by default Debian's shared libtomlplusplus; SASMC_TOML_HEADER_ONLY compiles toml++

@@ -14,7 +14,7 @@
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/inertia_bounds.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 
 namespace sasmc {
 namespace {

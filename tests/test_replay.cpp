@@ -6,7 +6,7 @@
 #include "source_dir.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/presets.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/log_indices.hpp"
 #include "sasmc/hw_replay/log_trajectory.hpp"
 #include "sasmc/hw_replay/replay.hpp"

@@ -12,7 +12,7 @@
 #include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/hw_replay/column_map_toml.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/quantiles.hpp"
 #include "sasmc/hw_replay/resim.hpp"
 #include "sasmc/hw_replay/residual.hpp"

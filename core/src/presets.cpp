@@ -1,6 +1,9 @@
 #include "sasmc/core/presets.hpp"
 
+#include "sasmc/core/dfki_presets.hpp"
+
 #include <array>
+#include <cmath>
 #include <optional>
 
 namespace sasmc {
@@ -96,6 +99,39 @@ ControllerParams<Scara2> scara_preset(std::string_view name, GainSet set, const 
   p.adaptation.beta_max[0] = design.m_p_max_box;
   const Scara2 nominal;  // β_R known: p_a1, p_a2, p_a3 of (45)
   p.beta_nominal << nominal.p_a1, nominal.p_a2, nominal.p_a3, design.m_p_hat0;
+  p.validate();
+  return p;
+}
+
+ControllerParams<DfkiArm> dfki_preset(std::string_view name, const DfkiArm& nominal, const DfkiDesign& design) {
+  const PresetRow* row = nullptr;
+  for (const auto& r : table())
+    if (name == r.name) row = &r;
+  if (!row) {
+    std::string all;
+    for (const auto& n : preset_names()) all += (all.empty() ? "" : ", ") + n;
+    throw InputError("preset", "\"" + std::string(name) + "\"", "one of " + all);
+  }
+  require_nonnegative("h_f", design.h_f);
+  if (!(std::isfinite(design.nominal_error) && design.nominal_error > -0.5 && design.nominal_error < 0.5))
+    throw InputError("nominal_error", format_value(design.nominal_error),
+                     "a number in (-0.5, 0.5): beta_hat_E(0) = (1 + nominal_error) beta_E inside the box [0.5, 1.5] beta_E");
+  ControllerParams<DfkiArm> p = dfki_sasmc1(nominal, design.nominal_error);
+  p.name = row->name;
+  p.compensator = CompensatorParams<2, 2>::pi_form(design.k_i, design.k_p);
+  const Gains& base = *table()[0].sim;  // SASMC I of 6-4
+  const Gains& g = *row->sim;
+  const Vec<2> K = p.K_xi.diagonal();
+  p.K_xi = Vec<2>(K[0] * g.K_xi[0] / base.K_xi[0], K[1] * g.K_xi[1] / base.K_xi[1]).asDiagonal();
+  p.robust.kind = row->robust;
+  p.robust.h_f = design.h_f;
+  p.robust.phi.phi0 *= g.phi / base.phi;
+  p.robust.epsilon = epsilon_ideal;
+  const Vec<2> K_new = p.K_xi.diagonal();
+  p.robust.K_tau_s = Vec<2>(K_new[0] * g.K_tau_s[0] / g.K_xi[0], K_new[1] * g.K_tau_s[1] / g.K_xi[1]).asDiagonal();
+  p.robust.epsilon1 = epsilon1;
+  p.robust.epsilon2 = epsilon2;
+  p.adaptation.kind = row->adaptation;
   p.validate();
   return p;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <filesystem>
 #include <sstream>
 #include <limits>
 #include <stdexcept>
@@ -378,6 +379,13 @@ std::string ScenarioTree::text_with(const std::vector<const KeyTarget*>& targets
     for (std::size_t k = 0; k + 1 < segs.size(); ++k) cur = child_table(*cur, segs[k].name);
     cur->insert_or_assign(segs.back().name, v);
   }
+  // The text stands alone wherever it is written: a file the base names relative to its own folder
+  // (robot.parameters) is named by its absolute path.
+  if (auto* robot = tree["robot"].as_table())
+    if (auto* file = (*robot)["parameters"].as_string(); file && !std::filesystem::path(file->get()).is_absolute()) {
+      const std::filesystem::path base = std::filesystem::absolute(impl_->path).parent_path();
+      file->get() = (base / file->get()).lexically_normal().string();
+    }
   std::ostringstream os;
   os << write_toml(tree) << "\n" << appended;
   const std::string text = os.str();

@@ -36,6 +36,9 @@ bool reference_needs_stages(const PlantEffects<2>& fx, const SimOptions& o) {
 }
 
 RunSetup make_setup(const Scenario& sc, std::shared_ptr<const PaperReference> shared) {
+  if (sc.model != "scara2")
+    throw InputError((sc.path.empty() ? std::string() : sc.path + ": ") + "robot.model", "\"" + sc.model + "\"",
+                     "\"scara2\" for this command (a DFKI scenario runs with sasmc run and sasmc sweep)");
   RunSetup s;
   s.name = sc.name;
   s.design = sc.design;
@@ -56,6 +59,28 @@ RunSetup make_setup(const Scenario& sc, std::shared_ptr<const PaperReference> sh
   else if (stages) s.trajectory.table = paper_reference(s.options, true);
   for (const auto& c : sc.controllers) s.cases.push_back({c.name, c.params});
   return s;
+}
+
+DfkiRunSetup make_dfki_setup(const Scenario& sc) {
+  if (sc.model != "dfki") throw InputError("robot.model", "\"" + sc.model + "\"", "\"dfki\" (make_dfki_setup)");
+  DfkiRunSetup s;
+  s.name = sc.name;
+  s.true_payload = sc.payload;
+  s.plant.model = DfkiArm::from_physical(sc.dfki.with_tip_payload(sc.payload));
+  s.plant.effects = sc.effects;
+  s.hanging = sc.trajectory == "hanging";
+  const Desired<2> d0 = s.hanging ? DfkiHanging{}(0.0) : DfkiSwing{}(0.0);
+  s.q0 = d0.q_d + sc.e0;
+  s.q0_dot = d0.q_d_dot + sc.e0_dot;
+  s.options = sc.sim;
+  for (const auto& c : sc.controllers) s.cases.push_back({c.name, c.dfki_params});
+  return s;
+}
+
+DfkiRun run_dfki_case(const DfkiRunSetup& setup, const DfkiRunCase& c, const SimOptions& opt) {
+  const Controller<DfkiArm> ctrl(c.controller);
+  return setup.hanging ? simulate(setup.plant, ctrl, DfkiHanging{}, setup.q0, setup.q0_dot, opt)
+                       : simulate(setup.plant, ctrl, DfkiSwing{}, setup.q0, setup.q0_dot, opt);
 }
 
 }  // namespace sasmc

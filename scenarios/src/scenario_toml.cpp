@@ -23,8 +23,10 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 #include "scenario_tree.hpp"
 #include "toml_text.hpp"
@@ -568,14 +570,42 @@ class Parser {
 
   void parse_robot(const toml::table& root, Scenario& s) {
     const Table t = table(root, "robot");
-    check_keys(t, {"model", "payload"});
-    if (choice(t, "model", {"scara2"}) >= 0) s.model = "scara2";
+    check_keys(t, {"model", "payload", "parameters"});
+    if (choice(t, "model", {"scara2", "dfki"}) == 1) s.model = "dfki";
     real(t, "payload", s.payload, Bound::nonnegative, "kg");
+    if (s.model != "dfki") {
+      forbid(t, "parameters", "only with robot.model = \"dfki\" (the SCARA's parameters are those of (45))");
+      return;
+    }
+    std::string file;
+    if (!string(t, "parameters", file, true))
+      missing(t, "parameters", "the DFKI arm's parameter file (upstream's model_parameters.yml), relative to this file's folder");
+    namespace fs = std::filesystem;
+    const fs::path p(file);
+    s.robot_parameters = (p.is_absolute() || path_.empty() ? p : fs::path(path_).parent_path() / p).lexically_normal().string();
+    const int line = line_of(*t.get("parameters"));
+    if (!fs::is_regular_file(s.robot_parameters))
+      fail(line, t.sub("parameters"), quote(file), "a readable DFKI parameter file (" + s.robot_parameters + " does not exist)");
+    s.dfki = load_dfki_parameters(s.robot_parameters);  // its errors name that file and line
   }
 
   void parse_design(const toml::table& root, Scenario& s) {
     const Table t = table(root, "design");
-    check_keys(t, {"h_f", "m_p_hat0", "m_p_min", "m_p_max", "beta_max", "k_i", "k_p"});
+    check_keys(t, {"h_f", "m_p_hat0", "m_p_min", "m_p_max", "beta_max", "k_i", "k_p", "nominal_error"});
+    if (s.model == "dfki") {
+      const std::string why = "only with robot.model = \"scara2\" (the DFKI presets take beta_hat_E(0), the box and "
+                              "beta_max from the parameter file and design.nominal_error; dfki_presets.hpp)";
+      for (const auto k : {"m_p_hat0", "m_p_min", "m_p_max", "beta_max"}) forbid(t, k, why);
+      auto& d = s.dfki_design;
+      real(t, "h_f", d.h_f, Bound::nonnegative, "N·m");
+      if (real(t, "nominal_error", d.nominal_error, Bound::finite) && !(d.nominal_error > -0.5 && d.nominal_error < 0.5))
+        fail(line_of(*t.get("nominal_error")), t.sub("nominal_error"), fmt(*t.get("nominal_error")),
+             "a number in (-0.5, 0.5): beta_hat_E(0) = (1 + nominal_error) beta_E, inside the box [0.5, 1.5] beta_E");
+      real(t, "k_i", d.k_i, Bound::positive);
+      real(t, "k_p", d.k_p, Bound::positive);
+      return;
+    }
+    forbid(t, "nominal_error", "only with robot.model = \"dfki\" (for scara2: design.m_p_hat0)");
     auto& d = s.design;
     real(t, "h_f", d.h_f, Bound::nonnegative, "N·m");
     real(t, "m_p_hat0", d.m_p_hat0, Bound::finite, "kg");
@@ -599,6 +629,8 @@ class Parser {
     const Table t = table(root, "payload_step");
     check_keys(t, {"time", "payload"});
     if (!t.present()) return;
+    if (s.model == "dfki")
+      fail(t.line, "payload_step", "(a table)", "no [payload_step] with robot.model = \"dfki\" (a step of the tip payload is not modelled)");
     PayloadStep p;
     required_real(t, "time", p.time, Bound::nonnegative, "s");
     required_real(t, "payload", p.payload, Bound::nonnegative, "kg");
@@ -608,6 +640,11 @@ class Parser {
   void parse_trajectory(const toml::table& root, Scenario& s) {
     const Table t = table(root, "trajectory");
     check_keys(t, {"kind"});
+    if (s.model == "dfki") {
+      s.trajectory = "swing";
+      if (choice(t, "kind", {"swing", "hanging"}) == 1) s.trajectory = "hanging";
+      return;
+    }
     if (choice(t, "kind", {"paper"}) >= 0) s.trajectory = "paper";
   }
 
@@ -856,13 +893,30 @@ class Parser {
     if (!string(t, "name", c.name, true)) c.name = c.preset;
     if (choice(t, "gains", {"simulation", "experiment"}) == 1) c.gains = GainSet::experiment;
 
-    try {
-      c.params = scara_preset(c.preset, c.gains, s.design);
-    } catch (const InputError& e) {
-      map_controller_error(e, t, c);
+    if (s.model == "dfki") {
+      if (c.gains == GainSet::experiment)
+        fail(line_of(*t.get("gains")), t.sub("gains"), "\"experiment\"",
+             "\"simulation\": the DFKI presets have one gain set (dfki_presets.hpp)");
+      try {
+        c.dfki_params = dfki_preset(c.preset, DfkiArm::from_physical(s.dfki), s.dfki_design);
+      } catch (const InputError& e) {
+        map_controller_error(e, t, c);
+      }
+      apply_overrides(t, s, c, c.dfki_params);
+    } else {
+      try {
+        c.params = scara_preset(c.preset, c.gains, s.design);
+      } catch (const InputError& e) {
+        map_controller_error(e, t, c);
+      }
+      apply_overrides(t, s, c, c.params);
     }
-    auto& p = c.params;
+    return c;
+  }
 
+  // The keys of a [[controller]] table after its preset: the law's kinds, then the gains they use.
+  template <typename Model>
+  void apply_overrides(const Table& t, const Scenario& s, ControllerSpec& c, ControllerParams<Model>& p) {
     // The kinds first: they decide which overrides apply.
     const int rk = choice(t, "robust", {"none", "ideal", "smoothing1", "smoothing2"});
     if (rk >= 0) p.robust.kind = static_cast<RobustKind>(rk);
@@ -870,6 +924,9 @@ class Parser {
     if (ak >= 0) p.adaptation.kind = static_cast<AdaptationKind>(ak);
     const RobustKind robust = p.robust.kind;
     const AdaptationKind adapt = p.adaptation.kind;
+    if (!std::is_same_v<Model, Scara2> && adapt == AdaptationKind::continuous_modification)
+      fail(line_of(*t.get("adaptation")), t.sub("adaptation"), "\"continuous_modification\"",
+           "\"none\", \"gradient\" or \"projection\": (42) is designed for robot.model = \"scara2\" only");
 
     const std::string robust_is = " (this controller has robust = " + quote(robust_name(robust)) + ")";
     const std::string adapt_is = " (this controller has adaptation = " + quote(adaptation_name(adapt)) + ")";
@@ -899,7 +956,8 @@ class Parser {
     real(t, "epsilon", p.robust.epsilon, Bound::positive, "N·m");
     real(t, "epsilon1", p.robust.epsilon1, Bound::positive);
     real(t, "epsilon2", p.robust.epsilon2, Bound::positive);
-    real(t, "Gamma", p.adaptation.Gamma(0, 0), Bound::positive);
+    if (double g = p.adaptation.Gamma(0, 0); real(t, "Gamma", g, Bound::positive))  // Γ = g I
+      p.adaptation.Gamma = decltype(p.adaptation.Gamma)::Identity() * g;
     real(t, "h_f", p.robust.h_f, Bound::nonnegative, "N·m");
     {
       Vec<2> z0;
@@ -914,13 +972,12 @@ class Parser {
         // The law is chosen explicitly here, so a preset without adaptation may take it too.
         if (p.adaptation.kind == AdaptationKind::none || p.adaptation.kind == AdaptationKind::continuous_modification)
           p.adaptation.kind = AdaptationKind::gradient;
-        use_continuous_modification(p, s.design, gamma_beta);
+        if constexpr (std::is_same_v<Model, Scara2>) use_continuous_modification(p, s.design, gamma_beta);
       }
       p.validate();
     } catch (const InputError& e) {
       map_controller_error(e, t, c);
     }
-    return c;
   }
 
   // A core error about a controller, rethrown under the key of the file that sets the value.
@@ -936,6 +993,7 @@ class Parser {
     if (f.rfind("beta_max[", 0) == 0 || f == "delta_beta" || f == "epsilon3" || f == "beta_a" || f == "Gamma_w")
       design_key("m_p_max");
     if (f == "beta_max") design_key("beta_max");
+    if (f == "nominal_error") design_key("nominal_error");
     if (f == "A_z" || f == "B_z" || f == "C_z" || f == "D_z") design_key("k_i");
     if (f == "h_f" && !t.has("h_f")) design_key("h_f");
     std::string k = f;

@@ -21,7 +21,7 @@
 
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/log_csv.hpp"
 #include "sasmc/hw_replay/replay.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"

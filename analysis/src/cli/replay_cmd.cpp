@@ -9,7 +9,7 @@
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/column_map_toml.hpp"
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/log_trajectory.hpp"
 #include "sasmc/hw_replay/log_indices.hpp"
 #include "sasmc/hw_replay/replay.hpp"

@@ -8,7 +8,10 @@
 #include <exception>
 #include <limits>
 #include <ostream>
+#include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
@@ -161,10 +164,79 @@ void write_run_logs(const std::string& path, const std::vector<NamedRun>& runs, 
 
 }  // namespace
 
-int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out_final) {
+namespace {
+
+// robot.model = "dfki": every controller's indices (one row per index), and --json; the time-series
+// outputs and --verify-convergence are the SCARA's (reproduce.hpp).
+int run_dfki_scenario(const std::string& path, const Scenario& sc, const OutputOptions& o, std::ostream& out_final) {
+  const std::pair<const char*, bool> scara_only[] = {{"--csv", !o.csv_dir.empty()}, {"--log", !o.log_path.empty()},
+                                                      {"--report", !o.report_dir.empty()},
+                                                      {"--verify-convergence", o.verify_convergence}};
+  for (const auto& [flag, given] : scara_only)
+    if (given)
+      throw InputError(flag, "given", "no " + std::string(flag) + " for " + path + " (robot.model = \"dfki\"): its runs print their indices, and --json writes them");
   std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
-  const RunSetup s = make_setup(load_scenario(path));
+  const std::vector<FlatRun> runs = run_flat(sc);
+  const SimOptions& opt = sc.sim;
+  out << "sasmc run " << path << ": " << sc.name << "\n  DFKI arm of " << sc.robot_parameters << ", tip payload "
+      << sc.payload << " kg, reference " << sc.trajectory << "\n  loop " << to_string(opt.mode) << ", dT = " << opt.dt
+      << " s, delay " << opt.delay << " sample(s), T_f = " << opt.T_f << " s, integrator " << to_string(opt.integrator.stepper);
+  if (opt.integrator.stepper == StepperKind::rk4) out << " x" << opt.integrator.substeps << " per sample";
+  out << "\n  controller h_f = " << sc.dfki_design.h_f << " N*m, beta_hat_E(0) = (1 + " << sc.dfki_design.nominal_error
+      << ") beta_E of the unloaded arm\n\n";
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "%-14s", "index");
+  out << cell;
+  for (const auto& r : runs) {
+    std::snprintf(cell, sizeof cell, " %14s", r.name.c_str());
+    out << cell;
+  }
+  out << "\n";
+  std::snprintf(cell, sizeof cell, "%-14s", "status");
+  out << cell;
+  for (const auto& r : runs) {
+    std::snprintf(cell, sizeof cell, " %14s", to_string(r.status));
+    out << cell;
+  }
+  out << "\n";
+  for (std::size_t k = 0; !runs.empty() && k < runs.front().indices.size(); ++k) {
+    std::snprintf(cell, sizeof cell, "%-14s", runs.front().indices[k].first.c_str());
+    out << cell;
+    for (const auto& r : runs) {
+      std::snprintf(cell, sizeof cell, " %14.6e", r.indices[k].second);
+      out << cell;
+    }
+    out << "\n";
+  }
+  for (const auto& r : runs)
+    if (r.status != RunStatus::ok) out << "  " << r.name << ": " << to_string(r.status) << " at t = " << r.t_end << " s (" << r.reason << ")\n";
+  if (!o.json_path.empty()) {
+    using nlohmann::json;
+    json j = json::object();
+    for (const auto& r : runs) {
+      json c = {{"status", to_string(r.status)}, {"t_end", r.t_end}};
+      for (const auto& [k, v] : r.indices) c[k] = std::isfinite(v) ? json(v) : json(nullptr);
+      j[r.name] = c;
+    }
+    std::ofstream f(o.json_path);
+    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file path");
+    f << j.dump(2) << "\n";
+    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a file that can be written completely");
+  }
+  print_wall(out, t0);
+  out_final << out.str();
+  return 0;
+}
+
+}  // namespace
+
+int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostream& out_final) {
+  const Scenario sc = load_scenario(path);
+  if (sc.model == "dfki") return run_dfki_scenario(path, sc, o, out_final);
+  std::ostringstream out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunSetup s = make_setup(sc);
   SimOptions opt = s.options;
   opt.record = !o.csv_dir.empty() || !o.log_path.empty() || !o.report_dir.empty();
   const auto runs = run_all(s, opt);

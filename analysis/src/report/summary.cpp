@@ -31,6 +31,12 @@ void check_metrics(const SweepTable& t, const std::vector<std::string>& metrics,
     }
 }
 
+bool has_metric(const SweepTable& t, const std::string& m) {
+  for (const auto& [c, mm] : t.values)
+    if (mm.count(m)) return true;
+  return false;
+}
+
 std::string g(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
@@ -60,12 +66,11 @@ ChatterThresholds chatter_thresholds(const SweepTable& t, const SummaryOptions& 
   }
   try {
     if (t.info.base_text.empty()) throw InputError("base scenario", "(not in the store)", "a store written by this sasmc");
-    const RunSetup setup = make_setup(parse_scenario(t.info.base_text, t.info.base_path));
-    for (const auto& rc : setup.cases) {
-      if (std::find(t.info.controllers.begin(), t.info.controllers.end(), rc.name) == t.info.controllers.end()) continue;
-      const auto run = run_case(setup, rc, setup.options);
-      const double ldu = run.indices.Ldu.maxCoeff();
-      if (run.status == RunStatus::ok && std::isfinite(ldu) && ldu > 0.0) r.per_controller[rc.name] = 5.0 * ldu;
+    for (const FlatRun& run : run_flat(parse_scenario(t.info.base_text, t.info.base_path), t.info.controllers)) {
+      double ldu = -1.0;
+      for (const auto& [k, v] : run.indices)
+        if (k.rfind("Ldu[", 0) == 0) ldu = std::max(ldu, v);
+      if (run.status == RunStatus::ok && std::isfinite(ldu) && ldu > 0.0) r.per_controller[run.name] = 5.0 * ldu;
     }
     r.how = "5 x the nominal run's (the base scenario, per controller)";
   } catch (const std::exception& e) {
@@ -79,10 +84,17 @@ ChatterThresholds chatter_thresholds(const SweepTable& t, const SummaryOptions& 
 
 }  // namespace
 
-int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out) {
-  if (o.chatter_threshold < 0.0 || !std::isfinite(o.chatter_threshold) || (o.chatter_threshold == 0.0 && o.chatter_given))
-    throw InputError("--chatter-threshold", format_value(o.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the nominal run's)");
+int summary_command(const std::string& db, const SummaryOptions& given, std::ostream& out) {
+  if (given.chatter_threshold < 0.0 || !std::isfinite(given.chatter_threshold) || (given.chatter_threshold == 0.0 && given.chatter_given))
+    throw InputError("--chatter-threshold", format_value(given.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the nominal run's)");
   const SweepTable t = load_sweep_table(db);
+  SummaryOptions o = given;
+  // The default list names the SCARA's estimate; a DFKI store has six of its own (flatten, reproduce.hpp).
+  if (o.metrics == SummaryOptions{}.metrics && !has_metric(t, "mp_hat_final") && has_metric(t, "a_hat_final")) {
+    o.metrics.pop_back();
+    for (const auto& k : index_names("dfki"))
+      if (k.find("_hat_final") != std::string::npos) o.metrics.push_back(k);
+  }
   check_metrics(t, o.metrics, db);
   char line[512];
   out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "

@@ -2,8 +2,11 @@
 // parallel, the convergence verification.
 #include "sasmc/analysis/reproduce.hpp"
 
+#include <array>
 #include <cctype>
+#include <algorithm>
 #include <exception>
+#include <functional>
 #include <optional>
 #include <span>
 
@@ -22,7 +25,10 @@
 
 namespace sasmc {
 
-std::vector<std::pair<std::string, double>> flatten(const ScaraIndices& x) {
+namespace {
+// The indices every model has (metrics.hpp), with `beta_hat` naming β̂_E(T_f)'s entries.
+template <int KE>
+std::vector<std::pair<std::string, double>> flatten_indices(const Indices<2, KE>& x, const std::array<const char*, KE>& beta_hat) {
   std::vector<std::pair<std::string, double>> v;
   v.emplace_back("L2_e", x.L2_e);
   auto per_joint = [&](const char* key, const Vec<2>& a) {
@@ -33,9 +39,29 @@ std::vector<std::pair<std::string, double>> flatten(const ScaraIndices& x) {
   per_joint("Lef", x.Lef);
   per_joint("Lu", x.Lu);
   per_joint("Ldu", x.Ldu);
-  v.emplace_back("mp_hat_final", x.beta_hat_E_final[0]);
+  for (int j = 0; j < KE; ++j) v.emplace_back(beta_hat[static_cast<std::size_t>(j)], x.beta_hat_E_final[j]);
   v.emplace_back("xi_max", x.xi_max);
   return v;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, double>> flatten(const ScaraIndices& x) { return flatten_indices<1>(x, {"mp_hat_final"}); }
+
+std::vector<std::pair<std::string, double>> flatten(const Indices<2, DfkiArm::kE>& x) {
+  return flatten_indices<DfkiArm::kE>(
+      x, {"a_hat_final", "b_hat_final", "d_hat_final", "p3_hat_final", "g1_hat_final", "g2_hat_final"});
+}
+
+const std::vector<std::string>& index_names(const std::string& model) {
+  auto names = [](const auto& flat) {
+    std::vector<std::string> v;
+    for (const auto& [k, x] : flat) v.push_back(k);
+    return v;
+  };
+  static const std::vector<std::string> scara = names(flatten(ScaraIndices::nan()));
+  static const std::vector<std::string> dfki = names(flatten(Indices<2, DfkiArm::kE>::nan()));
+  if (model == "dfki") return dfki;
+  return scara;
 }
 
 double relative_difference(double a, double b) {
@@ -70,6 +96,48 @@ std::vector<NamedRun> run_all(const RunSetup& setup, const SimOptions& opt) {
   for (std::size_t i = 0; i < setup.cases.size(); ++i) {
     if (err[i]) std::rethrow_exception(err[i]);  // the first case's error, as a sequential loop
     runs.emplace_back(setup.cases[i].name, std::move(*got[i]));
+  }
+  return runs;
+}
+
+std::vector<FlatRun> run_flat(const Scenario& sc, const std::vector<std::string>& controllers) {
+  auto wanted = [&](const std::string& name) {
+    return controllers.empty() || std::find(controllers.begin(), controllers.end(), name) != controllers.end();
+  };
+  auto flat = [](const std::string& name, const auto& run) {
+    FlatRun f;
+    f.name = name;
+    f.status = run.status;
+    f.t_end = run.t_end;
+    f.reason = run.reason;
+    f.indices = flatten(run.indices);
+    return f;
+  };
+  std::vector<std::function<FlatRun()>> jobs;
+  std::optional<RunSetup> scara;
+  std::optional<DfkiRunSetup> dfki;
+  if (sc.model == "dfki") {
+    dfki = make_dfki_setup(sc);
+    for (const auto& c : dfki->cases)
+      if (wanted(c.name)) jobs.push_back([&, c] { return flat(c.name, run_dfki_case(*dfki, c, dfki->options)); });
+  } else {
+    scara = make_setup(sc);
+    for (const auto& c : scara->cases)
+      if (wanted(c.name)) jobs.push_back([&, c] { return flat(c.name, run_case(*scara, c, scara->options)); });
+  }
+  std::vector<std::optional<FlatRun>> got(jobs.size());
+  std::vector<std::exception_ptr> err(jobs.size());
+  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+    try {
+      got[i] = jobs[i]();
+    } catch (...) {
+      err[i] = std::current_exception();
+    }
+  });
+  std::vector<FlatRun> runs;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (err[i]) std::rethrow_exception(err[i]);
+    runs.push_back(std::move(*got[i]));
   }
   return runs;
 }

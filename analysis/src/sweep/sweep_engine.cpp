@@ -62,18 +62,19 @@ void mark_limits(const Sweep& s, ResultRow& r) {
   r.reason = "above its limit: " + why;
 }
 
-ResultRow failed_row(long i, const std::string& controller, const std::string& why) {
+ResultRow failed_row(const Sweep& s, long i, const std::string& controller, const std::string& why) {
   ResultRow r;
   r.sample = i;
   r.controller = controller;
   r.status = "failed";
   r.t_end = 0.0;
   r.reason = why;
-  for (const auto& [k, v] : flatten(ScaraIndices::nan())) r.metrics.emplace_back(k, v);
+  for (const auto& k : index_names(s.base.model)) r.metrics.emplace_back(k, std::numeric_limits<double>::quiet_NaN());
   return r;
 }
 
-ResultRow row_of(const Sweep& s, long i, const std::string& controller, const ScaraRun& run) {
+template <int KE>
+ResultRow row_of(const Sweep& s, long i, const std::string& controller, const RunResult<2, 2, KE>& run) {
   ResultRow r;
   r.sample = i;
   r.controller = controller;
@@ -118,7 +119,7 @@ void run_checked(const Sweep& s, const RunSetup& setup, long i, SampleOutcome& o
       add_check_metrics(cc, s.checks, r.metrics);
       out.results.push_back(std::move(r));
     } catch (const std::exception& e) {
-      out.results.push_back(failed_row(i, c.name, e.what()));
+      out.results.push_back(failed_row(s, i, c.name, e.what()));
     }
   }
 }
@@ -128,8 +129,36 @@ void run_checked(const Sweep& s, const RunSetup& setup, long i, SampleOutcome& o
 // (run_case). A run's row does not depend on W or on the other samples of the chunk: each lane's
 // bits are its own (sasmc/core/lanes.hpp), and which path a run takes depends on that run alone.
 // `values` (count of them): the samples' parameter values instead of the design's (run_points).
+// robot.model = "dfki": every run through the generic loop (the lanes and the checks cover the SCARA).
+std::vector<SampleOutcome> run_chunk_dfki(const Sweep& s, const long* idx, int count, PathCount& pc,
+                                          const std::vector<double>* values) {
+  std::vector<SampleOutcome> out(static_cast<std::size_t>(count));
+  for (int j = 0; j < count; ++j) {
+    auto& o = out[static_cast<std::size_t>(j)];
+    o.sample.index = idx[j];
+    o.sample.params = values ? values[j] : sample_point(s, idx[j]);
+    std::optional<DfkiRunSetup> st;
+    try {
+      st = dfki_sample_setup(s, idx[j], o.sample.params);
+    } catch (const std::exception& e) {
+      for (const auto& name : s.controllers) o.results.push_back(failed_row(s, idx[j], name, std::string("inadmissible sample: ") + e.what()));
+      continue;
+    }
+    for (const auto& c : st->cases) {
+      pc.generic_because(idx[j], "robot.model = \"dfki\" (the lanes run the SCARA)");
+      try {
+        o.results.push_back(row_of(s, idx[j], c.name, run_dfki_case(*st, c, st->options)));
+      } catch (const std::exception& e) {
+        o.results.push_back(failed_row(s, idx[j], c.name, e.what()));
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count, int W, PathCount& pc,
                                      const std::vector<double>* values = nullptr) {
+  if (s.base.model == "dfki") return run_chunk_dfki(s, idx, count, pc, values);
   std::vector<SampleOutcome> out(static_cast<std::size_t>(count));
   std::vector<std::optional<RunSetup>> setups(static_cast<std::size_t>(count));
   for (int j = 0; j < count; ++j) {
@@ -139,7 +168,7 @@ std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count,
     try {
       setups[static_cast<std::size_t>(j)] = sample_setup(s, idx[j], o.sample.params);
     } catch (const std::exception& e) {
-      for (const auto& name : s.controllers) o.results.push_back(failed_row(idx[j], name, std::string("inadmissible sample: ") + e.what()));
+      for (const auto& name : s.controllers) o.results.push_back(failed_row(s, idx[j], name, std::string("inadmissible sample: ") + e.what()));
       continue;
     }
     if (!s.checks.empty()) {
@@ -172,7 +201,7 @@ std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count,
           lanes::validate(job, st->options);
           pend.push_back({j, job, lanes::batch_key(st->plant, c.controller, st->options)});
         } catch (const std::exception& e) {
-          slot = failed_row(idx[j], c.name, e.what());
+          slot = failed_row(s, idx[j], c.name, e.what());
           ++pc.lane;
         }
         continue;
@@ -181,7 +210,7 @@ std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count,
       try {
         slot = row_of(s, idx[j], c.name, run_case_generic(*st, c, st->options));  // `why` is known
       } catch (const std::exception& e) {
-        slot = failed_row(idx[j], c.name, e.what());
+        slot = failed_row(s, idx[j], c.name, e.what());
       }
     }
     // Batches of one key, up to W runs each, in sample order.
@@ -206,7 +235,7 @@ std::vector<SampleOutcome> run_chunk(const Sweep& s, const long* idx, int count,
       } catch (const std::exception& e) {
         for (std::size_t m : members) {
           const int j = pend[m].j;
-          out[static_cast<std::size_t>(j)].results[ci] = failed_row(idx[j], setups[static_cast<std::size_t>(j)]->cases[ci].name, e.what());
+          out[static_cast<std::size_t>(j)].results[ci] = failed_row(s, idx[j], setups[static_cast<std::size_t>(j)]->cases[ci].name, e.what());
         }
       }
       pc.lane += static_cast<long>(members.size());

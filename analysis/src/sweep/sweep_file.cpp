@@ -268,7 +268,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
   }
   // The reference on the base grid, once for every sample (issue 16); with the RK4 stage times, as
   // a swept rho adds a worst-case term.
-  s.reference = paper_reference(s.base.sim, s.base.sim.integrator.stepper == StepperKind::rk4);
+  if (s.base.model == "scara2") s.reference = paper_reference(s.base.sim, s.base.sim.integrator.stepper == StepperKind::rk4);
   if (const auto* d = t.get("design")) {
     static const std::map<std::string, Design> m = {{"random", Design::random}, {"lhs", Design::lhs},
                                                     {"sobol", Design::sobol}, {"grid", Design::grid}};
@@ -302,6 +302,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     for (const auto& bc : s.base.controllers) s.controllers.push_back(bc.name);
   }
   // Theorem checks (proofs_checks/): "all" or an array of names.
+  if (const auto* c = t.get("checks"); c && s.base.model != "scara2")
+    throw L.error(line_of(*c), "sweep.checks", show(*c),
+                  "no checks for robot.model = \"" + s.base.model + "\" (the sweep's theorem checks run on the SCARA; "
+                  "a DFKI log's checks: sasmc replay --mode monitor)");
   if (const auto* c = t.get("checks")) {
     std::string all;
     for (const auto& ci : checks::check_catalogue()) all += (all.empty() ? "" : ", ") + std::string(ci.name);
@@ -323,8 +327,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
   // Failure limits on the indices.
   if (const auto* lt = root.get("limits")) {
     if (!lt->is_table()) throw L.error(line_of(*lt), "limits", show(*lt), "a [limits] table of index = limit");
-    std::vector<std::string> names;
-    for (const auto& [k, v] : flatten(ScaraIndices::nan())) names.push_back(k);
+    const std::vector<std::string>& names = index_names(s.base.model);
     std::string all;
     for (const auto& k : names) all += (all.empty() ? "" : ", ") + k;
     for (const auto& [key, node] : *lt->as_table()) {
@@ -363,6 +366,10 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
       auto p = parse_parameter(L, *e.as_table(), i, line_of(e), *tree);
       for (const auto& q : s.parameters)
         if (q.name == p.name) throw L.error(p.line, "parameter[" + std::to_string(i) + "].name", "\"" + p.name + "\"", "each parameter once");
+      if (p.name == "m_p_hat0" && s.base.model != "scara2")
+        throw L.error(p.line, "parameter[" + std::to_string(i) + "].name", "\"m_p_hat0\"",
+                      "an alias of robot.model = \"scara2\" (the base is \"" + s.base.model +
+                          "\"; its initial estimate: design.nominal_error)");
       std::vector<std::string> keys;
       if (p.target)
         for (const auto& k : p.target->keys) keys.push_back(k + (p.target->element >= 0 ? "[" + std::to_string(p.target->element) + "]" : ""));
@@ -432,8 +439,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
   if (const auto* fa = root.get("failure")) {
     const auto* arr = fa->as_array();
     if (!arr) throw L.error(line_of(*fa), "failure", show(*fa), "[[failure]] tables");
-    std::vector<std::string> index_names;
-    for (const auto& [k, v] : flatten(ScaraIndices::nan())) index_names.push_back(k);
+    const std::vector<std::string>& index_names = sasmc::index_names(s.base.model);
     int fi = 0;
     for (const auto& e : *arr) {
       const std::string where = "failure[" + std::to_string(fi) + "].";
@@ -519,7 +525,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     }
   }
   // Every sample must be admissible at least at the nominal point: check sample 0 now.
-  (void)sample_setup(s, 0, sample_point(s, 0));
+  if (s.base.model == "dfki") (void)dfki_sample_setup(s, 0, sample_point(s, 0));
+  else (void)sample_setup(s, 0, sample_point(s, 0));
   return s;
 }
 
@@ -709,7 +716,11 @@ std::vector<double> random_unit_point(const Sweep& s, long i) {
   return u;
 }
 
-RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values) {
+namespace {
+
+// The scenario of sample i: the key paths through the scenario parser, then the aliases on its
+// result, the sweep's seed and the sample's stream, and only the sweep's controllers, in its order.
+Scenario sample_scenario(const Sweep& s, long i, const std::vector<double>& values) {
   // Key paths first, through the scenario parser; the aliases then act on its result.
   std::vector<const KeyTarget*> targets;
   std::vector<double> target_values;
@@ -739,7 +750,7 @@ RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values)
     const std::string field = "sample " + std::to_string(i) + ": " + k;
     if (k == "payload") { require_nonnegative(field, v); sc.payload = v; }
     else if (k == "m_p_hat0") { sc.design.m_p_hat0 = v; redo_controllers = true; }
-    else if (k == "h_f") { require_nonnegative(field, v); sc.design.h_f = v; redo_controllers = true; }
+    else if (k == "h_f") { require_nonnegative(field, v); sc.design.h_f = v; sc.dfki_design.h_f = v; redo_controllers = true; }
     else if (k == "rho") {
       require_nonnegative(field, v);
       auto it = std::find_if(sc.effects.disturbances.begin(), sc.effects.disturbances.end(),
@@ -757,26 +768,37 @@ RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values)
     else if (k == "friction_scale") { require_nonnegative(field, v); sc.effects.friction.F_v *= v; sc.effects.friction.F_c *= v; }
     else if (k == "velocity_cutoff_hz") { require_positive(field, v); sc.effects.sensor.velocity_cutoff_hz = v; }
   }
-  RunSetup setup = make_setup(sc, s.reference);
-  // Design changes reach the controllers: rebuild each from its preset with the sample's design,
-  // keeping the scenario's overrides of h_f and of the initial estimate only when not swept.
+  // Design changes reach the controllers, also where the scenario overrides h_f or the estimate.
   if (redo_controllers) {
-    for (std::size_t c = 0; c < sc.controllers.size(); ++c) {
-      auto& p = setup.cases[c].controller;
+    for (auto& c : sc.controllers) {
       for (std::size_t j = 0; j < s.parameters.size(); ++j) {
-        if (s.parameters[j].name == "h_f") p.robust.h_f = values[j];
-        if (s.parameters[j].name == "m_p_hat0") p.beta_nominal[Scara2::estimated[0]] = values[j];
+        if (s.parameters[j].name == "h_f") {
+          c.params.robust.h_f = values[j];
+          c.dfki_params.robust.h_f = values[j];
+        }
+        if (s.parameters[j].name == "m_p_hat0") c.params.beta_nominal[Scara2::estimated[0]] = values[j];
       }
-      p.validate();
+      if (sc.model == "dfki") c.dfki_params.validate();
+      else c.params.validate();
     }
   }
   // Keep only the sweep's controllers, in the sweep's order.
-  std::vector<RunCase> cases;
+  std::vector<ControllerSpec> kept;
   for (const auto& name : s.controllers)
-    for (const auto& c : setup.cases)
-      if (c.name == name) cases.push_back(c);
-  setup.cases = std::move(cases);
-  return setup;
+    for (const auto& c : sc.controllers)
+      if (c.name == name) kept.push_back(c);
+  sc.controllers = std::move(kept);
+  return sc;
+}
+
+}  // namespace
+
+RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values) {
+  return make_setup(sample_scenario(s, i, values), s.reference);
+}
+
+DfkiRunSetup dfki_sample_setup(const Sweep& s, long i, const std::vector<double>& values) {
+  return make_dfki_setup(sample_scenario(s, i, values));
 }
 
 }  // namespace sasmc

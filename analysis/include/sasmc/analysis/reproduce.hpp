@@ -33,6 +33,12 @@ struct ReproduceOptions : OutputOptions {
 // One named scalar per index entry ("eM[1]", ...), in a fixed order: the accuracy contract and
 // the tables work on this flat view.
 std::vector<std::pair<std::string, double>> flatten(const ScaraIndices& x);
+// The DFKI arm's (robot.model = "dfki"): the same names, then β̂_E(T_f) by its parameters'
+// names (dfki_arm.hpp): a_hat_final, b_hat_final, d_hat_final, p3_hat_final, g1_hat_final,
+// g2_hat_final, then xi_max.
+std::vector<std::pair<std::string, double>> flatten(const Indices<2, DfkiArm::kE>& x);
+// The names flatten() gives a run of a scenario with this robot.model, in its order.
+const std::vector<std::string>& index_names(const std::string& model);
 
 struct ConvergenceReport {
   std::string case_name;
@@ -56,6 +62,18 @@ ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt
 ScaraRun run_case_generic(const RunSetup& setup, const RunCase& c, const SimOptions& opt);
 // Every case, run concurrently (oneTBB; the results do not depend on it), in the set-up's order.
 std::vector<NamedRun> run_all(const RunSetup& setup, const SimOptions& opt);
+
+// A run of any robot.model, its indices flattened (flatten()).
+struct FlatRun {
+  std::string name;
+  RunStatus status = RunStatus::ok;
+  double t_end = 0.0;
+  std::string reason;
+  std::vector<std::pair<std::string, double>> indices;
+};
+// The scenario's controllers named in `controllers` (all when empty, in the scenario's order), each
+// run as a sweep runs it (run_case for scara2, run_dfki_case for dfki), concurrently.
+std::vector<FlatRun> run_flat(const Scenario& sc, const std::vector<std::string>& controllers = {});
 
 // Compare with a run at tenfold tighter tolerance (or half the step) and classify indices that
 // miss the contract: "sensitive" when a probe run (q(0) moved by 1e-12 rad, and q jittered by

@@ -143,6 +143,8 @@ std::string sweep_hash(const Sweep& s);
 // The run set-up of sample i: the base scenario with the values applied; throws InputError when a
 // value is not admissible (the engine records that sample as "failed").
 RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values);
+// The same for a base scenario with robot.model = "dfki" (sample_setup refuses those).
+DfkiRunSetup dfki_sample_setup(const Sweep& s, long i, const std::vector<double>& values);
 
 // Sample i as a standalone scenario file (sasmc sample; issue 18, item 3): the base scenario with the
 // sample's values set as keys (key paths as they are, aliases as the keys they act on), its seed and

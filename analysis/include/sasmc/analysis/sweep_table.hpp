@@ -84,6 +84,9 @@ inline std::string metric_unit(const std::string& m) {
   if (base == "L2_e" || base == "eM" || base == "eF" || base == "Lef") return "rad";
   if (base == "Lu" || base == "Ldu") return "N*m";
   if (base == "mp_hat_final") return "kg";
+  // The DFKI arm's base parameters (dfki_arm.hpp): inertias, and the gravity terms g1, g2.
+  if (base == "a_hat_final" || base == "b_hat_final" || base == "d_hat_final" || base == "p3_hat_final") return "kg*m^2";
+  if (base == "g1_hat_final" || base == "g2_hat_final") return "N*m";
   if (base == "xi_max") return "rad/s";
   if (m.rfind("check.", 0) == 0) {
     const std::string field = m.substr(m.rfind('.') + 1);

@@ -25,6 +25,18 @@ namespace sasmc {
 struct DfkiPhysical {
   double I1 = 0, I2 = 0, Ir = 0, b1 = 0, b2 = 0, cf1 = 0, cf2 = 0, g = 9.81, gr = 1, l1 = 0, l2 = 0, m1 = 0, m2 = 0,
          r1 = 0, r2 = 0, tl1 = 0, tl2 = 0;
+
+  // The arm carrying a point mass m_p [kg] at the tip of link 2 (distance l2 from joint 2): link 2's
+  // mass, centre of mass and inertia about joint 2 become m2 + m_p, (m2 r2 + m_p l2)/(m2 + m_p) and
+  // I2 + m_p l2² (upstream's I1, I2 are about the joint axes: M11 has no m r² term of its own).
+  DfkiPhysical with_tip_payload(double m_p) const noexcept {
+    DfkiPhysical p = *this;
+    if (m_p == 0.0) return p;
+    p.m2 = m2 + m_p;
+    p.r2 = (m2 * r2 + m_p * l2) / p.m2;
+    p.I2 = I2 + m_p * l2 * l2;
+    return p;
+  }
 };
 
 struct DfkiArm {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/controller.hpp"
@@ -40,6 +41,21 @@ inline ControllerParams<DfkiArm> dfki_sasmc1(const DfkiArm& truth, double nomina
   p.robust.beta_max = bE.norm();
   return p;
 }
+
+// What a DFKI scenario's controllers know ([design] of a scenario with robot.model = "dfki"): the
+// bound h_f, the relative error of β̂_E(0) and the compensator's PI gains (dfki_sasmc1's values).
+struct DfkiDesign {
+  double h_f = 0.5;
+  double nominal_error = 0.3;
+  double k_i = 100.0, k_p = 20.0;
+};
+
+// The preset `name` (one of preset_names(), presets.hpp) for the DFKI arm whose parameters the
+// controller knows (`nominal`, unloaded). The paper tuned gains for the SCARA only; a DFKI preset is
+// dfki_sasmc1 with the preset's robust term and adaptation law, its gains dfki_sasmc1's scaled by the
+// ratios 6-4 gives between that preset and SASMC I (K_ξ, φ, K_τs against K_ξ; Γ the same). Only the
+// simulation gain set exists. Throws InputError for an unknown name or h_f, nominal_error out of range.
+ControllerParams<DfkiArm> dfki_preset(std::string_view name, const DfkiArm& nominal, const DfkiDesign& design = {});
 
 // DfkiSwing and DfkiHanging, the DFKI arm's references, are in trajectory.hpp.
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sasmc/core/closed_loop.hpp"
+#include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/presets.hpp"
 #include "sasmc/core/trajectory.hpp"
 #include "sasmc/scenarios/scenario.hpp"
@@ -46,9 +47,33 @@ std::shared_ptr<const PaperReference> paper_reference(const SimOptions& o, bool 
 // Whether runs of `s` on options `o` ask for q_d at the RK4 stage times.
 bool reference_needs_stages(const PlantEffects<2>& fx, const SimOptions& o);
 
-// A scenario's set-up. `shared` (a sweep's table for its base grid) is used when it fits the
+// A scenario's set-up (robot.model = "scara2"; an InputError naming robot.model otherwise). `shared` (a sweep's table for its base grid) is used when it fits the
 // scenario's grid; otherwise the set-up gets a table of its own when its runs ask for q_d at the
 // RK4 stage times (reference_needs_stages), and none for the sample times alone. paper_sim() too.
 RunSetup make_setup(const Scenario& s, std::shared_ptr<const PaperReference> shared = nullptr);
+
+// A scenario's set-up when robot.model = "dfki" (make_setup refuses those): the plant is the arm of
+// robot.parameters carrying robot.payload at its tip, the controllers know the unloaded arm
+// (dfki_preset), the reference is DfkiSwing or DfkiHanging; q(0) = q_d(0) + e0 as for the SCARA.
+struct DfkiRunCase {
+  std::string name;
+  ControllerParams<DfkiArm> controller;
+};
+
+struct DfkiRunSetup {
+  std::string name;
+  double true_payload = 0.0;
+  Plant<DfkiArm> plant;
+  bool hanging = false;  // the reference: DfkiSwing, or DfkiHanging (q_d = 0)
+  Vec<2> q0, q0_dot;
+  SimOptions options;
+  std::vector<DfkiRunCase> cases;
+};
+
+using DfkiRun = RunResult<2, 2, DfkiArm::kE>;
+
+DfkiRunSetup make_dfki_setup(const Scenario& s);
+// One run of a case (simulate(), the generic loop: the SIMD lanes cover the SCARA only).
+DfkiRun run_dfki_case(const DfkiRunSetup& setup, const DfkiRunCase& c, const SimOptions& opt);
 
 }  // namespace sasmc

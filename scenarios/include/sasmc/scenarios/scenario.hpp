@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "sasmc/core/closed_loop.hpp"
+#include "sasmc/core/dfki_arm.hpp"
+#include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/effects.hpp"
 #include "sasmc/core/presets.hpp"
 
@@ -17,6 +19,7 @@ struct ControllerSpec {
   std::string preset;  // one of preset_names()
   GainSet gains = GainSet::simulation;
   ControllerParams<Scara2> params;  // the preset with the scenario's overrides applied, validated
+  ControllerParams<DfkiArm> dfki_params;  // the same for robot.model = "dfki" (params is then unused)
 };
 
 struct Scenario {
@@ -24,11 +27,18 @@ struct Scenario {
   std::string name;                 // [scenario] name
   std::string description;
   // [robot]
-  std::string model = "scara2";
-  double payload = 0.0;             // true m_p [kg]
-  // [design]: what every controller knows (h_f, Ω, m̂_p(0), β_max, compensator gains)
+  std::string model = "scara2";     // "scara2" (section 6-1) or "dfki" (dfki_arm.hpp)
+  double payload = 0.0;             // scara2: true m_p [kg]; dfki: a point mass at the tip of link 2 [kg]
+  // robot.model = "dfki": robot.parameters (upstream's model_parameters.yml, resolved against the
+  // scenario file's folder) and its values, unloaded: the controllers know this arm, the plant carries
+  // the payload (DfkiPhysical::with_tip_payload).
+  std::string robot_parameters;
+  DfkiPhysical dfki;
+  // [design]: what every controller knows (h_f, Ω, m̂_p(0), β_max, compensator gains); for dfki
+  // dfki_design (h_f, nominal_error, k_i, k_p) instead
   ScaraDesign design;
-  // [trajectory]
+  DfkiDesign dfki_design;
+  // [trajectory]: scara2 "paper" (6-2); dfki "swing" (DfkiSwing) or "hanging" (q_d = 0)
   std::string trajectory = "paper";
   // [initial]: initial tracking error e(0), ė(0); z(0) from (17) unless a controller sets z0
   Vec<2> e0 = Vec<2>::Zero();

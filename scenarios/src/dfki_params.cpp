@@ -1,4 +1,4 @@
-#include "sasmc/hw_replay/dfki_params.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 
 #include <cmath>
 #include <map>
