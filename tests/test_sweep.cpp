@@ -387,3 +387,134 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
   bad.out = (d / "sample0.toml").string();  // exists
   EXPECT_THROW(sample_command(bad, msg), InputError);
 }
+
+// ---- The DFKI arm in scenarios and sweeps (issue 18, item 2) -----------------------------------
+
+// robot.payload on the DFKI arm is a point mass m_p at the tip of link 2: with the tip at
+// p(q) = (l1 s1 + l2 s12, −l1 c1 − l2 c12) (angles from hanging, q2 relative), it adds m_p Jᵀ J to M
+// and m_p g ∂p_y/∂q to G. Checked against DfkiArm's own M and G of the loaded parameters.
+TEST(DfkiScenario, TipPayloadIsAPointMassAtTheTip) {
+  const Scenario sc = load_scenario(src + "/scenarios/dfki-swing.toml");
+  const DfkiPhysical p = sc.dfki;
+  const double m_p = 0.37;
+  const DfkiArm a = DfkiArm::from_physical(p), b = DfkiArm::from_physical(p.with_tip_payload(m_p));
+  for (const auto& q : {Vec<2>(0.0, 0.0), Vec<2>(0.4, -1.1), Vec<2>(2.5, 0.7), Vec<2>(-1.3, 3.0)}) {
+    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    Mat<2, 2> J;
+    J << p.l1 * c1 + p.l2 * c12, p.l2 * c12, p.l1 * s1 + p.l2 * s12, p.l2 * s12;
+    const Mat<2, 2> dM = b.M(q) - a.M(q), want = m_p * J.transpose() * J;
+    const Vec<2> dG = b.G(q) - a.G(q), want_G = m_p * p.g * Vec<2>(p.l1 * s1 + p.l2 * s12, p.l2 * s12);
+    EXPECT_LT((dM - want).cwiseAbs().maxCoeff(), 1e-14) << q.transpose();
+    EXPECT_LT((dG - want_G).cwiseAbs().maxCoeff(), 1e-13) << q.transpose();
+  }
+  const DfkiArm z = DfkiArm::from_physical(p.with_tip_payload(0.0));
+  EXPECT_EQ(z.beta(), a.beta());
+}
+
+// The DFKI presets: SASMC I is dfki_sasmc1; the others change the law and scale its gains by 6-4's
+// ratios (dfki_presets.hpp).
+TEST(DfkiScenario, PresetsAreDfkiSasmc1WithThePresetsLaw) {
+  const DfkiArm arm = DfkiArm::from_physical(load_scenario(src + "/scenarios/dfki-swing.toml").dfki);
+  const auto ref = dfki_sasmc1(arm);
+  const auto p = dfki_preset("SASMC I", arm);
+  EXPECT_EQ(p.K_xi, ref.K_xi);
+  EXPECT_EQ(p.robust.phi.phi0, ref.robust.phi.phi0);
+  EXPECT_EQ(p.robust.beta_max, ref.robust.beta_max);
+  EXPECT_EQ(p.beta_nominal, ref.beta_nominal);
+  EXPECT_EQ(p.adaptation.Gamma, ref.adaptation.Gamma);
+  EXPECT_EQ(p.adaptation.beta_min, ref.adaptation.beta_min);
+  EXPECT_EQ(p.adaptation.beta_max, ref.adaptation.beta_max);
+  EXPECT_EQ(p.robust.kind, RobustKind::smoothing1);
+  const auto ac2 = dfki_preset("AC(ii)", arm);  // K_ξ of 6-4: (650, 60) against (300, 20)
+  EXPECT_EQ(ac2.robust.kind, RobustKind::none);
+  EXPECT_EQ(ac2.adaptation.kind, AdaptationKind::gradient);
+  EXPECT_DOUBLE_EQ(ac2.K_xi(0, 0), ref.K_xi(0, 0) * 650.0 / 300.0);
+  EXPECT_DOUBLE_EQ(ac2.K_xi(1, 1), ref.K_xi(1, 1) * 3.0);
+  const auto s2 = dfki_preset("SASMC II", arm);  // φ 20 against 1, K_τs (350, 40) against K_ξ (300, 20)
+  EXPECT_EQ(s2.robust.kind, RobustKind::smoothing2);
+  EXPECT_DOUBLE_EQ(s2.robust.phi.phi0, 20.0 * ref.robust.phi.phi0);
+  EXPECT_DOUBLE_EQ(s2.robust.K_tau_s(0, 0), ref.K_xi(0, 0) * 350.0 / 300.0);
+  EXPECT_THROW(dfki_preset("nope", arm), InputError);
+  DfkiDesign bad;
+  bad.nominal_error = 0.6;  // β̂_E(0) outside the box [0.5, 1.5] β_E
+  EXPECT_THROW(dfki_preset("SASMC I", arm, bad), InputError);
+}
+
+// The plant carries the payload, the controllers know the unloaded arm; the runs' indices carry the
+// DFKI arm's own names.
+TEST(DfkiScenario, PlantCarriesThePayloadControllersKnowTheUnloadedArm) {
+  const Scenario sc = load_scenario(src + "/scenarios/dfki-swing.toml");
+  Scenario loaded = sc;
+  loaded.payload = 0.3;
+  const DfkiRunSetup st = make_dfki_setup(loaded);
+  EXPECT_EQ(st.plant.model.beta(), DfkiArm::from_physical(sc.dfki.with_tip_payload(0.3)).beta());
+  const DfkiArm nominal = DfkiArm::from_physical(sc.dfki);
+  ASSERT_EQ(st.cases.size(), sc.controllers.size());
+  for (const auto& c : st.cases)
+    for (int j = 0; j < DfkiArm::kE; ++j)
+      EXPECT_DOUBLE_EQ(c.controller.beta_nominal[j], 1.3 * nominal.beta()[j]) << c.name << " " << j;
+  EXPECT_THROW(make_setup(sc), InputError);  // the SCARA's set-up refuses it, naming robot.model
+  const auto runs = run_flat(loaded, {"SASMC I"});
+  ASSERT_EQ(runs.size(), 1u);
+  std::vector<std::string> names;
+  for (const auto& [k, v] : runs[0].indices) names.push_back(k);
+  EXPECT_EQ(names, index_names("dfki"));
+  EXPECT_EQ(runs[0].status, RunStatus::ok);
+}
+
+// A DFKI sweep: the rows do not depend on the thread count, carry the arm's index names, and a
+// sample's file (sasmc sample) runs to the same bits.
+TEST(DfkiSweep, RowsIndependentOfThreadsAndSampleFilesReproduceThem) {
+  const fs::path d = temp_dir("dfki_sweep");
+  const Sweep s = load_sweep(src + "/tests/sweeps/dfki_small.toml");
+  std::vector<std::vector<ResultRow>> stores;
+  for (int threads : {1, 2}) {
+    SweepOptions o;
+    o.db_path = (d / ("t" + std::to_string(threads) + ".db")).string();
+    o.threads = threads;
+    o.batch = 3;
+    o.quiet = true;
+    std::ostringstream progress;
+    const SweepReport rep = run_sweep(s, o, progress);
+    EXPECT_EQ(rep.lane_runs, 0);
+    EXPECT_EQ(rep.generic_runs, 8 * 3);
+    stores.push_back(ResultStore::open(o.db_path).results());
+  }
+  ASSERT_EQ(stores[0].size(), 8u * 3u);
+  ASSERT_EQ(stores[0].size(), stores[1].size());
+  long limited = 0;
+  for (std::size_t r = 0; r < stores[0].size(); ++r) {
+    const auto &a = stores[0][r], &b = stores[1][r];
+    ASSERT_EQ(a.sample, b.sample);
+    ASSERT_EQ(a.controller, b.controller);
+    EXPECT_EQ(a.status, b.status);
+    limited += a.status == "failed_limit";
+    ASSERT_EQ(a.metrics.size(), b.metrics.size());
+    std::vector<std::string> names;
+    for (std::size_t m = 0; m < a.metrics.size(); ++m) {
+      names.push_back(a.metrics[m].first);
+      EXPECT_TRUE(same_bits(a.metrics[m].second, b.metrics[m].second)) << a.sample << " " << a.controller << " " << a.metrics[m].first;
+    }
+    EXPECT_EQ(names, index_names("dfki"));
+  }
+  EXPECT_GT(limited, 0) << "the limit on g1_hat_final marks no run: the test does not exercise it";
+  const auto& rows = stores[0];
+  for (long i : {0L, 3L, 7L}) {
+    SampleCommandOptions so;
+    so.db = (d / "t1.db").string();
+    so.index = i;
+    so.out = (d / "elsewhere" / ("sample" + std::to_string(i) + ".toml")).string();
+    fs::create_directories(d / "elsewhere");
+    std::ostringstream msg;
+    ASSERT_EQ(sample_command(so, msg), 0);
+    for (const FlatRun& run : run_flat(load_scenario(so.out))) {
+      const auto it = std::find_if(rows.begin(), rows.end(), [&](const ResultRow& x) { return x.sample == i && x.controller == run.name; });
+      ASSERT_NE(it, rows.end()) << run.name;
+      ASSERT_EQ(it->metrics.size(), run.indices.size());
+      for (std::size_t m = 0; m < run.indices.size(); ++m)
+        EXPECT_TRUE(same_bits(run.indices[m].second, it->metrics[m].second))
+            << "sample " << i << " " << run.name << " " << run.indices[m].first << ": " << run.indices[m].second << " vs stored "
+            << it->metrics[m].second;
+    }
+  }
+}

@@ -586,7 +586,11 @@ class Parser {
     const int line = line_of(*t.get("parameters"));
     if (!fs::is_regular_file(s.robot_parameters))
       fail(line, t.sub("parameters"), quote(file), "a readable DFKI parameter file (" + s.robot_parameters + " does not exist)");
-    s.dfki = load_dfki_parameters(s.robot_parameters);  // its errors name that file and line
+    try {
+      s.dfki = load_dfki_parameters(s.robot_parameters);
+    } catch (const InputError& e) {  // it names that file's line
+      fail(line, t.sub("parameters"), quote(file), std::string("a DFKI parameter file (") + e.what() + ")");
+    }
   }
 
   void parse_design(const toml::table& root, Scenario& s) {

@@ -634,7 +634,12 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // The nominal run (the base scenario, unchanged) of every controller, as time series.
   if (!t.info.base_text.empty()) {
     try {
-      const RunSetup setup = make_setup(parse_scenario(t.info.base_text, t.info.base_path));
+      const Scenario base = parse_scenario(t.info.base_text, t.info.base_path);
+      if (base.model != "scara2")
+        throw InputError("robot.model", "\"" + base.model + "\"",
+                         "\"scara2\": the nominal run's figures are drawn for the SCARA only; `sasmc run " + t.info.base_path +
+                             "` prints this base's indices");
+      const RunSetup setup = make_setup(base);
       SimOptions opt = setup.options;
       opt.record = true;
       std::vector<NamedRun> runs;
@@ -643,7 +648,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       page.heading("The nominal run of every controller");
       time_series_figures(page, runs, "the nominal run (the base scenario " + t.info.base_path + " unchanged)", "nominal_");
     } catch (const std::exception& e) {
-      page.paragraph("No nominal run: the base scenario kept in the store does not load here (" + html_escape(e.what()) + ").");
+      page.paragraph("No nominal run figures: " + html_escape(e.what()) + ".");
     }
   }
 
