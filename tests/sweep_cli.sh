@@ -87,3 +87,16 @@ set +e
 set -e
 [ "$rc" -eq 2 ] && grep -q -- "--by-distribution" "$work/pair/err2.txt" || { echo "a bad --by-distribution index was not refused"; cat "$work/pair/err2.txt"; exit 1; }
 echo "compare --paired: ok"
+
+# The DFKI arm (issue 18, item 2): a sweep of its base scenario, its own index names in the summary,
+# the report, and estimate on one of its indices.
+"$sasmc" sweep "$dir/dfki_small.toml" --db "$work/dfki.db" --quiet > /dev/null
+"$sasmc" summary "$work/dfki.db" --by actuator.delay > "$work/dfki_summary.txt"
+grep -q "g1_hat_final \[N\*m\]" "$work/dfki_summary.txt" || { echo "the DFKI summary lacks the arm's estimates"; cat "$work/dfki_summary.txt"; exit 1; }
+if grep -q "mp_hat_final" "$work/dfki_summary.txt"; then echo "the DFKI summary names the SCARA's estimate"; exit 1; fi
+"$sasmc" report --db "$work/dfki.db" --out "$work/dfki_report" > /dev/null
+grep -q "nominal run's figures are drawn for the SCARA only" "$work/dfki_report/index.html"
+"$sasmc" estimate "$dir/dfki_estimate.toml" --db "$work/dfki_est.db" --method subset --level-size 100 --max-levels 4 > "$work/dfki_est.txt"
+grep -q "failure: any of eM\[2\] > 0.0025" "$work/dfki_est.txt" || { cat "$work/dfki_est.txt"; exit 1; }
+grep -Eq "^  p = [0-9.e-]+, 95 % interval" "$work/dfki_est.txt" || { cat "$work/dfki_est.txt"; exit 1; }
+echo "DFKI sweep/summary/report/estimate: ok"
