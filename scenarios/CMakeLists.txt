@@ -1,4 +1,4 @@
-add_library(sasmc_scenarios src/paper_sim.cpp src/dfki_params.cpp src/scenario_toml.cpp src/key_path.cpp src/toml_text.cpp src/toml_write.cpp)
+add_library(sasmc_scenarios src/paper_sim.cpp src/dfki_params.cpp src/scenario_toml.cpp src/scenario_controllers.cpp src/key_path.cpp src/toml_text.cpp src/toml_write.cpp)
 add_library(sasmc::scenarios ALIAS sasmc_scenarios)
 target_include_directories(sasmc_scenarios PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
