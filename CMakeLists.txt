@@ -88,6 +88,8 @@ add_subdirectory(proofs_checks)
 add_subdirectory(hw_replay)
 add_subdirectory(analysis)
 
+include(cmake/install.cmake)  # cmake --install: bin/sasmc, the libraries, headers, sasmcConfig.cmake
+
 if(SASMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

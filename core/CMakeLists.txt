@@ -17,8 +17,8 @@ if(SASMC_MUTATION)
 endif()
 target_include_directories(sasmc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_include_directories(sasmc_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
-target_link_libraries(sasmc_core PUBLIC Eigen3::Eigen PRIVATE sasmc::warnings)
+target_link_libraries(sasmc_core PUBLIC Eigen3::Eigen Boost::headers PRIVATE $<BUILD_INTERFACE:sasmc::warnings>)
+set_target_properties(sasmc_core PROPERTIES EXPORT_NAME core)
 target_compile_features(sasmc_core PUBLIC cxx_std_20)
 
 # SIMD lanes (issue 16, item 3): SLEEF for sin, cos, exp (Debian libsleef-dev, pkg-config). The

@@ -4,6 +4,8 @@ find_package(NLopt REQUIRED)
 add_library(sasmc_proofs_checks src/catalogue.cpp src/run_checks.cpp src/falsify.cpp src/monitors_scara2.cpp
             src/monitors_dfki.cpp)
 add_library(sasmc::proofs_checks ALIAS sasmc_proofs_checks)
+add_library(sasmc::checks ALIAS sasmc_proofs_checks)  # its installed name (sasmcConfig.cmake)
+set_target_properties(sasmc_proofs_checks PROPERTIES EXPORT_NAME checks)
 target_include_directories(sasmc_proofs_checks PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(sasmc_proofs_checks PUBLIC sasmc::scenarios PRIVATE NLopt::nlopt sasmc::toml sasmc::warnings)
+target_link_libraries(sasmc_proofs_checks PUBLIC sasmc::scenarios PRIVATE NLopt::nlopt sasmc::toml $<BUILD_INTERFACE:sasmc::warnings>)

@@ -104,6 +104,9 @@ add_test(NAME sweep.cli_summary_compare
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
 # analysis/'s rooms and their one-way rule (issue 18, item 6).
 add_test(NAME layering.analysis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
+# cmake --install and a project built against the installed tree alone (issue 19, item 1).
+add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.consumer PROPERTIES LABELS cli)
 set_tests_properties(layering.analysis PROPERTIES LABELS cli)
 # sasmc estimate (issue 18): the estimators on failures of known probability, stops, resume, bad input.
 add_test(NAME estimate.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)

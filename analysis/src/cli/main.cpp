@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
   CLI::App app{"sasmc: Monte Carlo robustness analysis and verification of the controllers of\n"
                "Yao & Tomizuka (1996), Smooth Robust Adaptive Sliding Mode Control of Manipulators"};
   app.set_version_flag("--version", std::string("sasmc ") + SASMC_VERSION +
-                                         (sasmc::mutation::build ? " (MUTATION BUILD: seeded faults, not for use)" : ""));
+                                         (sasmc::mutation::build ? " (MUTATION BUILD: seeded faults, not for use)" : "") +
+                                         "\nmath path: " + sasmc::math_path_description());
   app.require_subcommand(1);
 
   auto* rep = app.add_subcommand("reproduce", "Reproduce a case of the paper and check its claims");

@@ -296,6 +296,10 @@ std::pair<long, long> parse_shard(const std::string& field, const std::string& t
 
 long shard_size(long n, long i, long N) { return n > i ? (n - i + N - 1) / N : 0; }
 
+std::string math_path_description() {
+  return "lanes: " + lanes::math_path() + "; generic loop: glibc " + gnu_get_libc_version();
+}
+
 RunInfo sweep_run_info(const Sweep& s) {
   RunInfo info;
   info.sweep_text = s.text;
@@ -307,7 +311,7 @@ RunInfo sweep_run_info(const Sweep& s) {
   info.n_samples = s.samples;
   info.controllers = s.controllers;
   for (const auto& p : s.parameters) info.parameters.push_back(p.name);
-  info.math_path = "lanes: " + lanes::math_path() + "; generic loop: glibc " + gnu_get_libc_version();
+  info.math_path = math_path_description();
   return info;
 }
 

@@ -190,6 +190,11 @@ struct SweepReport {
   std::string generic_reason;
 };
 
+// What decides the last bits of a run here: the lanes' math (lanes::math_path()) and the generic
+// loop's libm, e.g. "lanes: SLEEF 3.5.1 finz u10 with FMA, -ffp-contract=off; generic loop: glibc 2.36"
+// (stores, sasmc --version).
+std::string math_path_description();
+
 // What a store of this sweep records about it (sweep text and hash, base, seed, controllers,
 // parameters, math path); the whole sweep, not a shard.
 RunInfo sweep_run_info(const Sweep& s);
