@@ -24,6 +24,19 @@ if(SASMC_MUTATION)
   install(CODE "message(FATAL_ERROR \"sasmc: a mutation build (-DSASMC_MUTATION=ON) carries seeded faults and cannot be installed; configure a build folder without it\")")
 endif()
 
+# The Python module (issue 19, analysis/python/): on when pybind11 is found, against /usr/bin/python3.
+# Its libraries are linked into a shared object, so everything is position-independent then.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(SASMC_PYTHON "Build the Python module sasmc (pybind11)" ${pybind11_FOUND})
+if(SASMC_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "SASMC_PYTHON=ON needs pybind11 (Debian: pybind11-dev python3-dev)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")

@@ -28,6 +28,10 @@ set_source_files_properties(src/run/source_paths.cpp PROPERTIES COMPILE_DEFINITI
                             "SASMC_DFKI_DIR=\"${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid\";SASMC_SCENARIO_DIR=\"${PROJECT_SOURCE_DIR}/scenarios\"")
 
 # alloc_counter.cpp: the counting global operator new that `sasmc latency` reads (this binary only).
+if(SASMC_PYTHON)
+  add_subdirectory(python)
+endif()
+
 add_executable(sasmc src/cli/main.cpp src/cli/alloc_counter.cpp src/sweep/mpi_sweep.cpp)
 target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)

@@ -443,6 +443,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
         store.write_batch(samples, results);
         rep.store_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
         rep.samples_run += static_cast<long>(stop_at - next);
+        if (o.committed) o.committed->store(rep.samples_run, std::memory_order_relaxed);
         bar.update(skipped + rep.samples_run);
         next = stop_at;
         if (stop_at < end) return;  // interrupted inside this block
@@ -460,8 +461,16 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   // Tasks of W consecutive samples (one SIMD batch per controller and batch key).
   const std::size_t chunk = static_cast<std::size_t>(W);
   const std::size_t n_chunks = (todo.size() + chunk - 1) / chunk;
+  std::atomic<int> active{0}, peak{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     (void)published.load(std::memory_order_acquire);
+    const int now = active.fetch_add(1) + 1;
+    for (int p = peak.load(); now > p && !peak.compare_exchange_weak(p, now);) {
+    }
+    struct Leave {
+      std::atomic<int>& a;
+      ~Leave() { a.fetch_sub(1); }
+    } leave{active};
     for (std::size_t c = r.begin(); c < r.end(); ++c) {
       if (abort.load(std::memory_order_relaxed)) return;
       if (o.stop && o.stop->load(std::memory_order_relaxed)) return;
@@ -484,6 +493,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   }
   writer.join();
   if (writer_error) std::rethrow_exception(writer_error);
+  rep.peak_workers = peak.load();
   const long finished = skipped + rep.samples_run;
   if (finished < shard_size(s.samples, o.shard_index, o.shard_count)) {
     rep.interrupted = true;

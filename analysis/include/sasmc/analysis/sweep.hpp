@@ -168,6 +168,9 @@ struct SweepOptions {
   // Samples per SIMD batch (--lanes; issue 16): 0 the widest this CPU runs, or 1, 4, 8, 16. The rows do
   // not depend on it; a run outside the lanes' subset (sasmc/core/lanes.hpp) takes the generic loop.
   int lanes = 0;
+  // Set (when not null) to the number of samples of this run committed to the store so far, after
+  // every transaction: a caller's progress (the Python module's callback runs on its own thread).
+  std::atomic<long>* committed = nullptr;
 };
 
 // "i/N" (--shard) -> {i, N}; InputError naming `field` unless 0 <= i < N are integers.
@@ -188,6 +191,7 @@ struct SweepReport {
   std::string isa, math_path;
   long lane_runs = 0, generic_runs = 0;
   std::string generic_reason;
+  int peak_workers = 0;  // the most oneTBB tasks that ran samples at one time
 };
 
 // What decides the last bits of a run here: the lanes' math (lanes::math_path()) and the generic

@@ -1,0 +1,166 @@
+"""sasmc from Python: the controllers of Yao & Tomizuka (1996) on the paper's SCARA and the DFKI arm.
+
+The functions run the same C++ as the ``sasmc`` command line, so their numbers equal the CLI's bit
+for bit. C++ runs without the GIL; a sweep uses every core (oneTBB) while the calling thread handles
+its progress callback and Ctrl-C. Bad input raises ``ValueError`` (or ``TypeError`` for a value of
+the wrong type) with the command line's message, which names the file or key, the value and what
+was expected.
+
+    import sasmc
+    sc = sasmc.load_scenario("scenarios/paper-sim.toml")
+    runs = sasmc.run(sc)                       # {controller: {"indices": {...}, "t": array, ...}}
+    rows = sasmc.sweep("scenarios/nightly.toml", db="nightly.db", threads=0)
+    df = rows.to_pandas()                      # when pandas is installed
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any, Callable, Dict, List, Optional, Union
+
+from . import _sasmc
+
+__version__: str = _sasmc.__version__
+math_path: str = _sasmc.math_path
+Scenario = _sasmc.Scenario
+
+__all__ = ["Scenario", "Rows", "Store", "load_scenario", "scenario_from_dict", "run", "reproduce", "check",
+           "sweep", "open_store", "math_path", "__version__"]
+
+
+class Rows(dict):
+    """A sweep's rows as columns: ``sample`` (int64), ``controller``, ``status``, ``reason`` (lists of
+    str), ``t_end``, one column per swept parameter and one per metric (float64 NumPy arrays, NaN
+    where a run has no value). One entry per (sample, controller), in the store's order.
+
+    ``definition`` is the sweep (its file's text, base scenario, seed, controllers, parameters,
+    math path); ``report`` what the run did (samples run, lane and generic runs, peak workers).
+    """
+
+    def __init__(self, columns: Dict[str, Any], definition: Dict[str, Any], report: Optional[Dict[str, Any]] = None,
+                 db: Optional[str] = None):
+        super().__init__(columns)
+        self.definition = definition
+        self.report = report or {}
+        self.db = db
+
+    def __len__(self) -> int:  # the number of rows, not of columns
+        return len(self["sample"]) if "sample" in self else 0
+
+    @property
+    def columns(self) -> List[str]:
+        """The column names, in order."""
+        return list(self.keys())
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame (needs pandas: ``apt install python3-pandas``)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the machine
+            raise ImportError("Rows.to_pandas needs pandas (Debian: apt install python3-pandas)") from e
+        return pd.DataFrame({k: list(v) if isinstance(v, list) else v for k, v in self.items()})
+
+    def where(self, controller: str) -> "Rows":
+        """The rows of one controller."""
+        import numpy as np
+        keep = np.array([c == controller for c in self["controller"]], dtype=bool)
+        cols = {k: (v[keep] if not isinstance(v, list) else [x for x, m in zip(v, keep) if m]) for k, v in self.items()}
+        return Rows(cols, self.definition, self.report, self.db)
+
+
+class Store:
+    """A sasmc results store (SQLite), as ``sasmc sweep`` or ``sasmc.sweep(..., db=...)`` wrote it."""
+
+    def __init__(self, db: Union[str, os.PathLike]):
+        self.db = os.fspath(db)
+        self.definition: Dict[str, Any] = _sasmc.store_definition(self.db)
+
+    def rows(self) -> Rows:
+        """Every row of the store (see Rows)."""
+        return Rows(_sasmc.store_columns(self.db), self.definition, db=self.db)
+
+    def summary(self, metrics: Optional[List[str]] = None) -> Dict[str, Dict[str, Dict[str, float]]]:
+        """Per controller and metric: n (runs that ended ok), median, p05, p95, min, max, and the
+        count of runs that did not end ok (``not_ok``). Plain order statistics of the stored values
+        (``sasmc summary`` adds bootstrap intervals and tests)."""
+        import numpy as np
+        rows = self.rows()
+        fixed = {"sample", "controller", "status", "t_end", "reason", *self.definition["parameters"]}
+        names = metrics or [k for k in rows if k not in fixed]
+        status = rows["status"]
+        out: Dict[str, Dict[str, Dict[str, float]]] = {}
+        for c in self.definition["controllers"]:
+            mine = np.array([x == c for x in rows["controller"]], dtype=bool)
+            ok = mine & np.array([s == "ok" for s in status], dtype=bool)
+            out[c] = {}
+            for m in names:
+                if m not in rows:
+                    raise ValueError(f"summary: metric \"{m}\": expected a metric of {self.db}: "
+                                     + ", ".join(k for k in rows if k not in fixed))
+                v = rows[m][ok]
+                v = v[~np.isnan(v)]
+                q = (lambda p: float(np.quantile(v, p))) if v.size else (lambda p: math.nan)
+                out[c][m] = {"n": int(v.size), "median": q(0.5), "p05": q(0.05), "p95": q(0.95),
+                             "min": q(0.0), "max": q(1.0), "not_ok": int(mine.sum() - ok.sum())}
+        return out
+
+
+def load_scenario(path: Union[str, os.PathLike]) -> Scenario:
+    """Parse and validate a scenario file (scenarios/README.md lists every key). ValueError with the
+    located message of ``sasmc run`` on bad input."""
+    return _sasmc.load_scenario(os.fspath(path))
+
+
+def scenario_from_dict(d: Dict[str, Any]) -> Scenario:
+    """A scenario from a dict with the keys of the TOML file (``{"scenario": {"name": ...},
+    "controller": [{"preset": "SASMC I"}], ...}``). The parser's validation and messages, located by
+    key (``<dict>: controller[0].phi = -1.0: expected ...``); TypeError for a value of a type TOML
+    has not."""
+    return _sasmc.scenario_from_dict(d)
+
+
+def run(scenario: Union[Scenario, str, os.PathLike], record: bool = True) -> Dict[str, Dict[str, Any]]:
+    """Run every controller of a scenario as ``sasmc run`` does. Per controller: ``status``,
+    ``t_end``, ``reason``, ``indices`` (the names of ``sasmc export``: L2_e, eM[1], ...), and with
+    ``record`` the time series as NumPy arrays that own their buffers: ``t`` (N), ``q``, ``q_d``,
+    ``e``, ``xi``, ``u`` (the applied torque), ``tau_cmd`` (N x 2) and ``beta_hat`` (N x k_E)."""
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    return _sasmc.run(scenario, record)
+
+
+def reproduce(case: str = "paper-sim", record: bool = False) -> Dict[str, Dict[str, Any]]:
+    """The simulation of section 6-4 (``sasmc reproduce paper-sim``): the seven cases, as ``run``."""
+    return _sasmc.reproduce(case, record)
+
+
+def check(scenario: Union[Scenario, str, os.PathLike], mode: str = "both") -> List[Dict[str, Any]]:
+    """The theorem checks of ``sasmc check`` (SCARA scenarios): per case and loop mode its run's
+    status and, per check, verdict ("holds", "violated", "not applicable"), min_margin, t_min,
+    tightness, units, reason and note."""
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    return _sasmc.check(scenario, mode)
+
+
+def sweep(sweep: Union[str, os.PathLike, Dict[str, Any]], db: Optional[Union[str, os.PathLike]] = None, threads: int = 0,
+          progress: Optional[Callable[[int, int], None]] = None, lanes: int = 0, resume: bool = False) -> Rows:
+    """Run a sweep (a sweep file's path, or a dict with its keys) on ``threads`` cores (0: all).
+
+    With ``db`` the rows go to that SQLite store, as ``sasmc sweep --db`` writes it (``resume=True``
+    continues one); without, to a temporary store that is removed. ``progress(done, total)`` is
+    called on the calling thread about every 0.2 s. The GIL is released for the whole run.
+    KeyboardInterrupt (Ctrl-C) stops the sweep within a second: the samples in flight finish and are
+    committed, the store says "interrupted" and ``resume=True`` (or ``sasmc sweep --resume``)
+    completes it."""
+    if not isinstance(sweep, dict):
+        sweep = os.fspath(sweep)
+    out = _sasmc.sweep(sweep, None if db is None else os.fspath(db), threads, progress, lanes, resume)
+    return Rows(out["columns"], out["definition"], out["report"], out["db"])
+
+
+def open_store(db: Union[str, os.PathLike]) -> Store:
+    """Open a results store: ``.rows()``, ``.definition``, ``.summary()``. ValueError naming the path
+    when it is missing or not a sasmc store."""
+    return Store(db)

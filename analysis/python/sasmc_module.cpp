@@ -1,0 +1,444 @@
+// The Python module `sasmc` (issue 19, item 2): its compiled part `sasmc._sasmc`, wrapped by
+// sasmc/__init__.py. The same code paths as the command line (scenario parser, run_all / run_flat,
+// the sweep engine and its SQLite store, the theorem checks), so results equal the CLI's bit for bit.
+// The GIL is released while C++ runs; oneTBB's threads never touch a Python object; a sweep's
+// progress callback and Ctrl-C are handled on the calling thread. InputError becomes ValueError with
+// the CLI's message.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <toml++/toml.h>
+
+#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/core/errors.hpp"
+#include "sasmc/proofs_checks/run_checks.hpp"
+#include "sasmc/scenarios/paper_sim.hpp"
+#include "sasmc/scenarios/scenario.hpp"
+#include "sasmc/scenarios/toml_write.hpp"
+
+namespace py = pybind11;
+using namespace sasmc;
+
+namespace {
+
+// A NumPy array that owns `v` (moved to the heap, freed by the array's capsule): no copy.
+py::array_t<double> owned(std::vector<double>&& v, std::vector<py::ssize_t> shape) {
+  auto* heap = new std::vector<double>(std::move(v));
+  py::capsule free_it(heap, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  std::vector<py::ssize_t> strides(shape.size(), static_cast<py::ssize_t>(sizeof(double)));
+  for (std::size_t i = shape.size(); i-- > 1;) strides[i - 1] = strides[i] * shape[i];
+  return py::array_t<double>(shape, strides, heap->data(), free_it);
+}
+
+py::array_t<long long> owned_int(std::vector<long long>&& v) {
+  auto* heap = new std::vector<long long>(std::move(v));
+  py::capsule free_it(heap, [](void* p) { delete static_cast<std::vector<long long>*>(p); });
+  return py::array_t<long long>({static_cast<py::ssize_t>(heap->size())}, {static_cast<py::ssize_t>(sizeof(long long))},
+                                heap->data(), free_it);
+}
+
+// -- dicts to TOML (scenario_from_dict, sweep from a dict) ------------------------------------------
+
+std::string type_name(const py::handle& h) { return py::str(py::type::handle_of(h).attr("__name__")); }
+
+toml::array to_toml_array(const py::handle& list, const std::string& where);
+
+toml::table to_toml_table(const py::handle& d, const std::string& where) {
+  if (!py::isinstance<py::dict>(d))
+    throw py::type_error(where + ": a value of type " + type_name(d) + ": expected a dict (a TOML table)");
+  toml::table t;
+  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(d)) {
+    if (!py::isinstance<py::str>(k)) throw py::type_error(where + ": a key of type " + type_name(k) + ": expected str keys");
+    const std::string key = py::str(k);
+    const std::string at = where.empty() ? key : where + "." + key;
+    if (py::isinstance<py::bool_>(v)) t.insert(key, v.cast<bool>());
+    else if (py::isinstance<py::int_>(v)) t.insert(key, v.cast<std::int64_t>());
+    else if (py::isinstance<py::float_>(v)) t.insert(key, v.cast<double>());
+    else if (py::isinstance<py::str>(v)) t.insert(key, v.cast<std::string>());
+    else if (py::isinstance<py::dict>(v)) t.insert(key, to_toml_table(v, at));
+    else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) t.insert(key, to_toml_array(v, at));
+    else throw py::type_error(at + ": a value of type " + type_name(v) + ": expected bool, int, float, str, dict or list");
+  }
+  return t;
+}
+
+toml::array to_toml_array(const py::handle& list, const std::string& where) {
+  toml::array a;
+  int i = 0;
+  for (const auto& v : list) {
+    const std::string at = where + "[" + std::to_string(i++) + "]";
+    if (py::isinstance<py::bool_>(v)) a.push_back(v.cast<bool>());
+    else if (py::isinstance<py::int_>(v)) a.push_back(v.cast<std::int64_t>());
+    else if (py::isinstance<py::float_>(v)) a.push_back(v.cast<double>());
+    else if (py::isinstance<py::str>(v)) a.push_back(v.cast<std::string>());
+    else if (py::isinstance<py::dict>(v)) a.push_back(to_toml_table(v, at));
+    else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) a.push_back(to_toml_array(v, at));
+    else throw py::type_error(at + ": a value of type " + type_name(v) + ": expected bool, int, float, str, dict or list");
+  }
+  return a;
+}
+
+// The parser's messages for a dict: "<dict>: KEY = ...", without the line of the TOML text made from it.
+std::string without_line(const std::string& msg) {
+  static const std::regex line_of_dict("^<dict>:[0-9]+: ");
+  return std::regex_replace(msg, line_of_dict, "<dict>: ", std::regex_constants::format_first_only);
+}
+
+// -- runs -------------------------------------------------------------------------------------------
+
+template <int KE>
+py::dict run_dict(const std::string& status, double t_end, const std::string& reason,
+                  const std::vector<std::pair<std::string, double>>& indices,
+                  const std::vector<SampleRecord<2, 2, KE>>* series) {
+  py::dict d;
+  d["status"] = status;
+  d["t_end"] = t_end;
+  d["reason"] = reason;
+  py::dict ix;
+  for (const auto& [k, v] : indices) ix[py::str(k)] = v;
+  d["indices"] = ix;
+  if (!series) return d;
+  const auto N = static_cast<py::ssize_t>(series->size());
+  std::vector<double> t(series->size());
+  auto pair = [&](auto get) {
+    std::vector<double> v(2 * series->size());
+    for (std::size_t k = 0; k < series->size(); ++k) {
+      const Vec<2> x = get((*series)[k]);
+      v[2 * k] = x[0];
+      v[2 * k + 1] = x[1];
+    }
+    return owned(std::move(v), {N, 2});
+  };
+  for (std::size_t k = 0; k < series->size(); ++k) t[k] = (*series)[k].t;
+  d["t"] = owned(std::move(t), {N});
+  d["q"] = pair([](const auto& r) { return r.q; });
+  d["q_d"] = pair([](const auto& r) { return r.q_d; });
+  d["e"] = pair([](const auto& r) { return r.e; });
+  d["xi"] = pair([](const auto& r) { return r.xi; });
+  d["u"] = pair([](const auto& r) { return r.u; });
+  d["tau_cmd"] = pair([](const auto& r) { return r.tau_cmd; });
+  std::vector<double> b(static_cast<std::size_t>(KE) * series->size());
+  for (std::size_t k = 0; k < series->size(); ++k)
+    for (int j = 0; j < KE; ++j) b[k * KE + static_cast<std::size_t>(j)] = (*series)[k].beta_hat_E[j];
+  d["beta_hat"] = owned(std::move(b), {N, KE});
+  return d;
+}
+
+// Every controller of a scenario (any robot.model), as `sasmc run` runs it; the GIL is released.
+py::dict run_scenario(const Scenario& sc, bool record) {
+  py::dict out;
+  if (sc.model == "dfki") {
+    const DfkiRunSetup st = make_dfki_setup(sc);
+    SimOptions opt = st.options;
+    opt.record = record;
+    std::vector<DfkiRun> runs;
+    {
+      py::gil_scoped_release nogil;
+      for (const auto& c : st.cases) runs.push_back(run_dfki_case(st, c, opt));
+    }
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      out[py::str(st.cases[i].name)] = run_dict<DfkiArm::kE>(to_string(runs[i].status), runs[i].t_end, runs[i].reason,
+                                                               flatten(runs[i].indices), record ? &runs[i].series : nullptr);
+    return out;
+  }
+  const RunSetup st = make_setup(sc);
+  SimOptions opt = st.options;
+  opt.record = record;
+  std::vector<NamedRun> runs;
+  {
+    py::gil_scoped_release nogil;
+    runs = run_all(st, opt);
+  }
+  for (const auto& [name, r] : runs)
+    out[py::str(name)] = run_dict<1>(to_string(r.status), r.t_end, r.reason, flatten(r.indices), record ? &r.series : nullptr);
+  return out;
+}
+
+// -- stores -----------------------------------------------------------------------------------------
+
+// The rows of a store as columns: sample, controller, status, t_end, reason, then each parameter and
+// each metric (NaN where the store has NULL).
+py::dict store_columns(const ResultStore& store) {
+  const RunInfo info = store.run_info();
+  const auto samples = store.samples();
+  const auto rows = store.results();
+  std::map<long, const SampleRow*> by_index;
+  for (const auto& s : samples) by_index[s.index] = &s;
+  std::vector<std::string> metric_names;
+  for (const auto& r : rows)
+    for (const auto& [k, v] : r.metrics)
+      if (std::find(metric_names.begin(), metric_names.end(), k) == metric_names.end()) metric_names.push_back(k);
+  const std::size_t n = rows.size();
+  std::vector<long long> sample(n);
+  std::vector<double> t_end(n);
+  py::list controller, status, reason;
+  std::vector<std::vector<double>> params(info.parameters.size(), std::vector<double>(n));
+  std::vector<std::vector<double>> metrics(metric_names.size(), std::vector<double>(n, std::nan("")));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = rows[i];
+    sample[i] = r.sample;
+    t_end[i] = r.t_end;
+    controller.append(r.controller);
+    status.append(r.status);
+    reason.append(r.reason);
+    const auto it = by_index.find(r.sample);
+    for (std::size_t p = 0; p < info.parameters.size(); ++p)
+      params[p][i] = it != by_index.end() && p < it->second->params.size() ? it->second->params[p] : std::nan("");
+    for (const auto& [k, v] : r.metrics)
+      metrics[static_cast<std::size_t>(std::find(metric_names.begin(), metric_names.end(), k) - metric_names.begin())][i] = v;
+  }
+  py::dict d;
+  d["sample"] = owned_int(std::move(sample));
+  d["controller"] = controller;
+  d["status"] = status;
+  d["t_end"] = owned(std::move(t_end), {static_cast<py::ssize_t>(n)});
+  d["reason"] = reason;
+  for (std::size_t p = 0; p < info.parameters.size(); ++p)
+    d[py::str(info.parameters[p])] = owned(std::move(params[p]), {static_cast<py::ssize_t>(n)});
+  for (std::size_t m = 0; m < metric_names.size(); ++m)
+    d[py::str(metric_names[m])] = owned(std::move(metrics[m]), {static_cast<py::ssize_t>(n)});
+  return d;
+}
+
+py::dict store_definition(const ResultStore& store) {
+  const RunInfo i = store.run_info();
+  py::dict d;
+  d["sweep_text"] = i.sweep_text;
+  d["sweep_hash"] = i.sweep_hash;
+  d["base_path"] = i.base_path;
+  d["base_text"] = i.base_text;
+  d["seed"] = i.seed;
+  d["samples"] = i.n_samples;
+  d["controllers"] = i.controllers;
+  d["parameters"] = i.parameters;
+  d["math_path"] = i.math_path;
+  d["status"] = i.status;
+  d["sasmc_version"] = i.sasmc_version;
+  return d;
+}
+
+// -- sweeps -----------------------------------------------------------------------------------------
+
+Sweep sweep_of(const py::object& spec) {
+  if (py::isinstance<py::str>(spec) || py::isinstance(spec, py::module_::import("pathlib").attr("PurePath")))
+    return load_sweep(py::str(spec));
+  if (py::isinstance<py::dict>(spec)) {
+    const std::string text = write_toml(to_toml_table(spec, ""));
+    try {
+      return parse_sweep(text, "<dict>");
+    } catch (const InputError& e) {
+      throw py::value_error(without_line(e.what()));
+    }
+  }
+  throw py::type_error("sweep: a value of type " + type_name(spec) + ": expected a sweep file's path (str) or a dict");
+}
+
+// Runs the sweep on a thread of its own with the GIL released; the calling thread waits, calls
+// `progress(done, total)` about every 0.2 s and checks for signals: on KeyboardInterrupt the sweep
+// stops (samples in flight finish and are committed; the store says "interrupted") and the
+// exception propagates.
+py::dict sweep(const py::object& spec, const py::object& db, int threads, const py::object& progress, int lanes,
+               bool resume) {
+  const Sweep s = sweep_of(spec);
+  if (threads < 0) throw InputError("--threads", std::to_string(threads), "an integer >= 0 (0: all cores)");
+  std::filesystem::path tmp;
+  SweepOptions o;
+  if (db.is_none()) {
+    char tmpl[] = "/tmp/sasmc_sweep_XXXXXX";
+    if (!mkdtemp(tmpl)) throw std::runtime_error("sweep: cannot create a temporary directory for the store");
+    tmp = tmpl;
+    o.db_path = (tmp / "sweep.db").string();
+  } else {
+    o.db_path = py::str(db);
+  }
+  o.threads = threads;
+  o.lanes = lanes;
+  o.resume = resume;
+  o.quiet = true;
+  std::atomic<bool> stop{false}, finished{false};
+  std::atomic<long> committed{0};
+  o.stop = &stop;
+  o.committed = &committed;
+  SweepReport rep;
+  std::exception_ptr err;
+  std::mutex m;
+  std::condition_variable cv;
+  std::ostringstream sink;
+  std::thread worker([&] {
+    try {
+      rep = run_sweep(s, o, sink);
+    } catch (...) {
+      err = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lk(m);
+      finished = true;
+    }
+    cv.notify_all();
+  });
+  auto join = [&] {
+    py::gil_scoped_release nogil;
+    worker.join();
+  };
+  const long total = shard_size(s.samples, 0, 1);
+  while (!finished.load()) {
+    {
+      py::gil_scoped_release nogil;
+      std::unique_lock<std::mutex> lk(m);
+      cv.wait_for(lk, std::chrono::milliseconds(200), [&] { return finished.load(); });
+    }
+    if (PyErr_CheckSignals() != 0) {
+      stop = true;
+      join();
+      throw py::error_already_set();
+    }
+    if (!progress.is_none() && !finished.load()) {
+      try {
+        progress(committed.load(), total);
+      } catch (...) {
+        stop = true;
+        join();
+        throw;
+      }
+    }
+  }
+  join();
+  if (err) {
+    if (!tmp.empty()) std::filesystem::remove_all(tmp);
+    std::rethrow_exception(err);
+  }
+  if (!progress.is_none()) progress(committed.load(), total);
+  py::dict out;
+  {
+    const ResultStore store = ResultStore::open(o.db_path);
+    out["columns"] = store_columns(store);
+    out["definition"] = store_definition(store);
+  }
+  py::dict r;
+  r["samples_run"] = rep.samples_run;
+  r["samples_skipped"] = rep.samples_skipped;
+  r["wall_seconds"] = rep.wall_seconds;
+  r["lane_runs"] = rep.lane_runs;
+  r["generic_runs"] = rep.generic_runs;
+  r["peak_workers"] = rep.peak_workers;
+  r["math_path"] = rep.math_path;
+  out["report"] = r;
+  out["db"] = db.is_none() ? py::object(py::none()) : py::object(py::str(o.db_path));
+  if (!tmp.empty()) std::filesystem::remove_all(tmp);
+  return out;
+}
+
+// -- checks -----------------------------------------------------------------------------------------
+
+py::list check(const Scenario& sc, const std::string& mode) {
+  if (mode != "both" && mode != "continuous" && mode != "sampled")
+    throw InputError("--mode", "\"" + mode + "\"", "both, continuous or sampled");
+  const RunSetup setup = make_setup(sc);
+  checks::CheckRunOptions ro;
+  ro.continuous = mode != "sampled";
+  ro.sampled = mode != "continuous";
+  std::vector<checks::CaseCheck> results;
+  {
+    py::gil_scoped_release nogil;
+    results = checks::run_checks(setup, ro);
+  }
+  py::list out;
+  for (const auto& cc : results) {
+    py::dict c;
+    c["case"] = cc.case_name;
+    c["mode"] = to_string(cc.mode);
+    c["status"] = to_string(cc.status);
+    c["t_end"] = cc.t_end;
+    py::list checks;
+    for (const auto& r : cc.checks) {
+      py::dict x;
+      x["name"] = r.name;
+      x["verdict"] = checks::to_string(r.verdict);
+      x["structural"] = r.structural;
+      x["min_margin"] = r.min_margin;
+      x["t_min"] = r.t_min;
+      x["tightness"] = r.max_tightness;
+      x["units"] = r.units;
+      x["reason"] = r.reason;
+      x["note"] = r.note;
+      checks.append(x);
+    }
+    c["checks"] = checks;
+    out.append(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_sasmc, m) {
+  m.doc() = "The compiled part of the sasmc module (see sasmc/__init__.py).";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.attr("__version__") = SASMC_VERSION;
+  m.attr("math_path") = math_path_description();
+
+  py::class_<Scenario>(m, "Scenario", "A parsed and validated scenario (sasmc.load_scenario, sasmc.scenario_from_dict).")
+      .def_property_readonly("name", [](const Scenario& s) { return s.name; })
+      .def_property_readonly("path", [](const Scenario& s) { return s.path; })
+      .def_property_readonly("model", [](const Scenario& s) { return s.model; })
+      .def_property_readonly("payload", [](const Scenario& s) { return s.payload; })
+      .def_property_readonly("controllers", [](const Scenario& s) {
+        std::vector<std::string> v;
+        for (const auto& c : s.controllers) v.push_back(c.name);
+        return v;
+      })
+      .def("__repr__", [](const Scenario& s) {
+        return "<sasmc.Scenario " + s.name + " (" + s.model + ", " + std::to_string(s.controllers.size()) + " controllers)>";
+      });
+
+  m.def("load_scenario", [](const py::object& path) { return load_scenario(py::str(path)); }, py::arg("path"));
+  m.def("scenario_from_dict", [](const py::object& d) {
+    const std::string text = write_toml(to_toml_table(d, ""));
+    try {
+      return parse_scenario(text, "<dict>");
+    } catch (const InputError& e) {
+      throw py::value_error(without_line(e.what()));
+    }
+  }, py::arg("d"));
+  m.def("run", &run_scenario, py::arg("scenario"), py::arg("record") = true);
+  m.def("reproduce", [](const std::string& which, bool record) {
+    if (which != "paper-sim") throw InputError("case", "\"" + which + "\"", "paper-sim (paper-experiment: sasmc.run(sasmc.load_scenario(\"scenarios/paper-experiment.toml\")))");
+    const RunSetup st = paper_sim();
+    SimOptions opt = st.options;
+    opt.record = record;
+    std::vector<NamedRun> runs;
+    {
+      py::gil_scoped_release nogil;
+      runs = run_all(st, opt);
+    }
+    py::dict out;
+    for (const auto& [name, r] : runs)
+      out[py::str(name)] = run_dict<1>(to_string(r.status), r.t_end, r.reason, flatten(r.indices), record ? &r.series : nullptr);
+    return out;
+  }, py::arg("case") = "paper-sim", py::arg("record") = false);
+  m.def("check", &check, py::arg("scenario"), py::arg("mode") = "both");
+  m.def("sweep", &sweep, py::arg("sweep"), py::arg("db") = py::none(), py::arg("threads") = 0,
+        py::arg("progress") = py::none(), py::arg("lanes") = 0, py::arg("resume") = false);
+  m.def("store_columns", [](const py::object& db) { return store_columns(ResultStore::open(py::str(db))); }, py::arg("db"));
+  m.def("store_definition", [](const py::object& db) { return store_definition(ResultStore::open(py::str(db))); }, py::arg("db"));
+}
