@@ -104,6 +104,13 @@ add_test(NAME sweep.cli_summary_compare
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
 # analysis/'s rooms and their one-way rule (issue 18, item 6).
 add_test(NAME layering.analysis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
+# The Python module (issue 19, item 2): pytest against the CLI, and the examples headless (item 3).
+if(SASMC_PYTHON)
+  set(sasmc_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SASMC_BIN=$<TARGET_FILE:sasmc>;SASMC_SOURCE=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_examples.sh ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pytest python.examples PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "${sasmc_python_env}")
+endif()
 # cmake --install and a project built against the installed tree alone (issue 19, item 1).
 add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS cli)

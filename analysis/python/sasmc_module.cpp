@@ -21,6 +21,7 @@
 
 #include <toml++/toml.h>
 
+#include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -383,6 +384,46 @@ py::list check(const Scenario& sc, const std::string& mode) {
   return out;
 }
 
+// -- replay -----------------------------------------------------------------------------------------
+
+// `sasmc replay LOG ...` with the options of a dict (the command's option names without "--", "-" as
+// "_"); returns its exit code and its text. The wrapper (sasmc.replay) reads the files it writes.
+py::tuple replay(const std::string& log, const py::dict& opts) {
+  ReplayCommandOptions o;
+  for (const auto& [k, v] : opts) {
+    const std::string key = py::str(k);
+    auto str = [&] { return py::cast<std::string>(v); };
+    if (key == "modes") o.modes = py::cast<std::vector<std::string>>(v);
+    else if (key == "model") o.model = str();
+    else if (key == "params") o.params = str();
+    else if (key == "scenario") o.scenario = str();
+    else if (key == "controller") o.controller = str();
+    else if (key == "map") o.map = str();
+    else if (key == "skip_bad_rows") o.skip_bad_rows = py::cast<bool>(v);
+    else if (key == "out") o.out_path = str();
+    else if (key == "residual_out") o.residual_out = str();
+    else if (key == "torque") o.torque = str();
+    else if (key == "velocity") o.velocity = str();
+    else if (key == "sg_half_width") o.sg_half_width = py::cast<int>(v);
+    else if (key == "sg_degree") o.sg_degree = py::cast<int>(v);
+    else if (key == "window") o.window = py::cast<double>(v);
+    else if (key == "horizon") o.horizon = py::cast<double>(v);
+    else if (key == "stride") o.stride = py::cast<double>(v);
+    else if (key == "reference") o.reference = str();
+    else
+      throw py::type_error("replay: unknown option \"" + key + "\": expected one of modes, model, params, scenario, controller, "
+                           "map, skip_bad_rows, out, residual_out, torque, velocity, sg_half_width, sg_degree, window, "
+                           "horizon, stride, reference");
+  }
+  std::ostringstream text;
+  int code = 0;
+  {
+    py::gil_scoped_release nogil;
+    code = replay_command(log, o, text);
+  }
+  return py::make_tuple(code, text.str());
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_sasmc, m) {
@@ -439,6 +480,7 @@ PYBIND11_MODULE(_sasmc, m) {
   m.def("check", &check, py::arg("scenario"), py::arg("mode") = "both");
   m.def("sweep", &sweep, py::arg("sweep"), py::arg("db") = py::none(), py::arg("threads") = 0,
         py::arg("progress") = py::none(), py::arg("lanes") = 0, py::arg("resume") = false);
+  m.def("replay", &replay, py::arg("log"), py::arg("options"));
   m.def("store_columns", [](const py::object& db) { return store_columns(ResultStore::open(py::str(db))); }, py::arg("db"));
   m.def("store_definition", [](const py::object& db) { return store_definition(ResultStore::open(py::str(db))); }, py::arg("db"));
 }

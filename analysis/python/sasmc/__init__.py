@@ -26,7 +26,7 @@ math_path: str = _sasmc.math_path
 Scenario = _sasmc.Scenario
 
 __all__ = ["Scenario", "Rows", "Store", "load_scenario", "scenario_from_dict", "run", "reproduce", "check",
-           "sweep", "open_store", "math_path", "__version__"]
+           "sweep", "open_store", "replay", "math_path", "__version__"]
 
 
 class Rows(dict):
@@ -124,7 +124,11 @@ def run(scenario: Union[Scenario, str, os.PathLike], record: bool = True) -> Dic
     """Run every controller of a scenario as ``sasmc run`` does. Per controller: ``status``,
     ``t_end``, ``reason``, ``indices`` (the names of ``sasmc export``: L2_e, eM[1], ...), and with
     ``record`` the time series as NumPy arrays that own their buffers: ``t`` (N), ``q``, ``q_d``,
-    ``e``, ``xi``, ``u`` (the applied torque), ``tau_cmd`` (N x 2) and ``beta_hat`` (N x k_E)."""
+    ``e``, ``xi``, ``u`` (the applied torque), ``tau_cmd`` (N x 2) and ``beta_hat`` (N x k_E).
+
+    Recording takes the generic loop (glibc's libm), as ``sasmc run --csv`` does; without it a SCARA
+    run takes the SIMD lanes (SLEEF), as plain ``sasmc run`` and sweeps do. The two differ in the last
+    bits, which a chattering law can amplify (SASMC I's L2[e] of 6-4 by 1e-4 relative)."""
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _sasmc.run(scenario, record)
@@ -164,3 +168,40 @@ def open_store(db: Union[str, os.PathLike]) -> Store:
     """Open a results store: ``.rows()``, ``.definition``, ``.summary()``. ValueError naming the path
     when it is missing or not a sasmc store."""
     return Store(db)
+
+
+def replay(log: Union[str, os.PathLike], modes=("controller",), **options: Any) -> Dict[str, Any]:
+    """A robot log through the controllers' kernels (``sasmc replay LOG --mode ...``): the same code,
+    so the same numbers. ``modes``: any of "controller", "indices", "residual", "resim". Options as
+    the command's, without "--" and with "_" for "-": ``model`` ("scara2" or "dfki"), ``params``
+    (dfki: upstream's model_parameters.yml), ``scenario``, ``controller``, ``map`` ("sasmc", "dfki"
+    or a column-map file), ``skip_bad_rows``, ``torque``, ``velocity``, ``sg_half_width``,
+    ``sg_degree``, ``window``, ``horizon``, ``stride``, ``reference``.
+
+    Returns ``code`` (0, or 1 when Ω_β invariance fails or a replayed torque is not finite),
+    ``text`` (the command's report: the indices, the ‖f̃‖ quantiles and least-squares windows, the
+    re-simulation errors) and, per mode that writes a series, its columns as NumPy arrays:
+    ``controller`` (time, tau1.., xi1.., beta_hat_E1.., z1..) and ``residual`` (time, q_dot1..,
+    q_ddot1.., f_tilde1..)."""
+    import tempfile
+    import numpy as np
+    modes = [modes] if isinstance(modes, str) else list(modes)
+    with tempfile.TemporaryDirectory(prefix="sasmc_replay_") as tmp:
+        opts = dict(options)
+        opts["modes"] = modes
+        if "controller" in modes:
+            opts.setdefault("out", os.path.join(tmp, "controller.csv"))
+        if "residual" in modes:
+            opts.setdefault("residual_out", os.path.join(tmp, "residual.csv"))
+        for k in ("params", "scenario", "out", "residual_out", "map"):
+            if k in opts and isinstance(opts[k], os.PathLike):
+                opts[k] = os.fspath(opts[k])
+        code, text = _sasmc.replay(os.fspath(log), opts)
+        out: Dict[str, Any] = {"code": code, "text": text}
+        for mode, key in (("controller", "out"), ("residual", "residual_out")):
+            if mode in modes and os.path.exists(opts[key]):
+                with open(opts[key]) as f:
+                    names = f.readline().strip().split(",")
+                data = np.loadtxt(opts[key], delimiter=",", skiprows=1, ndmin=2)
+                out[mode] = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)}
+        return out

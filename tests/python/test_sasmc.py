@@ -1,0 +1,283 @@
+"""The Python module against the command line (issue 19): the same numbers bit for bit, threads,
+Ctrl-C, bad input. Run by ctest (python.pytest) with PYTHONPATH=BUILD/python, SASMC_BIN (the CLI)
+and SASMC_SOURCE (the source tree)."""
+import json
+import math
+import os
+import re
+import signal
+import sqlite3
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import sasmc
+
+SRC = os.environ.get("SASMC_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("SASMC_BIN", os.path.join(SRC, "build", "analysis", "sasmc"))
+
+
+def cli(*args, ok=(0,)):
+    p = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
+    assert p.returncode in ok, f"sasmc {' '.join(map(str, args))} exited {p.returncode}: {p.stderr}"
+    return p
+
+
+def same(a, b):
+    """Bit equality of two floats (NaN equals NaN; JSON null is NaN)."""
+    a = math.nan if a is None else a
+    b = math.nan if b is None else b
+    return (math.isnan(a) and math.isnan(b)) or np.float64(a).tobytes() == np.float64(b).tobytes()
+
+
+def flat(entry):
+    """The CLI's run JSON for one case ({"eM": [a, b], ...}) as the flat names of sasmc export."""
+    out = {}
+    for k, v in entry.items():
+        if isinstance(v, list):
+            for i, x in enumerate(v):
+                out[f"{k}[{i + 1}]"] = x
+        else:
+            out[k] = v
+    return out
+
+
+@pytest.mark.parametrize("record", [False, True])
+def test_run_equals_cli_bit_for_bit(tmp_path, record):
+    # Recording takes the generic loop (the lanes keep no series), as `sasmc run --csv` does: its last
+    # bits differ from the lanes' (and chattering amplifies that), so each is compared with its CLI run.
+    path = os.path.join(SRC, "scenarios", "paper-sim.toml")
+    cli("run", path, "--json", tmp_path / "r.json", *(["--csv", tmp_path / "csv"] if record else []))
+    ref = json.load(open(tmp_path / "r.json"))
+    got = sasmc.run(sasmc.load_scenario(path), record=record)
+    assert sorted(got) == sorted(ref)
+    for name, r in got.items():
+        want = flat(ref[name])
+        assert set(r["indices"]) == set(want), name
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k, v, want[k])
+        if not record:
+            assert "t" not in r
+            continue
+        n = r["t"].shape[0]
+        assert n == 10001 and r["q"].shape == (n, 2) and r["beta_hat"].shape == (n, 1)
+        assert r["q"].base is not None  # the array owns its C++ buffer through a capsule, no copy
+        # the recorded series and the indices agree: e^M of joint 1 is the max of |e_1|
+        assert r["indices"]["eM[1]"] == np.abs(r["e"][:, 0]).max()
+
+
+def test_dfki_run_equals_cli(tmp_path):
+    path = os.path.join(SRC, "scenarios", "dfki-swing.toml")
+    cli("run", path, "--json", tmp_path / "d.json")
+    ref = json.load(open(tmp_path / "d.json"))
+    got = sasmc.run(path, record=True)
+    for name, r in got.items():
+        assert r["status"] == ref[name]["status"]
+        for k, v in r["indices"].items():
+            assert same(v, ref[name][k]), (name, k)
+        assert r["beta_hat"].shape == (10001, 6)
+
+
+def test_reproduce_equals_cli(tmp_path):
+    cli("reproduce", "paper-sim", "--json", tmp_path / "p.json", ok=(0, 1))  # 1: a claim that does not reproduce
+    ref = json.load(open(tmp_path / "p.json"))
+    got = sasmc.reproduce("paper-sim")
+    assert sorted(got) == sorted(ref)
+    for name, r in got.items():
+        want = flat(ref[name])
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k)
+        assert "t" not in r  # record=False by default
+
+
+def test_check_equals_cli(tmp_path):
+    path = os.path.join(SRC, "scenarios", "paper-sim.toml")
+    cli("check", path, "--mode", "sampled", "--json", tmp_path / "c.json", ok=(0, 1))
+    ref = json.load(open(tmp_path / "c.json"))["results"]
+    got = sasmc.check(path, mode="sampled")
+    assert [c["case"] for c in got] == [c["case"] for c in ref]
+    n = 0
+    for g, w in zip(got, ref):
+        for x in g["checks"]:
+            if x["name"] not in w["checks"]:
+                continue
+            y = w["checks"][x["name"]]
+            assert x["verdict"] == y["verdict"], (g["case"], x["name"])
+            assert same(x["min_margin"], y["min_margin"]), (g["case"], x["name"])
+            n += 1
+    assert n > 50
+
+
+def export_rows(db, tmp_path):
+    cli("export", db, "--json", tmp_path / "e.json")
+    return json.load(open(tmp_path / "e.json"))["rows"]
+
+
+def test_sweep_200_equals_cli_export(tmp_path):
+    sweep = os.path.join(SRC, "tests", "sweeps", "python_200.toml")
+    t0 = time.perf_counter()
+    cli("sweep", sweep, "--db", tmp_path / "cli.db", "--quiet")
+    t_cli = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    rows = sasmc.sweep(sweep, db=tmp_path / "py.db")
+    t_py = time.perf_counter() - t0
+    print(f"200-sample sweep: CLI {t_cli:.3f} s (process), Python {t_py:.3f} s")
+    ref = export_rows(tmp_path / "cli.db", tmp_path)
+    assert len(rows) == len(ref) == 400
+    for i, w in enumerate(ref):
+        assert rows["sample"][i] == w["sample"] and rows["controller"][i] == w["controller"]
+        assert rows["status"][i] == w["status"]
+        for k, v in w["params"].items():
+            assert same(rows[k][i], v), (i, k)
+        for k, v in w["metrics"].items():
+            assert same(rows[k][i], v), (i, k)
+    # the Python store is the CLI's store: same rows through sasmc export
+    again = export_rows(tmp_path / "py.db", tmp_path)
+    assert again == ref
+    store = sasmc.open_store(tmp_path / "py.db")
+    assert store.definition["samples"] == 200 and store.definition["status"] == "complete"
+    back = store.rows()
+    for k in rows:
+        a, b = rows[k], back[k]
+        assert (list(a) == list(b)) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+    s = store.summary(["L2_e"])
+    assert s["SASMC II"]["L2_e"]["n"] + s["SASMC II"]["L2_e"]["not_ok"] == 200
+    assert s["SASMC II"]["L2_e"]["median"] == np.median(rows.where("SASMC II")["L2_e"][np.array(rows.where("SASMC II")["status"]) == "ok"])
+
+
+def test_sweep_from_a_dict_and_without_a_store():
+    d = {"sweep": {"name": "dict", "base": os.path.join(SRC, "scenarios", "paper-sim.toml"), "samples": 8, "seed": 2,
+                   "controllers": ["SASMC I"]},
+         "parameter": [{"name": "payload", "distribution": "uniform", "low": 0.0, "high": 6.0}]}
+    calls = []
+    rows = sasmc.sweep(d, progress=lambda done, total: calls.append((done, total)))
+    assert len(rows) == 8 and rows.db is None
+    assert calls and calls[-1] == (8, 8)  # the progress callback ran on this thread, the last call at the end
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs 2 cores")
+def test_sweep_uses_two_worker_threads_at_once():
+    sweep = os.path.join(SRC, "tests", "sweeps", "python_200.toml")
+    rows = sasmc.sweep(sweep, threads=2)
+    assert rows.report["peak_workers"] == 2
+    one = sasmc.sweep(sweep, threads=1)
+    assert one.report["peak_workers"] == 1
+    for k in rows:  # the thread count does not change a bit
+        a, b = rows[k], one[k]
+        assert (a == b) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+
+
+def test_keyboard_interrupt_stops_the_sweep_and_resume_completes_it(tmp_path):
+    sweep = os.path.join(SRC, "tests", "sweeps", "python_interrupt.toml")
+    db = tmp_path / "int.db"
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.5, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sasmc.sweep(sweep, db=db, threads=2)
+    stopped = time.perf_counter()
+    timer.join()
+    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after the signal"
+    store = sasmc.open_store(db)
+    assert store.definition["status"] == "interrupted"
+    partial = len(store.rows())
+    assert 0 <= partial < 8000
+    rows = sasmc.sweep(sweep, db=db, resume=True)
+    assert rows.report["samples_skipped"] * 2 == partial
+    assert len(rows) == 8000 and sasmc.open_store(db).definition["status"] == "complete"
+    full = sasmc.sweep(sweep)  # the same sweep uninterrupted: the same rows
+    for k in full:
+        a, b = rows[k], full[k]
+        assert (a == b) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+
+
+def cli_error(*args):
+    p = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
+    assert p.returncode == 2, p
+    return re.sub(r"^sasmc: error: ", "", p.stderr.strip().splitlines()[0])
+
+
+def test_bad_input_raises_with_the_cli_message(tmp_path):
+    bad = os.path.join(SRC, "tests", "scenarios_bad", "bad_delay.toml")
+    with pytest.raises(ValueError) as e:
+        sasmc.load_scenario(bad)
+    assert str(e.value) == cli_error("run", bad)
+    missing = tmp_path / "nope.toml"
+    with pytest.raises(ValueError) as e:
+        sasmc.load_scenario(missing)
+    assert str(e.value) == cli_error("run", missing)
+    sweep = os.path.join(SRC, "tests", "sweeps", "python_200.toml")
+    with pytest.raises(ValueError) as e:
+        sasmc.sweep(sweep, threads=-1)
+    assert str(e.value) == cli_error("sweep", sweep, "--db", tmp_path / "x.db", "--threads", "-1")
+    bad_sweep = os.path.join(SRC, "tests", "sweeps_bad", "dfki_checks.toml")
+    with pytest.raises(ValueError) as e:
+        sasmc.sweep(bad_sweep)
+    assert str(e.value) == cli_error("sweep", bad_sweep, "--db", tmp_path / "y.db")
+    with pytest.raises(ValueError, match=r"^<dict>: scenario.nmae = \"x\": expected one of the keys of \[scenario\]"):
+        sasmc.scenario_from_dict({"scenario": {"nmae": "x"}, "controller": [{"preset": "SASMC I"}]})
+    with pytest.raises(ValueError, match=r"^<dict>: controller\[0\].K_xi"):
+        sasmc.scenario_from_dict({"scenario": {"name": "x"}, "controller": [{"preset": "SASMC I", "K_xi": [1.0]}]})
+    with pytest.raises(TypeError, match=r"controller\[0\].phi: a value of type complex"):
+        sasmc.scenario_from_dict({"scenario": {"name": "x"}, "controller": [{"preset": "SASMC I", "phi": 1j}]})
+    with pytest.raises(TypeError):
+        sasmc.scenario_from_dict(["not", "a", "dict"])
+    with pytest.raises(TypeError):
+        sasmc.sweep(42)
+    with pytest.raises(ValueError, match="paper-sim"):
+        sasmc.reproduce("paper-nope")
+    with pytest.raises(ValueError):
+        sasmc.open_store(tmp_path / "missing.db")
+    with pytest.raises(ValueError, match="--mode"):
+        sasmc.check(os.path.join(SRC, "scenarios", "paper-sim.toml"), mode="sideways")
+    assert not (tmp_path / "x.db").exists()
+
+
+def test_scenario_from_dict_equals_the_file():
+    import tomllib
+    path = os.path.join(SRC, "scenarios", "paper-sim.toml")
+    with open(path, "rb") as f:
+        d = tomllib.load(f)
+    a = sasmc.run(sasmc.scenario_from_dict(d), record=False)
+    b = sasmc.run(sasmc.load_scenario(path), record=False)
+    for name in a:
+        for k, v in a[name]["indices"].items():
+            assert same(v, b[name]["indices"][k]), (name, k)
+
+
+def test_replay_equals_cli(tmp_path):
+    d = os.path.join(os.path.dirname(os.path.abspath(SRC)), "shared", "data", "dfki_double_pendulum_sysid")
+    log = os.path.join(d, "design_C.0_sysid_trajectory_00.csv")
+    params = os.path.join(d, "design_C.0_model_3.0_parameters.yml")
+    p = cli("replay", log, "--model", "dfki", "--params", params, "--map", "dfki", "--mode", "controller,residual",
+            "--out", tmp_path / "c.csv", "--residual-out", tmp_path / "r.csv")
+    got = sasmc.replay(log, modes=["controller", "residual"], model="dfki", params=params, map="dfki")
+    assert got["code"] == 0 and got["text"] == p.stdout
+    for mode, f in (("controller", "c.csv"), ("residual", "r.csv")):
+        with open(tmp_path / f) as fh:
+            names = fh.readline().strip().split(",")
+            rows = [list(map(float, line.split(","))) for line in fh]
+        assert list(got[mode]) == names
+        for i, n in enumerate(names):
+            col = got[mode][n]
+            assert col.shape == (len(rows),)
+            assert all(same(a, r[i]) for a, r in zip(col, rows)), (mode, n)
+    with pytest.raises(TypeError, match="unknown option"):
+        sasmc.replay(log, model="dfki", params=params, map="dfki", bogus=1)
+    with pytest.raises(ValueError):
+        sasmc.replay(tmp_path / "missing.csv", model="dfki", params=params, map="dfki")
+
+
+def test_to_pandas_when_installed():
+    pd = pytest.importorskip("pandas")
+    rows = sasmc.sweep(os.path.join(SRC, "tests", "sweeps", "python_200.toml"))
+    df = rows.to_pandas()
+    assert isinstance(df, pd.DataFrame) and len(df) == 400 and list(df.columns) == rows.columns
