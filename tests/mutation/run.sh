@@ -12,7 +12,7 @@ targets=(sasmc sasmc_mutation_tests)
 for a in "$@"; do [ "$a" = "--subset" ] && targets=(sasmc); done
 t0=$(date +%s)
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSASMC_MUTATION=ON \
-  -DSASMC_BUILD_BENCH=OFF -DSASMC_MPI=OFF >/dev/null
+  -DSASMC_BUILD_BENCH=OFF -DSASMC_MPI=OFF -DSASMC_PYTHON=OFF >/dev/null
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
 t1=$(date +%s)
 echo "mutation build: $(( t1 - t0 )) s"
