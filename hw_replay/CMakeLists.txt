@@ -1,6 +1,7 @@
 # Hardware log replay (issue 6): the strict streaming CSV log reader and its writer; the replay
-# modes build on them. The DFKI arm's parameter files are read by scenarios/ (a scenario's robot).
-add_library(sasmc_hw_replay src/log_csv.cpp src/column_map_toml.cpp)
+# modes build on them. ROS 2 bags (issue 20): CDR, MCAP (liblz4, libzstd, zlib's CRC-32) and rosbag2's
+# sqlite3 storage (SQLite), with a mapping file (toml++) and metadata.yaml (yaml-cpp). The DFKI arm's parameter files are read by scenarios/ (a scenario's robot).
+add_library(sasmc_hw_replay src/log_csv.cpp src/column_map_toml.cpp src/cdr.cpp src/mcap.cpp src/bag.cpp)
 add_library(sasmc::hw_replay ALIAS sasmc_hw_replay)
 add_library(sasmc::replay ALIAS sasmc_hw_replay)  # its installed name (sasmcConfig.cmake)
 set_target_properties(sasmc_hw_replay PROPERTIES EXPORT_NAME replay)
@@ -9,3 +10,10 @@ target_include_directories(sasmc_hw_replay PUBLIC
 target_link_libraries(sasmc_hw_replay PUBLIC sasmc::scenarios PRIVATE $<BUILD_INTERFACE:sasmc::warnings>)
 # The column-map files (src/column_map_toml.cpp) use toml++ like the scenario parser (scenarios/CMakeLists.txt).
 target_link_libraries(sasmc_hw_replay PRIVATE sasmc::toml)
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+target_link_libraries(sasmc_hw_replay PRIVATE SQLite::SQLite3 ZLIB::ZLIB yaml-cpp PkgConfig::LZ4 PkgConfig::ZSTD)

@@ -111,6 +111,12 @@ if(SASMC_PYTHON)
   add_test(NAME python.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_examples.sh ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.pytest python.examples PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "${sasmc_python_env}")
 endif()
+# ROS 2 bags (issue 20): the fixtures of tests/bags (written by @mcap/core, rosmsg2-serialization and
+# Python's sqlite3) replay to the numbers of the CSV they came from, in all four modes.
+add_test(NAME bags.replay_equals_csv
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bags/bag_replay.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/bags
+                 ${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid)
+set_tests_properties(bags.replay_equals_csv PROPERTIES LABELS cli TIMEOUT 300)
 # cmake --install and a project built against the installed tree alone (issue 19, item 1).
 add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS cli)

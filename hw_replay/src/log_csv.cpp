@@ -1,5 +1,7 @@
 #include "sasmc/hw_replay/log_csv.hpp"
 
+#include "sasmc/hw_replay/bag.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -48,6 +50,23 @@ ColumnMap ColumnMap::dfki() {
 LogReader::LogReader(const std::string& path, const std::vector<std::string>& columns, const ColumnMap& map,
                      bool skip_bad_rows)
     : path_(path), buf_(std::make_unique_for_overwrite<char[]>(kBuffer)), n_wanted_(columns.size()), skip_bad_(skip_bad_rows), step_q_(std::make_unique<LogQuantiles>(1e-9, 1e5)) {
+  if (map.bag) {  // a ROS 2 bag (bag.hpp): its rows, the wanted columns picked from the mapping's
+    bag_ = std::make_unique<BagRows>(path, *map.bag);
+    const auto given = map.bag->columns();
+    header_ = {"time"};
+    header_.insert(header_.end(), given.begin(), given.end());
+    for (const auto& c : columns) {
+      const auto it = std::find(given.begin(), given.end(), c);
+      if (it == given.end()) {
+        std::string all;
+        for (const auto& g : given) all += (all.empty() ? "" : ", ") + g;
+        throw InputError(map.bag->path + ": column " + c, "(not given)",
+                         "a column the bag mapping gives (" + all + "; [command] gives tau, state.velocity q_dot, state.effort tau_meas)");
+      }
+      bag_slot_.push_back(static_cast<std::size_t>(it - given.begin()));
+    }
+    return;
+  }
   f_ = open_file(path.c_str(), "rb");
   if (!f_) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string_view head;
@@ -142,8 +161,51 @@ bool LogReader::read_line(std::string_view& out) {
   }
 }
 
+std::string LogReader::bag_format() const { return bag_ ? bag_->format() : std::string(); }
+std::string LogReader::bag_alignment() const { return bag_ ? bag_->alignment() : std::string(); }
+
+void LogReader::count_step(double t) {
+  if (have_time_) {
+    const double step = t - last_time_;
+    step_q_->add(step);
+    if (steps_ == 0 || step > max_step_) {
+      max_step_ = step;
+      max_step_time_ = t;
+    }
+    if (steps_ == 0 || step < min_step_) min_step_ = step;
+    ++steps_;
+  }
+  last_time_ = t;
+  have_time_ = true;
+}
+
+bool LogReader::next_from_bag(double& time, std::vector<double>& values) {
+  double t = 0.0;
+  while (bag_->next(t, bag_row_)) {
+    ++line_;
+    if (have_time_ && !(t > last_time_)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%.17g s %s the previous message's %.17g s (timestamps must increase)", t,
+                    t == last_time_ ? "repeats" : "is before", last_time_);
+      if (!skip_bad_) throw InputError(bag_->where() + ": time", format_value(t), b);
+      skipped_.push_back({line_, bag_->where() + ": " + b});
+      continue;
+    }
+    for (std::size_t i = 0; i < bag_slot_.size(); ++i) values[i] = bag_row_[bag_slot_[i]];
+    count_step(t);
+    time = t;
+    ++rows_;
+    return true;
+  }
+  if (rows_ == 0)
+    throw InputError(path_, "(no rows)", "state messages on the mapping's topic" +
+                                            std::string(bag_->skipped_before_command() > 0 ? " after the first command" : ""));
+  return false;
+}
+
 bool LogReader::next(double& time, std::vector<double>& values) {
   values.resize(n_wanted_);
+  if (bag_) return next_from_bag(time, values);
   std::string_view s;
   while (read_line(s)) {
     ++line_;
@@ -192,18 +254,7 @@ bool LogReader::next(double& time, std::vector<double>& values) {
       skipped_.push_back({line_, (column.empty() ? "" : "column " + column + ": ") + problem});
       continue;
     }
-    if (have_time_) {
-      const double step = t - last_time_;
-      step_q_->add(step);
-      if (steps_ == 0 || step > max_step_) {
-        max_step_ = step;
-        max_step_time_ = t;
-      }
-      if (steps_ == 0 || step < min_step_) min_step_ = step;
-      ++steps_;
-    }
-    last_time_ = t;
-    have_time_ = true;
+    count_step(t);
     time = t;
     ++rows_;
     return true;
@@ -222,6 +273,13 @@ JitterStats LogReader::jitter() const {
   j.median_step = step_q_->quantile(0.5);
   j.long_steps = step_q_->count_above(1.25 * j.median_step);
   return j;
+}
+
+std::vector<std::string> log_header(const std::string& path, const ColumnMap& map) {
+  if (!map.bag) return log_header(path);
+  std::vector<std::string> h = {"time"};
+  for (const auto& c : map.bag->columns()) h.push_back(c);
+  return h;
 }
 
 std::vector<std::string> log_header(const std::string& path) {

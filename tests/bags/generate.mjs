@@ -18,7 +18,7 @@ import { MessageWriter } from "@foxglove/rosmsg2-serialization";
 import lz4 from "lz4js";
 import * as zstd from "@foxglove/wasm-zstd";
 
-const SECONDS = 1.5;
+const SECONDS = 3.5;  // the indices mode needs its final window of 3 s
 const T0 = 1663156800n * 1000000000n;  // 2022-09-14T12:00:00Z, the recording's day
 const csv = new URL("../../../shared/data/dfki_double_pendulum_sysid/design_C.0_sysid_trajectory_00.csv", import.meta.url);
 

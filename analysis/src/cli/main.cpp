@@ -1,5 +1,6 @@
 // The `sasmc` command: the top layer (DESIGN.md). Exit codes: 0 ok, 1 a claim or check failed,
 // 2 usage or input error.
+#include <filesystem>
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -22,6 +23,7 @@
 #include "sasmc/analysis/merge.hpp"
 #include "sasmc/analysis/mpi_sweep.hpp"
 #include "sasmc/analysis/replay_cmd.hpp"
+#include "sasmc/hw_replay/bag.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/reproduce_cmd.hpp"
@@ -318,11 +320,17 @@ int main(int argc, char** argv) {
   fal->add_option("--out", fo.out_path, "Worst-case scenario file to write (default falsify-CHECK.toml)");
   fal->add_option("--json", fo.json_path, "Write the search results to this JSON file");
 
+  auto* cnv = app.add_subcommand("convert", "Write a ROS 2 bag as a CSV log (the columns of its mapping file), for other tools");
+  std::string cnv_bag, cnv_map, cnv_out;
+  cnv->add_option("bag", cnv_bag, "The bag: .mcap, .db3, or a bag folder with metadata.yaml")->required();
+  cnv->add_option("--map", cnv_map, "The bag mapping file (README: ROS 2 bags)")->required();
+  cnv->add_option("--out", cnv_out, "The CSV log to write (must not exist)")->required();
+
   auto* rpl = app.add_subcommand("replay", "Replay a robot log through the same kernels: controller, indices, model residual, "
                                             "open-loop re-simulation");
   std::string rpl_log;
   sasmc::ReplayCommandOptions rpo;
-  rpl->add_option("log", rpl_log, "Log file (CSV with a header row and a time column)")->required();
+  rpl->add_option("log", rpl_log, "Log file: CSV with a header row and a time column, or a ROS 2 bag (.mcap, .db3, a bag folder)")->required();
   rpl->add_option("--mode", rpo.modes, "Modes, comma-separated: controller, indices, residual, resim")
       ->delimiter(',')
       ->capture_default_str();
@@ -331,7 +339,7 @@ int main(int argc, char** argv) {
   rpl->add_option("--params", rpo.params, "dfki: upstream's model_parameters.yml");
   rpl->add_option("--scenario", rpo.scenario, "scara2: the scenario file (plant, controller, q_d)");
   rpl->add_option("--controller", rpo.controller, "The controller (required when the scenario has several)");
-  rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log), dfki, or a column-map file NAME.toml")
+  rpl->add_option("--map", rpo.map, "Column map: sasmc (logs of sasmc run --log), dfki, or a column-map file NAME.toml; for a bag its mapping file")
       ->capture_default_str();
   rpl->add_flag("--skip-bad-rows", rpo.skip_bad_rows, "Skip malformed data rows, and list every one skipped");
   rpl->add_flag("--indices", rpo.indices, "Also the indices mode (the same as adding it to --mode)");
@@ -399,6 +407,16 @@ int main(int argc, char** argv) {
       return sasmc::latency_command(lo, std::cout);
     }
     if (rpl->parsed()) return sasmc::replay_command(rpl_log, rpo, std::cout);
+    if (cnv->parsed()) {
+      if (!sasmc::is_bag(cnv_bag))
+        throw sasmc::InputError("bag", "\"" + cnv_bag + "\"", "a ROS 2 bag: a .mcap or .db3 file, or a bag folder with metadata.yaml");
+      if (std::filesystem::exists(cnv_out))
+        throw sasmc::InputError("--out", "\"" + cnv_out + "\" (exists)", "a path where no file exists yet");
+      const auto map = sasmc::load_bag_mapping(cnv_map);
+      const long rows = sasmc::convert_bag(cnv_bag, map, cnv_out);
+      std::cout << "convert " << cnv_bag << " -> " << cnv_out << ": " << rows << " rows (" << sasmc::bag_alignment(map) << ")\n";
+      return 0;
+    }
     if (fal->parsed()) {
       if (payload_range.size() == 2) {
         fo.search.payload_lo = payload_range[0];

@@ -8,6 +8,7 @@
 
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/bag.hpp"
 #include "sasmc/hw_replay/column_map_toml.hpp"
 #include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/hw_replay/log_trajectory.hpp"
@@ -192,11 +193,15 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
   if (o.indices) modes.insert("indices");
   ColumnMap map;
   std::string map_name = o.map;
-  if (o.map == "sasmc") map = run_log_map<2, 2, 1>();
+  if (is_bag(log)) {  // a ROS 2 bag (bag.hpp): --map is its mapping file
+    if (o.map.size() <= 5 || o.map.compare(o.map.size() - 5, 5, ".toml") != 0)
+      throw InputError("--map", "\"" + o.map + "\"", "a bag mapping file NAME.toml for the bag " + log + " (README: ROS 2 bags)");
+    map.bag = std::make_shared<const BagMapping>(load_bag_mapping(o.map));
+  } else if (o.map == "sasmc") map = run_log_map<2, 2, 1>();
   else if (o.map == "dfki") map = ColumnMap::dfki();
   else if (o.map.size() > 5 && o.map.compare(o.map.size() - 5, 5, ".toml") == 0) map = load_column_map(o.map);
   else throw InputError("--map", "\"" + o.map + "\"", "sasmc, dfki or a column-map file NAME.toml");
-  const LogColumns cols{log_header(log), &map};
+  const LogColumns cols{log_header(log, map), &map};
   const std::string ref = o.reference;
   if (ref != "auto" && ref != "log" && ref != "scenario" && ref != "zero")
     throw InputError("--reference", "\"" + ref + "\"", "auto, log, scenario or zero");
@@ -218,6 +223,7 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
                                             ", degree " + std::to_string(ref_sg.degree) + ")");
   };
   out << "sasmc replay " << log << " (model " << o.model << ", map " << map_name << ")\n";
+  if (map.bag) out << "  bag: " << bag_alignment(*map.bag) << "\n";
   if (o.model == "scara2") {
     if (o.scenario.empty()) throw InputError("--scenario", "(none)", "the scenario file (plant, controller, q_d) for --model scara2");
     if (!o.params.empty()) throw InputError("--params", o.params, "no parameter file with --model scara2 (the scenario gives the plant)");

@@ -25,9 +25,14 @@
 
 namespace sasmc {
 
+struct BagMapping;  // bag.hpp
+class BagRows;
+
 struct ColumnMap {
   std::map<std::string, std::string> source;  // logical name → header in the file (identity if absent)
   std::vector<std::string> ignored;           // file columns that are known but not used
+  // A ROS 2 bag's mapping (bag.hpp): set, the log is a bag read through it (is_bag()), not a CSV.
+  std::shared_ptr<const BagMapping> bag;
   // The DFKI double pendulum's files (../shared/data/dfki_double_pendulum_sysid/SOURCE.md) onto the
   // logical names q1, q2, q_dot1, q_dot2, tau1, tau2 (commanded), tau_meas1, tau_meas2.
   static ColumnMap dfki();
@@ -63,8 +68,13 @@ class LogReader {
   const std::vector<SkippedRow>& skipped() const noexcept { return skipped_; }
   JitterStats jitter() const;
   const std::vector<std::string>& header() const noexcept { return header_; }
+  // A bag: its format and how its topics were aligned (bag.hpp); empty for a CSV.
+  std::string bag_format() const;
+  std::string bag_alignment() const;
 
  private:
+  bool next_from_bag(double& time, std::vector<double>& values);
+  void count_step(double t);
   bool read_line(std::string_view& out);
   [[noreturn]] void fail(long line, const std::string& column, const std::string& problem) const;
 
@@ -83,6 +93,9 @@ class LogReader {
   double last_time_ = 0.0;
   bool have_time_ = false;
   std::vector<SkippedRow> skipped_;
+  std::unique_ptr<BagRows> bag_;       // a bag's rows (bag.hpp), or null for a CSV
+  std::vector<double> bag_row_;        // its columns, before the wanted ones are picked
+  std::vector<std::size_t> bag_slot_;  // wanted column i -> index in bag_row_
   // Timestamp steps: quantiles to 0.1% (log-spaced bins from 1e-9 s to 1e5 s, quantiles.hpp).
   std::unique_ptr<class LogQuantiles> step_q_;
   long steps_ = 0;

@@ -46,13 +46,15 @@ inline std::vector<std::string> replay_columns(int n, bool with_tau, bool with_d
 
 // The first line of a log: its column names.
 std::vector<std::string> log_header(const std::string& path);
+// The same through a column map: for a bag (map.bag) "time" and the mapping's columns.
+std::vector<std::string> log_header(const std::string& path, const ColumnMap& map);
 
 // `out` (optional) receives per row: time, τ (n), ξ (n), β̂_E (kE), z (nc).
 template <RobotModel Model, int Nc, typename Trajectory>
 ReplayReport replay_controller(const std::string& log_path, const ColumnMap& map, const Controller<Model, Nc>& ctrl,
                                const Trajectory& traj, bool skip_bad_rows, LogWriter* out = nullptr) {
   constexpr int n = Model::n, kE = Model::kE;
-  const auto header = log_header(log_path);
+  const auto header = log_header(log_path, map);
   auto in_file = [&](const std::string& logical) {
     auto it = map.source.find(logical);
     const std::string src = it == map.source.end() ? logical : it->second;

@@ -1,0 +1,67 @@
+// ROS 2 bags as robot logs (issue 20): a rosbag2 sqlite3 bag (.db3, or its folder with
+// metadata.yaml) or an MCAP file, read through a mapping file into the logical columns of a log
+// (log_csv.hpp), so that replay's four modes and `sasmc convert` take a bag as they take a CSV.
+//
+// The mapping (TOML; every key checked, errors located):
+//   [bag]
+//   joints = ["shoulder", "elbow"]     # the model's joints, in its order; JointState names are matched
+//                                      # by name (any order, extra joints ignored)
+//   time = "header"                    # "header": the JointState's header.stamp; "receive": the bag's
+//                                      # receive (log) time. Seconds from the first state message.
+//   [state]                            # sensor_msgs/msg/JointState
+//   topic = "/joint_states"
+//   velocity = true                    # q_dot from velocity[] (false: no q_dot columns)
+//   effort = true                      # tau_meas from effort[] (false: no tau_meas columns)
+//   [command]                          # optional: std_msgs/msg/Float64MultiArray, data in joint order
+//   topic = "/effort_controller/commands"
+// The columns: q1..qn, q_dot1..qn, tau_meas1..qn and, with [command], tau1..taun: the latest command
+// received at or before each state message (sample-and-hold, in the bag's receive order); state
+// messages before the first command are skipped and counted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sasmc {
+
+struct BagMapping {
+  std::string path;                  // the mapping file, for messages
+  std::vector<std::string> joints;
+  bool header_time = true;           // time = "header" (else "receive")
+  std::string state_topic = "/joint_states";
+  bool velocity = true, effort = true;
+  std::string command_topic;         // empty: no [command]
+  std::vector<std::string> columns() const;  // the logical columns it gives, in order
+};
+
+BagMapping load_bag_mapping(const std::string& path);
+// Whether `path` is a bag: a .mcap or .db3 file, or a folder with metadata.yaml.
+bool is_bag(const std::string& path);
+// How the mapping takes time and aligns the command, for a command's output.
+std::string bag_alignment(const BagMapping& map);
+// A bag as today's CSV log (sasmc convert): the mapping's columns, every number round-trip exact.
+// Returns the rows written.
+long convert_bag(const std::string& bag, const BagMapping& map, const std::string& out_csv);
+
+// One row per state message: its time [s] and the mapping's columns (BagMapping::columns()).
+class BagRows {
+ public:
+  BagRows(const std::string& bag, const BagMapping& map);
+  ~BagRows();
+  BagRows(const BagRows&) = delete;
+  BagRows& operator=(const BagRows&) = delete;
+  bool next(double& time, std::vector<double>& values);
+  // "FILE: topic T, message I (stamp S ns)" of the last state message, for the caller's errors.
+  std::string where() const;
+  long skipped_before_command() const noexcept;
+  std::string format() const;  // "MCAP (zstd chunks)", "rosbag2 sqlite3, schema 4", ...
+  std::string alignment() const;  // bag_alignment(), with the count of skipped state messages
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sasmc

@@ -1,0 +1,68 @@
+// A streaming reader of MCAP files (https://mcap.dev/spec, version 0; issue 20): the magic, then
+// records (opcode u8, length u64, content), little-endian. Messages come in file order, from the
+// data section and from inside Chunk records: uncompressed, "lz4" (the LZ4 frame format, liblz4)
+// or "zstd" (libzstd), the uncompressed CRC-32 checked when the chunk gives one (zlib). Schema and
+// Channel records are kept; indexes, attachments and metadata are skipped; an unknown opcode is
+// skipped as the spec asks. The summary section is read when the footer points at one, to know the
+// channels before the first message; it is never required. Memory: the largest chunk, once.
+// Every malformation is an McapError naming the file and the byte offset: a bad magic, a record or
+// a chunk that ends past the file or the chunk (truncated), a CRC that fails, an unknown compression,
+// a message on a channel never defined.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sasmc/core/file.hpp"
+
+namespace sasmc::mcap {
+
+class McapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Channel {
+  std::uint16_t id = 0;
+  std::string topic, message_encoding;
+  std::string schema_name, schema_encoding;  // of its schema ("" for schema id 0)
+};
+
+struct Message {
+  std::uint16_t channel = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t log_time = 0, publish_time = 0;  // ns
+  std::string_view data;                          // valid until the next call of next()
+  long index = 0;                                 // 0, 1, ... in file order, over all channels
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& path);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // The next message in file order; false after the data section.
+  bool next(Message& m);
+  // The channels known so far (from the summary when the file has one, else as they come).
+  const std::map<std::uint16_t, Channel>& channels() const noexcept { return channels_; }
+  bool has_summary() const noexcept { return summary_; }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
+  std::map<std::uint16_t, Channel> channels_;
+  std::map<std::uint16_t, std::pair<std::string, std::string>> schemas_;  // id -> name, encoding
+  bool summary_ = false;
+  friend struct Impl;
+};
+
+}  // namespace sasmc::mcap

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# ctest bags.replay_equals_csv (issue 20): every fixture bag (MCAP uncompressed, zstd, lz4; .db3
+# schema 2, 3 as a bag folder with metadata.yaml, 4) replays in all four modes to the same numbers
+# as the DFKI CSV it was generated from, cut to the bag's 3.5 s and with its times at the bag's
+# nanosecond resolution: the modes' text reports agree line for line and their series files byte
+# for byte. `sasmc convert` of each bag gives that CSV's values exactly.
+set -euo pipefail
+sasmc="$1"; dir="$2"; data="$3"; work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+params="$data/design_C.0_model_3.0_parameters.yml"
+python3 - "$data/design_C.0_sysid_trajectory_00.csv" "$work/ref.csv" <<'PY'
+import sys
+src, out = sys.argv[1], sys.argv[2]
+with open(src) as f, open(out, "w") as g:
+    g.write(f.readline())
+    for line in f:
+        cells = line.strip().split(",")
+        t = float(cells[0])
+        if t >= 3.5:  # generate.mjs: the rows with time < SECONDS
+            continue
+        cells[0] = repr(round(t * 1e9) / 1e9)  # header.stamp = T0 + round(time * 1e9) ns; seconds from the first
+        g.write(",".join(cells) + "\n")
+PY
+replay() {  # replay LOG MAP NAME
+  "$sasmc" replay "$1" --model dfki --params "$params" --map "$2" --mode controller,indices,residual,resim \
+    --out "$work/$3.controller.csv" --residual-out "$work/$3.residual.csv" > "$work/$3.txt"
+  # The report without its first lines (the log's name and map, the bag's alignment).
+  grep -v '^sasmc replay \|^  bag: ' "$work/$3.txt" > "$work/$3.body"
+}
+replay "$work/ref.csv" dfki ref
+n=0
+for bag in dfki_00.mcap dfki_00_zstd.mcap dfki_00_lz4.mcap dfki_00_v2.db3 dfki_00_v3 dfki_00_v4.db3; do
+  replay "$dir/$bag" "$dir/dfki.toml" "$bag"
+  grep -q "^  bag: time from the JointState header stamps" "$work/$bag.txt"
+  diff "$work/ref.body" "$work/$bag.body" > "$work/diff.txt" || { echo "$bag: the report differs from the CSV's"; cat "$work/diff.txt"; exit 1; }
+  for s in controller residual; do
+    cmp -s "$work/ref.$s.csv" "$work/$bag.$s.csv" || { echo "$bag: the $s series differs from the CSV's"; exit 1; }
+  done
+  "$sasmc" convert "$dir/$bag" --map "$dir/dfki.toml" --out "$work/$bag.converted.csv" > /dev/null
+  python3 - "$work/ref.csv" "$work/$bag.converted.csv" <<'PY'
+import sys
+ref = [l.strip().split(",") for l in open(sys.argv[1])]
+got = [l.strip().split(",") for l in open(sys.argv[2])]
+h = ref[0]
+cols = {"time": "time", "q1": "pos_meas1", "q2": "pos_meas2", "q_dot1": "vel_meas1", "q_dot2": "vel_meas2",
+        "tau_meas1": "tau_meas1", "tau_meas2": "tau_meas2", "tau1": "tau_con1", "tau2": "tau_con2"}
+assert len(got) == len(ref), (len(got), len(ref))
+for r, g in zip(ref[1:], got[1:]):
+    for name, v in zip(got[0], g):
+        assert float(v) == float(r[h.index(cols[name])]), (name, v, r[h.index(cols[name])])
+PY
+  n=$((n + 1))
+done
+rows=$(grep -m1 -o "\[controller\] rows [0-9]*" "$work/ref.txt")
+echo "bags: $n bags replay to the CSV's numbers in all four modes ($rows), and convert to its values"
