@@ -27,6 +27,7 @@ add_executable(sasmc_tests
   test_properties_theorems.cpp
   test_dfki_arm.cpp
   test_log_csv.cpp
+  test_bags.cpp
   test_replay.cpp
   test_replay_model.cpp
   test_reference_table.cpp

@@ -1,0 +1,294 @@
+// ROS 2 bags (issue 20): the CDR decoder, the MCAP reader and the rosbag2 sqlite3 reader on the
+// fixtures of tests/bags (written by @mcap/core, @foxglove/rosmsg2-serialization and Python's
+// sqlite3, generate.mjs and make_db3.py) and on malformed copies of them: each a located error that
+// names the file and the offset, or the topic, the message's index and its timestamp.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cstring>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "source_dir.hpp"
+#include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/bag.hpp"
+#include "sasmc/hw_replay/cdr.hpp"
+#include "sasmc/hw_replay/log_csv.hpp"
+#include "sasmc/hw_replay/mcap.hpp"
+
+using namespace sasmc;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string bags = sasmc::test::source_dir() + "/tests/bags";
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void spit(const std::string& p, const std::string& b) { std::ofstream(p, std::ios::binary) << b; }
+
+fs::path temp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sasmc_bags_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A message of the fixture .db3 (id 1: a command; id 2: a JointState), read with SQLite.
+std::string db3_message(long id) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2((bags + "/dfki_00_v4.db3").c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, "SELECT data FROM messages WHERE id = ?", -1, &s, nullptr);
+  sqlite3_bind_int64(s, 1, id);
+  std::string out;
+  if (sqlite3_step(s) == SQLITE_ROW)
+    out.assign(static_cast<const char*>(sqlite3_column_blob(s, 0)), static_cast<std::size_t>(sqlite3_column_bytes(s, 0)));
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+void db3_exec(const std::string& path, const std::string& sql, const std::string& blob = {}) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  if (!blob.empty()) sqlite3_bind_blob(s, 1, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_DONE) << sqlite3_errmsg(db);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Every row of a bag through the mapping.
+long read_all(const std::string& bag, const std::string& mapping) {
+  ColumnMap m;
+  m.bag = std::make_shared<const BagMapping>(load_bag_mapping(mapping));
+  LogReader r(bag, m.bag->columns(), m);
+  double t = 0;
+  std::vector<double> v;
+  long n = 0;
+  while (r.next(t, v)) ++n;
+  return n;
+}
+
+// The offset of the first top-level record with `opcode` (MCAP: magic, then opcode u8, length u64).
+std::size_t first_record(const std::string& b, unsigned char opcode) {
+  std::size_t p = 8;
+  while (p + 9 <= b.size()) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, b.data() + p + 1, 8);
+    if (static_cast<unsigned char>(b[p]) == opcode) return p;
+    p += 9 + n;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+TEST(Cdr, DecodesTheFixturesJointStateAndCommand) {
+  cdr::JointState js;
+  cdr::decode(db3_message(2), js);
+  EXPECT_EQ(js.stamp.sec, 1663156800);
+  EXPECT_EQ(js.stamp.nanosec, 0u);
+  EXPECT_EQ(js.frame_id, "");
+  EXPECT_EQ(js.name, (std::vector<std::string>{"elbow", "shoulder", "wrist"}));
+  ASSERT_EQ(js.position.size(), 3u);
+  // The first row of design_C.0_sysid_trajectory_00.csv: pos_meas2, pos_meas1, 0.
+  EXPECT_EQ(js.position[0], 5.722133211261137831e-04);
+  EXPECT_EQ(js.position[1], 1.907377737087045944e-04);
+  EXPECT_EQ(js.effort[1], 8.791208791208759976e-03);
+  std::vector<double> cmd;
+  cdr::decode_float64_multi_array(db3_message(1), cmd);
+  ASSERT_EQ(cmd.size(), 2u);
+  EXPECT_EQ(cmd[0], -7.354565258720901881e-03);  // tau_con1
+  EXPECT_EQ(cmd[1], 7.927749011923179712e-01);   // tau_con2
+}
+
+TEST(Cdr, MalformedMessagesAreRefusedNamingTheOffset) {
+  const std::string good = db3_message(2);
+  cdr::JointState js;
+  auto err = [&](std::string b) { return error_of([&] { cdr::decode(b, js); }); };
+  std::string be = good;
+  be[1] = 0x00;  // encapsulation 00 00: big-endian CDR
+  EXPECT_NE(err(be).find("big-endian CDR (encapsulation 00 00): not supported"), std::string::npos) << err(be);
+  std::string no_nul = good;
+  ASSERT_EQ(no_nul[16], '\0');  // header.frame_id = "": length 1 at offset 12, its NUL at 16
+  no_nul[16] = 'x';
+  EXPECT_NE(err(no_nul).find("CDR offset 16: header.frame_id: string without its NUL terminator"), std::string::npos) << err(no_nul);
+  EXPECT_NE(err(good.substr(0, 60)).find("CDR offset 56: name[]: needs 6 bytes, the message has 4 left (truncated)"), std::string::npos)
+      << err(good.substr(0, 60));
+  EXPECT_NE(err(good.substr(0, 26)).find("CDR offset 20: name: sequence of 3 elements in the 2 bytes left"), std::string::npos)
+      << err(good.substr(0, 26));
+  EXPECT_NE(err(good.substr(0, 3)).find("shorter than the 4-byte encapsulation header"), std::string::npos);
+  std::string huge = good;
+  const std::uint32_t n = 0x7fffffff;
+  std::memcpy(huge.data() + 20, &n, 4);  // the name count, after frame_id (offset 17, aligned to 20)
+  EXPECT_NE(err(huge).find("name: sequence of 2147483647 elements"), std::string::npos) << err(huge);
+  std::string ns = good;
+  const std::uint32_t bad_ns = 1000000000u;
+  std::memcpy(ns.data() + 8, &bad_ns, 4);
+  EXPECT_NE(err(ns).find("header.stamp.nanosec = 1000000000"), std::string::npos) << err(ns);
+}
+
+TEST(Mcap, ReadsTheFixturesInEveryCompression) {
+  for (const char* f : {"dfki_00.mcap", "dfki_00_zstd.mcap", "dfki_00_lz4.mcap"}) {
+    mcap::Reader r(bags + "/" + f);
+    EXPECT_TRUE(r.has_summary()) << f;  // @mcap/core writes one: the channels are known first
+    mcap::Message m;
+    long n = 0, states = 0;
+    std::uint64_t last = 0;
+    while (r.next(m)) {
+      EXPECT_GE(m.log_time, last);
+      last = m.log_time;
+      states += r.channels().at(m.channel).topic == "/joint_states";
+      ++n;
+    }
+    EXPECT_EQ(n, 3486) << f;
+    EXPECT_EQ(states, 1743) << f;
+  }
+}
+
+TEST(Mcap, MalformedFilesAreLocatedErrors) {
+  const fs::path d = temp("mcap");
+  const std::string good = slurp(bags + "/dfki_00.mcap"), zstd = slurp(bags + "/dfki_00_zstd.mcap");
+  auto err = [&](const std::string& name, const std::string& bytes) {
+    const std::string p = (d / name).string();
+    spit(p, bytes);
+    return error_of([&] {
+      mcap::Reader r(p);
+      mcap::Message m;
+      while (r.next(m)) {
+      }
+    });
+  };
+  std::string magic = good;
+  magic[1] = 'X';
+  EXPECT_NE(err("magic.mcap", magic).find("magic.mcap: offset 0: bad magic"), std::string::npos);
+  const std::size_t chunk = first_record(good, 0x06);
+  ASSERT_NE(chunk, std::string::npos);
+  const std::string cut = good.substr(0, chunk + 100);
+  EXPECT_NE(err("cut.mcap", cut).find("cut.mcap: offset " + std::to_string(chunk) + ": truncated inside a record"), std::string::npos)
+      << err("cut.mcap", cut);
+  // Chunk content: start, end, uncompressed size (u64 each), CRC (u32), compression (u32 length 0),
+  // records length (u64), records.
+  const std::size_t records = chunk + 9 + 8 + 8 + 8 + 4 + 4 + 8;
+  std::string crc = good;
+  crc[records + 40] ^= 0x01;
+  EXPECT_NE(err("crc.mcap", crc).find("crc.mcap: offset " + std::to_string(chunk) + ": chunk CRC-32"), std::string::npos)
+      << err("crc.mcap", crc);
+  std::string inner = good;
+  std::memset(inner.data() + chunk + 9 + 24, 0, 4);  // no CRC, so the inner record is what fails
+  const std::uint64_t big = 1u << 30;
+  std::memcpy(inner.data() + records + 1, &big, 8);
+  EXPECT_NE(err("inner.mcap", inner).find("(chunk), record at 0: truncated inside the chunk"), std::string::npos)
+      << err("inner.mcap", inner);
+  const std::size_t zchunk = first_record(zstd, 0x06);
+  std::string comp = zstd;
+  const std::size_t name = zchunk + 9 + 8 + 8 + 8 + 4 + 4;
+  ASSERT_EQ(comp.substr(name, 4), "zstd");
+  comp[name + 3] = 'x';
+  EXPECT_NE(err("comp.mcap", comp).find("chunk compression \"zstx\": expected \"\", \"lz4\" or \"zstd\""), std::string::npos)
+      << err("comp.mcap", comp);
+}
+
+TEST(Db3, EverySchemaVersionReadsTheSameRows) {
+  const std::string map = bags + "/dfki.toml";
+  for (const char* b : {"dfki_00_v2.db3", "dfki_00_v3", "dfki_00_v4.db3", "dfki_00.mcap"}) EXPECT_EQ(read_all(bags + "/" + b, map), 1743) << b;
+}
+
+TEST(Bags, BadBagsAndMappingsAreLocatedErrors) {
+  const fs::path d = temp("db3");
+  const std::string map = bags + "/dfki.toml";
+  auto copy = [&](const std::string& name) {
+    const fs::path p = d / name;
+    fs::copy_file(bags + "/dfki_00_v4.db3", p, fs::copy_options::overwrite_existing);
+    return p.string();
+  };
+  auto mapping = [&](const std::string& name, const std::string& text) {
+    const std::string p = (d / name).string();
+    spit(p, text);
+    return p;
+  };
+  // A schema version this reader does not know.
+  const std::string v7 = copy("v7.db3");
+  db3_exec(v7, "UPDATE schema SET schema_version = 7");
+  EXPECT_NE(error_of([&] { read_all(v7, map); }).find("v7.db3: schema.schema_version = 7: expected 3 or 4"), std::string::npos)
+      << error_of([&] { read_all(v7, map); });
+  // A SQLite file that is not a bag, and a file that is not SQLite.
+  const std::string other = (d / "other.db3").string();
+  db3_exec(other, "CREATE TABLE t(x)");
+  EXPECT_NE(error_of([&] { read_all(other, map); }).find("is not a rosbag2 sqlite3 bag"), std::string::npos);
+  const std::string junk = (d / "junk.db3").string();
+  spit(junk, "this is not a database, just text long enough to be read as a header of one........");
+  EXPECT_NE(error_of([&] { read_all(junk, map); }).find("junk.db3"), std::string::npos) << error_of([&] { read_all(junk, map); });
+  // A topic the bag has not: the mapping's key and the bag's topics.
+  const std::string nope = mapping("nope.toml", "[bag]\njoints = [\"shoulder\", \"elbow\"]\n[state]\ntopic = \"/nope\"\n");
+  EXPECT_NE(error_of([&] { read_all(bags + "/dfki_00_v4.db3", nope); })
+                .find("nope.toml: state.topic = \"/nope\": expected a topic of "),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_all(bags + "/dfki_00_zstd.mcap", nope); }).find("/joint_states (sensor_msgs/msg/JointState)"),
+            std::string::npos);
+  // A joint the messages do not name: the file, topic, message index and stamp.
+  const std::string knee = mapping("knee.toml", "[bag]\njoints = [\"shoulder\", \"knee\"]\n");
+  const std::string e_knee = error_of([&] { read_all(bags + "/dfki_00.mcap", knee); });
+  EXPECT_NE(e_knee.find("dfki_00.mcap: topic /joint_states, message 1 (stamp 1663156800000000000 ns): name = "
+                        "[elbow, shoulder, wrist]: expected names that include joint \"knee\""),
+            std::string::npos)
+      << e_knee;
+  // A stamp that goes back: JointState message id 10 one second earlier.
+  const std::string back = copy("back.db3");
+  std::string js = db3_message(10);
+  std::int32_t sec = 0;
+  std::memcpy(&sec, js.data() + 4, 4);
+  sec -= 1;
+  std::memcpy(js.data() + 4, &sec, 4);
+  db3_exec(back, "UPDATE messages SET data = ? WHERE id = 10", js);
+  const std::string e_back = error_of([&] { read_all(back, map); });
+  EXPECT_NE(e_back.find("back.db3: topic /joint_states, message 9 (stamp 16631567"), std::string::npos) << e_back;
+  EXPECT_NE(e_back.find("timestamps must increase"), std::string::npos) << e_back;
+  // Arrays shorter than the names: position with 2 values for 3 names (the count and one double cut).
+  const std::string shorter = copy("short.db3");
+  std::string js2 = db3_message(2);
+  // The layout (offsets from the message's start; alignment counts from byte 4): stamp 4-12,
+  // frame_id 12-17, name count 20, "elbow" 24-34, "shoulder" 36-49, "wrist" 52-62, position's count
+  // at 64, its doubles from 68 (68 - 4 = 64 is 8-aligned).
+  const std::size_t names_end = 64, first_double = 68;
+  std::uint32_t count = 0;
+  std::memcpy(&count, js2.data() + names_end, 4);
+  ASSERT_EQ(count, 3u);
+  count = 2;
+  std::memcpy(js2.data() + names_end, &count, 4);
+  js2.erase(first_double + 16, 8);  // drop the third position
+  db3_exec(shorter, "UPDATE messages SET data = ? WHERE id = 2", js2);
+  const std::string e_short = error_of([&] { read_all(shorter, map); });
+  EXPECT_NE(e_short.find("short.db3: topic /joint_states, message 1 (stamp 1663156800000000000 ns): position = 2 values: expected 3 (one per name)"),
+            std::string::npos)
+      << e_short;
+  // Mapping files: located errors.
+  const std::string bad_time = mapping("bad_time.toml", "[bag]\njoints = [\"a\"]\ntime = \"wall\"\n");
+  EXPECT_NE(error_of([&] { load_bag_mapping(bad_time); }).find("bad_time.toml:3: bag.time = \"wall\": expected \"header\""),
+            std::string::npos);
+  const std::string unknown = mapping("unknown.toml", "[bag]\njoints = [\"a\"]\n[state]\ntopik = \"/x\"\n");
+  EXPECT_NE(error_of([&] { load_bag_mapping(unknown); }).find("unknown.toml:4: state.topik = \"/x\": expected one of the keys of [state]"),
+            std::string::npos)
+      << error_of([&] { load_bag_mapping(unknown); });
+}
