@@ -25,11 +25,17 @@
 //   BM_ReadLog, BM_ReplayLog              a 1,000,000-row, 15-column log in the DFKI files' format:
 //                                         parsing alone, and controller replay (parsing included)
 //                                         through a DFKI SASMC I; rows/s counters
+//   BM_McapDecode/<compression>           every message of tests/bags/dfki_00*.mcap read and CDR-decoded;
+//                                         JointState/s (issue 20)
+//   BM_ReplayBag/<csv|mcap|db3>           controller replay of the DFKI bag fixture against the same rows
+//                                         as a CSV; rows/s
 // The kernel benchmarks cycle through kInputs inputs recorded from a closed-loop run of the same
 // preset (the paper's trajectory and plant), so neither constant folding nor a perfectly trained
 // branch predictor makes the number meaningless. Consecutive kernel calls are independent, so the
 // kernel numbers are throughput per call (out-of-order overlap allowed); the closed-loop runs are
 // the sequential, latency-bound case.
+#include <fstream>
+#include <unistd.h>
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -41,6 +47,9 @@
 #include <vector>
 
 #include "../tests/source_dir.hpp"
+#include "sasmc/hw_replay/bag.hpp"
+#include "sasmc/hw_replay/cdr.hpp"
+#include "sasmc/hw_replay/mcap.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/core/closed_loop.hpp"
@@ -373,6 +382,60 @@ void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
 }
 
 
+// Issue 20: decoding a bag. Every message of an MCAP file read (mcap::Reader) and decoded (CDR):
+// JointState on /joint_states, Float64MultiArray on the command topic. Counter: JointState/s.
+void BM_McapDecode(benchmark::State& state, const std::string* path) {
+  long joint_states = 0, messages = 0;
+  cdr::JointState js;
+  std::vector<double> cmd;
+  for (auto _ : state) {
+    mcap::Reader r(*path);
+    mcap::Message m;
+    while (r.next(m)) {
+      if (r.channels().at(m.channel).topic == "/joint_states") {
+        cdr::decode(m.data, js);
+        ++joint_states;
+      } else {
+        cdr::decode_float64_multi_array(m.data, cmd);
+      }
+      ++messages;
+    }
+    benchmark::DoNotOptimize(js.position.data());
+  }
+  state.counters["JointState/s"] = benchmark::Counter(static_cast<double>(joint_states), benchmark::Counter::kIsRate);
+  state.counters["messages/s"] = benchmark::Counter(static_cast<double>(messages), benchmark::Counter::kIsRate);
+}
+
+// The controller replay of a bag (the DFKI fixture through its mapping) against the same rows as a CSV
+// (the DFKI recording cut to the bag's 3.5 s, its times at the bag's nanosecond resolution).
+void BM_ReplayBag(benchmark::State& state, const std::string* log, const ColumnMap* map, const Controller<DfkiArm>* ctrl) {
+  long rows = 0;
+  for (auto _ : state) {
+    const auto r = replay_controller(*log, *map, *ctrl, DfkiHanging{}, false);
+    benchmark::DoNotOptimize(r.max_tau);
+    rows += r.rows;
+  }
+  state.counters["rows/s"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kIsRate);
+}
+
+std::string bag_csv() {
+  const std::string out = "/tmp/sasmc_bench_bag_" + std::to_string(::getpid()) + ".csv";
+  std::ifstream in(sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_sysid_trajectory_00.csv");
+  std::ofstream o(out);
+  std::string line;
+  std::getline(in, line);
+  o << line << "\n";
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    const double t = std::stod(line.substr(0, comma));
+    if (t >= 3.5) continue;
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", static_cast<double>(std::llround(t * 1e9)) / 1e9);
+    o << b << line.substr(comma) << "\n";
+  }
+  return out;
+}
+
 void BM_ClosedLoop10sDfki(benchmark::State& state, const Plant<DfkiArm>* plant, const Controller<DfkiArm>* ctrl) {
   const DfkiSwing traj;
   const auto d0 = traj(0.0);
@@ -672,6 +735,19 @@ int main(int argc, char** argv) {
       load_dfki_arm(sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml"), 0.0));
   benchmark::RegisterBenchmark("BM_ReadLog", BM_ReadLog)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReplayLog", BM_ReplayLog, &dfki_ctrl)->Unit(benchmark::kMillisecond);
+  // Issue 20: bags.
+  const std::string bag_mcap = sasmc::test::source_dir() + "/tests/bags/dfki_00.mcap";
+  const std::string bag_zstd = sasmc::test::source_dir() + "/tests/bags/dfki_00_zstd.mcap";
+  const std::string bag_db3 = sasmc::test::source_dir() + "/tests/bags/dfki_00_v4.db3";
+  const std::string bag_as_csv = bag_csv();
+  ColumnMap bag_map;
+  bag_map.bag = std::make_shared<const BagMapping>(load_bag_mapping(sasmc::test::source_dir() + "/tests/bags/dfki.toml"));
+  const ColumnMap csv_map = ColumnMap::dfki();
+  benchmark::RegisterBenchmark("BM_McapDecode/uncompressed", BM_McapDecode, &bag_mcap)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_McapDecode/zstd", BM_McapDecode, &bag_zstd)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_ReplayBag/csv", BM_ReplayBag, &bag_as_csv, &csv_map, &dfki_ctrl)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ReplayBag/mcap", BM_ReplayBag, &bag_mcap, &bag_map, &dfki_ctrl)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ReplayBag/db3", BM_ReplayBag, &bag_db3, &bag_map, &dfki_ctrl)->Unit(benchmark::kMillisecond);
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

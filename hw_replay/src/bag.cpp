@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -137,7 +138,10 @@ bool is_bag(const std::string& path) {
 
 namespace {
 
+enum class Topic : std::uint8_t { other, state, command };
+
 struct BagMessage {
+  Topic which = Topic::other;  // the mapping's state or command topic
   std::string_view topic;
   std::string_view data;
   std::int64_t receive_ns = 0;
@@ -157,7 +161,8 @@ class Storage {
 
 class McapStorage : public Storage {
  public:
-  explicit McapStorage(const std::string& path) : r_(path) {}
+  McapStorage(const std::string& path, std::string state, std::string command)
+      : r_(path), state_(std::move(state)), command_(std::move(command)) {}
   bool next(BagMessage& m) override {
     mcap::Message msg;
     try {
@@ -165,9 +170,18 @@ class McapStorage : public Storage {
     } catch (const mcap::McapError& e) {
       throw InputError(e.what(), "(malformed)", "a valid MCAP file (https://mcap.dev/spec)");
     }
-    const auto& c = r_.channels().at(msg.channel);
-    if (c.message_encoding != "cdr")
+    // Per channel once: its topic's role (a channel's record does not change once defined).
+    if (msg.channel >= role_.size()) role_.resize(msg.channel + 1u, nullptr);
+    const Role* role = role_[msg.channel];
+    if (!role) {
+      const auto& c = r_.channels().at(msg.channel);
+      roles_.push_back({c.topic == state_ ? Topic::state : c.topic == command_ && !command_.empty() ? Topic::command : Topic::other, &c});
+      role = role_[msg.channel] = &roles_.back();
+    }
+    const auto& c = *role->channel;
+    if (role->which != Topic::other && c.message_encoding != "cdr")
       throw InputError(r_.path() + ": topic " + c.topic, "message encoding \"" + c.message_encoding + "\"", "\"cdr\" (ROS 2)");
+    m.which = role->which;
     m.topic = c.topic;
     m.data = msg.data;
     m.receive_ns = static_cast<std::int64_t>(msg.log_time);
@@ -184,7 +198,14 @@ class McapStorage : public Storage {
   std::string file() const override { return r_.path(); }
 
  private:
+  struct Role {
+    Topic which;
+    const mcap::Channel* channel;
+  };
   mcap::Reader r_;
+  std::string state_, command_;
+  std::deque<Role> roles_;              // stable addresses
+  std::vector<const Role*> role_;      // channel id -> its role (null: not seen yet)
 };
 
 class Db3Storage : public Storage {
@@ -216,7 +237,7 @@ class Db3Storage : public Storage {
       const int id = sqlite3_column_int(s, 0);
       const std::string name = text(s, 1), type = text(s, 2), format = text(s, 3);
       topics_[name] = type;
-      names_[id] = name;
+      names_[id] = {name, !wanted.empty() && name == wanted[0] ? Topic::state : wanted.size() > 1 && name == wanted[1] ? Topic::command : Topic::other};
       if (std::find(wanted.begin(), wanted.end(), name) != wanted.end()) {
         if (format != "cdr")
           throw InputError(path + ": topic " + name, "serialization format \"" + format + "\"", "\"cdr\" (ROS 2)");
@@ -235,7 +256,9 @@ class Db3Storage : public Storage {
     const int rc = sqlite3_step(msgs_);
     if (rc == SQLITE_DONE) return false;
     if (rc != SQLITE_ROW) fail("messages: " + err());
-    m.topic = names_.at(sqlite3_column_int(msgs_, 0));
+    const auto& [name, which] = names_.at(sqlite3_column_int(msgs_, 0));
+    m.topic = name;
+    m.which = which;
     m.receive_ns = sqlite3_column_int64(msgs_, 1);
     const void* blob = sqlite3_column_blob(msgs_, 2);
     m.data = std::string_view(static_cast<const char*>(blob), static_cast<std::size_t>(sqlite3_column_bytes(msgs_, 2)));
@@ -266,7 +289,7 @@ class Db3Storage : public Storage {
   long index_ = 0;
   std::string ids_;
   std::map<std::string, std::string> topics_;
-  std::map<int, std::string> names_;
+  std::map<int, std::pair<std::string, Topic>> names_;
 };
 
 // A bag folder (metadata.yaml): its storage and file, read with yaml-cpp.
@@ -330,7 +353,7 @@ BagRows::BagRows(const std::string& bag, const BagMapping& map) : impl_(std::mak
   const std::string file = bag_file(bag, is_mcap);
   std::vector<std::string> wanted = {map.state_topic};
   if (!map.command_topic.empty()) wanted.push_back(map.command_topic);
-  if (is_mcap) d.storage = std::make_unique<McapStorage>(file);
+  if (is_mcap) d.storage = std::make_unique<McapStorage>(file, map.state_topic, map.command_topic);
   else d.storage = std::make_unique<Db3Storage>(file, wanted);
   if (d.storage->topics_complete()) {
     const auto topics = d.storage->topics();
@@ -401,7 +424,7 @@ bool BagRows::next(double& time, std::vector<double>& values) {
   values.resize(d.columns.size());
   BagMessage m;
   while (d.storage->next(m)) {
-    if (m.topic == d.map.command_topic) {
+    if (m.which == Topic::command) {
       try {
         cdr::decode_float64_multi_array(m.data, d.command);
       } catch (const cdr::CdrError& e) {
@@ -416,7 +439,7 @@ bool BagRows::next(double& time, std::vector<double>& values) {
       d.have_command = true;
       continue;
     }
-    if (m.topic != d.map.state_topic) continue;
+    if (m.which != Topic::state) continue;
     d.last_index = m.index;
     d.last_stamp = m.receive_ns;
     try {

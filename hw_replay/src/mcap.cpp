@@ -19,10 +19,22 @@ enum Op : std::uint8_t {
   kDataEnd = 0x0F,
 };
 
+// Where a record is, for messages: formatted only when one is needed (a record's parse runs per message).
+struct Where {
+  const std::string* path;
+  std::uint64_t offset;           // of the top-level record (the chunk, for a record inside one)
+  std::int64_t in_chunk = -1;     // >= 0: the record's offset inside the chunk's records
+  std::string str() const {
+    std::string s = *path + ": offset " + std::to_string(offset);
+    if (in_chunk >= 0) s += " (chunk), record at " + std::to_string(in_chunk);
+    return s;
+  }
+};
+
 // A bounds-checked little-endian view of one record's content.
 class Fields {
  public:
-  Fields(std::string_view b, const std::string& where) : b_(b), where_(where) {}
+  Fields(std::string_view b, const Where& where) : b_(b), where_(where) {}
   template <typename T>
   T get(const char* what) {
     need(sizeof(T), what);
@@ -47,11 +59,11 @@ class Fields {
  private:
   void need(std::size_t n, const char* what) const {
     if (n > b_.size() - pos_)
-      throw McapError(where_ + ": field " + what + " needs " + std::to_string(n) + " bytes, the record has " +
+      throw McapError(where_.str() + ": field " + what + " needs " + std::to_string(n) + " bytes, the record has " +
                       std::to_string(b_.size() - pos_) + " left");
   }
   std::string_view b_;
-  const std::string& where_;
+  Where where_;
   std::size_t pos_ = 0;
 };
 
@@ -113,8 +125,7 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()), path_
         if (h[0] == kSchema || h[0] == kChannel) {
           buf.resize(static_cast<std::size_t>(n));
           d.read_exact(path, p + 9, buf.data(), buf.size());
-          const std::string where = d.at(path, p);
-          Fields fs(std::string_view(buf.data(), buf.size()), where);
+          Fields fs(std::string_view(buf.data(), buf.size()), Where{&path_, p});
           if (h[0] == kSchema) {
             const auto id = fs.get<std::uint16_t>("schema.id");
             auto name = fs.string("schema.name");
@@ -162,7 +173,7 @@ bool Reader::next(Message& m) {
     auto name = fs.string("schema.name");
     schemas_[id] = {std::move(name), fs.string("schema.encoding")};
   };
-  auto message = [&](Fields& fs, const std::string& where) {
+  auto message = [&](Fields& fs, const Where& where) {
     m.channel = fs.get<std::uint16_t>("message.channel_id");
     m.sequence = fs.get<std::uint32_t>("message.sequence");
     m.log_time = fs.get<std::uint64_t>("message.log_time");
@@ -170,20 +181,19 @@ bool Reader::next(Message& m) {
     m.data = fs.rest();
     m.index = d.messages++;
     if (!channels_.count(m.channel))
-      throw McapError(where + ": message " + std::to_string(m.index) + " (log time " + std::to_string(m.log_time) +
+      throw McapError(where.str() + ": message " + std::to_string(m.index) + " (log time " + std::to_string(m.log_time) +
                       " ns) on channel " + std::to_string(m.channel) + ", which no Channel record defines before it");
   };
   while (true) {
     // Inside a chunk: its records, in order.
     while (d.chunk_pos < d.chunk_end) {
-      const std::uint64_t rel = d.chunk_pos;
-      const std::string where = d.at(path_, d.chunk_offset) + " (chunk), record at " + std::to_string(rel);
-      if (d.chunk_end - d.chunk_pos < 9) throw McapError(where + ": truncated inside the chunk (a record header needs 9 bytes)");
+      const Where where{&path_, d.chunk_offset, static_cast<std::int64_t>(d.chunk_pos)};
+      if (d.chunk_end - d.chunk_pos < 9) throw McapError(where.str() + ": truncated inside the chunk (a record header needs 9 bytes)");
       const auto op = static_cast<std::uint8_t>(d.chunk[d.chunk_pos]);
       std::uint64_t n = 0;
       std::memcpy(&n, d.chunk.data() + d.chunk_pos + 1, 8);
       if (n > d.chunk_end - d.chunk_pos - 9)
-        throw McapError(where + ": truncated inside the chunk (record of " + std::to_string(n) + " bytes, " +
+        throw McapError(where.str() + ": truncated inside the chunk (record of " + std::to_string(n) + " bytes, " +
                         std::to_string(d.chunk_end - d.chunk_pos - 9) + " left)");
       Fields fs(std::string_view(d.chunk.data() + d.chunk_pos + 9, static_cast<std::size_t>(n)), where);
       d.chunk_pos += 9 + static_cast<std::size_t>(n);
@@ -197,7 +207,8 @@ bool Reader::next(Message& m) {
     if (d.done || d.pos >= d.file_size) return false;
     // The next top-level record.
     const std::uint64_t off = d.pos;
-    const std::string where = d.at(path_, off);
+    const Where where_at{&path_, off};
+    const std::string where = where_at.str();
     if (d.file_size - off < 9) {
       if (d.file_size - off == 8) return false;  // only the closing magic is left
       throw McapError(where + ": truncated inside a record (its header needs 9 bytes, the file has " +
@@ -219,11 +230,11 @@ bool Reader::next(Message& m) {
     if (op != kSchema && op != kChannel && op != kMessage && op != kChunk) continue;  // skipped, as the spec asks
     d.record.resize(static_cast<std::size_t>(n));
     d.read_exact(path_, off + 9, d.record.data(), d.record.size());
-    Fields fs(std::string_view(d.record.data(), d.record.size()), where);
+    Fields fs(std::string_view(d.record.data(), d.record.size()), where_at);
     if (op == kSchema) take_schema(fs);
     else if (op == kChannel) take_channel(fs);
     else if (op == kMessage) {
-      message(fs, where);
+      message(fs, where_at);
       return true;
     } else {  // Chunk: message_start_time, message_end_time, uncompressed_size, uncompressed_crc, compression, records
       (void)fs.get<std::uint64_t>("chunk.message_start_time");

@@ -80,7 +80,7 @@ class Sink {
   bytes() { return Buffer.concat(this.parts); }
 }
 
-async function writeMcap(file, compressChunk) {
+async function writeMcap(file, compressChunk, only = messages) {
   const sink = new Sink();
   const w = new McapWriter({ writable: sink, useChunks: true, chunkSize: 64 * 1024, compressChunk });
   await w.start({ profile: "ros2", library: "@mcap/core (sasmc tests/bags/generate.mjs)" });
@@ -91,17 +91,26 @@ async function writeMcap(file, compressChunk) {
     ids[topic] = await w.registerChannel({ topic, schemaId, messageEncoding: "cdr", metadata: new Map() });
   }
   let seq = 0;
-  for (const m of messages)
+  for (const m of only)
     await w.addMessage({ channelId: ids[m.topic], sequence: seq++, logTime: m.logTime, publishTime: m.logTime, data: m.data });
   await w.end();
   writeFileSync(new URL(file, import.meta.url), sink.bytes());
-  console.log(`${file}: ${messages.length} messages, ${sink.size} bytes`);
+  console.log(`${file}: ${only.length} messages, ${sink.size} bytes`);
 }
 
 await zstd.isLoaded;
 await writeMcap("dfki_00.mcap", undefined);
 await writeMcap("dfki_00_zstd.mcap", (d) => ({ compression: "zstd", compressedData: zstd.compress(d, 3) }));
 await writeMcap("dfki_00_lz4.mcap", (d) => ({ compression: "lz4", compressedData: lz4.compress(d) }));
+
+// Seeds of the fuzz targets (tests/fuzz/fuzz_mcap.cpp, fuzz_cdr.cpp): six messages per MCAP, and
+// one message of each type.
+const few = messages.slice(0, 6);
+await writeMcap("../fuzz/mcap_corpus/seed_none.mcap", undefined, few);
+await writeMcap("../fuzz/mcap_corpus/seed_zstd.mcap", (d) => ({ compression: "zstd", compressedData: zstd.compress(d, 3) }), few);
+await writeMcap("../fuzz/mcap_corpus/seed_lz4.mcap", (d) => ({ compression: "lz4", compressedData: lz4.compress(d) }), few);
+writeFileSync(new URL("../fuzz/cdr_corpus/joint_state.cdr", import.meta.url), messages[1].data);
+writeFileSync(new URL("../fuzz/cdr_corpus/float64_multi_array.cdr", import.meta.url), messages[0].data);
 
 // The CDR bytes for the .db3 bags (make_db3.py), not committed.
 writeFileSync(new URL("messages.json", import.meta.url), JSON.stringify({

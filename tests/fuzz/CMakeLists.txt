@@ -18,3 +18,12 @@ add_executable(fuzz_log fuzz_log.cpp)
 target_link_libraries(fuzz_log PRIVATE sasmc::hw_replay sasmc::warnings)
 target_compile_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_log PRIVATE -fsanitize=fuzzer)
+
+# fuzz_mcap, fuzz_cdr: the ROS 2 bag readers (issue 20), seeds in tests/fuzz/mcap_corpus/ and
+# cdr_corpus/ (written by tests/bags/generate.mjs with @mcap/core and rosmsg2-serialization).
+foreach(t mcap cdr)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE sasmc::hw_replay sasmc::warnings)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
