@@ -51,5 +51,18 @@ for r, g in zip(ref[1:], got[1:]):
 PY
   n=$((n + 1))
 done
+# A conversion that fails (a joint the bag does not name) exits 2 and leaves no file, half-written or not.
+printf '[bag]\njoints = ["shoulder", "knee"]\n' > "$work/knee.toml"
+set +e
+"$sasmc" convert "$dir/dfki_00.mcap" --map "$work/knee.toml" --out "$work/knee.csv" 2> "$work/knee.err"; rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "convert with a missing joint exited $rc, expected 2"; exit 1; }
+grep -q 'topic /joint_states, message 1 (stamp 1663156800000000000 ns): name = \[elbow, shoulder, wrist\]: expected names that include joint "knee"' "$work/knee.err" \
+  || { cat "$work/knee.err"; exit 1; }
+[ ! -e "$work/knee.csv" ] && [ ! -e "$work/knee.csv.partial" ] || { echo "convert left a file behind"; exit 1; }
+set +e
+"$sasmc" convert "$dir/dfki_00.mcap" --map "$dir/dfki.toml" --out "$work/ref.csv" 2> /dev/null; rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "convert over an existing file exited $rc, expected 2"; exit 1; }
 rows=$(grep -m1 -o "\[controller\] rows [0-9]*" "$work/ref.txt")
 echo "bags: $n bags replay to the CSV's numbers in all four modes ($rows), and convert to its values"
