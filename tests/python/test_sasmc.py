@@ -281,3 +281,16 @@ def test_to_pandas_when_installed():
     rows = sasmc.sweep(os.path.join(SRC, "tests", "sweeps", "python_200.toml"))
     df = rows.to_pandas()
     assert isinstance(df, pd.DataFrame) and len(df) == 400 and list(df.columns) == rows.columns
+
+
+def test_replay_of_a_bag_equals_cli(tmp_path):
+    d = os.path.join(os.path.dirname(os.path.abspath(SRC)), "shared", "data", "dfki_double_pendulum_sysid")
+    params = os.path.join(d, "design_C.0_model_3.0_parameters.yml")
+    bag = os.path.join(SRC, "tests", "bags", "dfki_00_zstd.mcap")
+    mapping = os.path.join(SRC, "tests", "bags", "dfki.toml")
+    p = cli("replay", bag, "--model", "dfki", "--params", params, "--map", mapping, "--mode", "residual",
+            "--residual-out", tmp_path / "r.csv")
+    got = sasmc.replay(bag, modes="residual", model="dfki", params=params, map=mapping)
+    assert got["text"] == p.stdout and "bag: time from the JointState header stamps" in got["text"]
+    ref = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
+    assert np.array_equal(got["residual"]["f_tilde1"], ref[:, 5])
