@@ -13,6 +13,7 @@
 namespace sasmc::mcap {
 namespace {
 
+constexpr std::uint64_t kMaxChunk = std::uint64_t{256} << 20;  // rosbag2 writes 4 MiB chunks
 constexpr unsigned char kMagic[8] = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
 enum Op : std::uint8_t {
   kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
@@ -244,12 +245,20 @@ bool Reader::next(Message& m) {
       const std::string compression = fs.string("chunk.compression");
       const auto len = fs.get<std::uint64_t>("chunk.records_length");
       const std::string_view records = fs.bytes(static_cast<std::size_t>(len), "chunk.records");
-      if (size > (std::uint64_t{1} << 32))
-        throw McapError(where + ": chunk of " + std::to_string(size) + " bytes uncompressed: larger than 4 GiB");
+      // Checked before anything is allocated for it: a corrupt size must not cost memory.
+      if (size > kMaxChunk)
+        throw McapError(where + ": chunk of " + std::to_string(size) + " bytes uncompressed: larger than the " +
+                        std::to_string(kMaxChunk >> 20) + " MiB this reader holds");
+      if (compression.empty() && len != size)
+        throw McapError(where + ": uncompressed chunk of " + std::to_string(len) + " bytes, its header says " + std::to_string(size));
+      if (compression == "zstd") {
+        const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
+        if (framed == ZSTD_CONTENTSIZE_ERROR) throw McapError(where + ": zstd chunk: not a zstd frame");
+        if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
+          throw McapError(where + ": zstd chunk: its frame holds " + std::to_string(framed) + " bytes, the chunk says " + std::to_string(size));
+      }
       d.chunk.resize(static_cast<std::size_t>(size));
       if (compression.empty()) {
-        if (len != size)
-          throw McapError(where + ": uncompressed chunk of " + std::to_string(len) + " bytes, its header says " + std::to_string(size));
         std::memcpy(d.chunk.data(), records.data(), records.size());
       } else if (compression == "zstd") {
         const std::size_t got = ZSTD_decompress(d.chunk.data(), d.chunk.size(), records.data(), records.size());

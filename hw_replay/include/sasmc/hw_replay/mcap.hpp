@@ -5,7 +5,8 @@
 // Channel records are kept; indexes, attachments and metadata are skipped; an unknown opcode is
 // skipped as the spec asks. The summary section is read when the footer points at one, to know the
 // channels before the first message; it is never required. Memory: the largest chunk, once.
-// Every malformation is an McapError naming the file and the byte offset: a bad magic, a record or
+// A chunk may hold up to 256 MiB uncompressed. Every malformation is an McapError naming the file
+// and the byte offset: a bad magic, a record or
 // a chunk that ends past the file or the chunk (truncated), a CRC that fails, an unknown compression,
 // a message on a channel never defined.
 #pragma once
