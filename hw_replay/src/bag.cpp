@@ -208,34 +208,44 @@ class McapStorage : public Storage {
   std::vector<const Role*> role_;      // channel id -> its role (null: not seen yet)
 };
 
+// SQLite handles owned, so that a constructor that throws half-way closes what it opened.
+struct DbCloser {
+  void operator()(sqlite3* d) const noexcept { sqlite3_close(d); }
+};
+struct StmtFinalizer {
+  void operator()(sqlite3_stmt* s) const noexcept { sqlite3_finalize(s); }
+};
+using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalizer>;
+
 class Db3Storage : public Storage {
  public:
   Db3Storage(const std::string& path, const std::vector<std::string>& wanted) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) fail("cannot be opened: " + err());
+    sqlite3* raw = nullptr;
+    const int rc_open = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    db_.reset(raw);  // closed on every path, also when the open failed
+    if (rc_open != SQLITE_OK) fail("cannot be opened: " + err());
     auto has_table = [&](const char* name) {
-      sqlite3_stmt* s = prepare("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
-      sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
-      const int rc = sqlite3_step(s);
-      sqlite3_finalize(s);
+      const Stmt s = prepare("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
+      sqlite3_bind_text(s.get(), 1, name, -1, SQLITE_STATIC);
+      const int rc = sqlite3_step(s.get());
       if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail("is not a SQLite database (" + err() + ")");
       return rc == SQLITE_ROW;
     };
     if (!has_table("topics") || !has_table("messages"))
       fail("is not a rosbag2 sqlite3 bag (no topics and messages tables)");
     if (has_table("schema")) {
-      sqlite3_stmt* s = prepare("SELECT schema_version FROM schema");
-      version_ = sqlite3_step(s) == SQLITE_ROW ? sqlite3_column_int(s, 0) : -1;
-      sqlite3_finalize(s);
+      const Stmt s = prepare("SELECT schema_version FROM schema");
+      version_ = sqlite3_step(s.get()) == SQLITE_ROW ? sqlite3_column_int(s.get(), 0) : -1;
       if (version_ < 3 || version_ > 4)
         throw InputError(path + ": schema.schema_version", std::to_string(version_),
                          "3 or 4 (rosbag2's sqlite3 schemas read here: 2 without a schema table, 3 Humble, 4 Iron on)");
     } else {
       version_ = 2;
     }
-    sqlite3_stmt* s = prepare("SELECT id, name, type, serialization_format FROM topics");
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      const int id = sqlite3_column_int(s, 0);
-      const std::string name = text(s, 1), type = text(s, 2), format = text(s, 3);
+    const Stmt s = prepare("SELECT id, name, type, serialization_format FROM topics");
+    while (sqlite3_step(s.get()) == SQLITE_ROW) {
+      const int id = sqlite3_column_int(s.get(), 0);
+      const std::string name = text(s.get(), 1), type = text(s.get(), 2), format = text(s.get(), 3);
       topics_[name] = type;
       names_[id] = {name, !wanted.empty() && name == wanted[0] ? Topic::state : wanted.size() > 1 && name == wanted[1] ? Topic::command : Topic::other};
       if (std::find(wanted.begin(), wanted.end(), name) != wanted.end()) {
@@ -244,24 +254,20 @@ class Db3Storage : public Storage {
         ids_ += (ids_.empty() ? "" : ",") + std::to_string(id);
       }
     }
-    sqlite3_finalize(s);
     msgs_ = prepare(("SELECT topic_id, timestamp, data FROM messages WHERE topic_id IN (" + (ids_.empty() ? "-1" : ids_) +
                      ") ORDER BY timestamp, id").c_str());
   }
-  ~Db3Storage() override {
-    if (msgs_) sqlite3_finalize(msgs_);
-    if (db_) sqlite3_close(db_);
-  }
   bool next(BagMessage& m) override {
-    const int rc = sqlite3_step(msgs_);
+    sqlite3_stmt* const q = msgs_.get();
+    const int rc = sqlite3_step(q);
     if (rc == SQLITE_DONE) return false;
     if (rc != SQLITE_ROW) fail("messages: " + err());
-    const auto& [name, which] = names_.at(sqlite3_column_int(msgs_, 0));
+    const auto& [name, which] = names_.at(sqlite3_column_int(q, 0));
     m.topic = name;
     m.which = which;
-    m.receive_ns = sqlite3_column_int64(msgs_, 1);
-    const void* blob = sqlite3_column_blob(msgs_, 2);
-    m.data = std::string_view(static_cast<const char*>(blob), static_cast<std::size_t>(sqlite3_column_bytes(msgs_, 2)));
+    m.receive_ns = sqlite3_column_int64(q, 1);
+    const void* blob = sqlite3_column_blob(q, 2);
+    m.data = std::string_view(static_cast<const char*>(blob), static_cast<std::size_t>(sqlite3_column_bytes(q, 2)));
     m.index = index_++;
     return true;
   }
@@ -272,19 +278,21 @@ class Db3Storage : public Storage {
 
  private:
   [[noreturn]] void fail(const std::string& why) const { throw InputError(path_, "(a .db3 file)", "a rosbag2 sqlite3 bag: it " + why); }
-  std::string err() const { return db_ ? sqlite3_errmsg(db_) : "out of memory"; }
-  sqlite3_stmt* prepare(const char* sql) {
+  std::string err() const { return db_ ? sqlite3_errmsg(db_.get()) : "out of memory"; }
+  Stmt prepare(const char* sql) {
     sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db_, sql, -1, &s, nullptr) != SQLITE_OK) fail("has an unexpected layout (" + err() + ")");
-    return s;
+    const int rc = sqlite3_prepare_v2(db_.get(), sql, -1, &s, nullptr);
+    Stmt owned(s);
+    if (rc != SQLITE_OK) fail("has an unexpected layout (" + err() + ")");
+    return owned;
   }
   static std::string text(sqlite3_stmt* s, int c) {
     const auto* t = sqlite3_column_text(s, c);
     return t ? reinterpret_cast<const char*>(t) : "";
   }
   std::string path_;
-  sqlite3* db_ = nullptr;
-  sqlite3_stmt* msgs_ = nullptr;
+  std::unique_ptr<sqlite3, DbCloser> db_;  // declared before the statement: finalized first
+  Stmt msgs_;
   int version_ = 0;
   long index_ = 0;
   std::string ids_;
