@@ -88,6 +88,7 @@ struct Reader::Impl {
   std::string at(const std::string& path, std::uint64_t off) const { return path + ": offset " + std::to_string(off); }
 
   void read_exact(const std::string& path, std::uint64_t off, void* dst, std::size_t n) {
+    if (n == 0) return;  // an empty record: nothing to read (and dst may be null)
     if (fseeko(f.get(), static_cast<off_t>(off), SEEK_SET) != 0 || std::fread(dst, 1, n, f.get()) != n)
       throw McapError(at(path, off) + ": read error (" + std::string(std::strerror(errno)) + ")");
   }
@@ -259,7 +260,7 @@ bool Reader::next(Message& m) {
       }
       d.chunk.resize(static_cast<std::size_t>(size));
       if (compression.empty()) {
-        std::memcpy(d.chunk.data(), records.data(), records.size());
+        if (!records.empty()) std::memcpy(d.chunk.data(), records.data(), records.size());
       } else if (compression == "zstd") {
         const std::size_t got = ZSTD_decompress(d.chunk.data(), d.chunk.size(), records.data(), records.size());
         if (ZSTD_isError(got) || got != size)
