@@ -139,6 +139,21 @@ py::dict run_dict(const std::string& status, double t_end, const std::string& re
   return d;
 }
 
+// Every case of a SCARA set-up, as run_all runs them (concurrently, the GIL released).
+py::dict scara_runs(const RunSetup& st, bool record) {
+  SimOptions opt = st.options;
+  opt.record = record;
+  std::vector<NamedRun> runs;
+  {
+    py::gil_scoped_release nogil;
+    runs = run_all(st, opt);
+  }
+  py::dict out;
+  for (const auto& [name, r] : runs)
+    out[py::str(name)] = run_dict<1>(to_string(r.status), r.t_end, r.reason, flatten(r.indices), record ? &r.series : nullptr);
+  return out;
+}
+
 // Every controller of a scenario (any robot.model), as `sasmc run` runs it; the GIL is released.
 py::dict run_scenario(const Scenario& sc, bool record) {
   py::dict out;
@@ -156,17 +171,7 @@ py::dict run_scenario(const Scenario& sc, bool record) {
                                                                flatten(runs[i].indices), record ? &runs[i].series : nullptr);
     return out;
   }
-  const RunSetup st = make_setup(sc);
-  SimOptions opt = st.options;
-  opt.record = record;
-  std::vector<NamedRun> runs;
-  {
-    py::gil_scoped_release nogil;
-    runs = run_all(st, opt);
-  }
-  for (const auto& [name, r] : runs)
-    out[py::str(name)] = run_dict<1>(to_string(r.status), r.t_end, r.reason, flatten(r.indices), record ? &r.series : nullptr);
-  return out;
+  return scara_runs(make_setup(sc), record);
 }
 
 // -- stores -----------------------------------------------------------------------------------------
@@ -464,18 +469,7 @@ PYBIND11_MODULE(_sasmc, m) {
   m.def("run", &run_scenario, py::arg("scenario"), py::arg("record") = true);
   m.def("reproduce", [](const std::string& which, bool record) {
     if (which != "paper-sim") throw InputError("case", "\"" + which + "\"", "paper-sim (paper-experiment: sasmc.run(sasmc.load_scenario(\"scenarios/paper-experiment.toml\")))");
-    const RunSetup st = paper_sim();
-    SimOptions opt = st.options;
-    opt.record = record;
-    std::vector<NamedRun> runs;
-    {
-      py::gil_scoped_release nogil;
-      runs = run_all(st, opt);
-    }
-    py::dict out;
-    for (const auto& [name, r] : runs)
-      out[py::str(name)] = run_dict<1>(to_string(r.status), r.t_end, r.reason, flatten(r.indices), record ? &r.series : nullptr);
-    return out;
+    return scara_runs(paper_sim(), record);
   }, py::arg("case") = "paper-sim", py::arg("record") = false);
   m.def("check", &check, py::arg("scenario"), py::arg("mode") = "both");
   m.def("sweep", &sweep, py::arg("sweep"), py::arg("db") = py::none(), py::arg("threads") = 0,

@@ -51,6 +51,21 @@ const std::array<PresetRow, 8>& table() {
 
 }  // namespace
 
+const std::vector<std::string>& preset_names();
+
+namespace {
+
+// The row of a preset; InputError naming it and every preset when there is none.
+const PresetRow& find_row(std::string_view name) {
+  for (const auto& r : table())
+    if (name == r.name) return r;
+  std::string all;
+  for (const auto& n : preset_names()) all += (all.empty() ? "" : ", ") + n;
+  throw InputError("preset", "\"" + std::string(name) + "\"", "one of " + all);
+}
+
+}  // namespace
+
 const std::vector<std::string>& preset_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
@@ -67,14 +82,7 @@ const std::vector<std::string>& paper_sim_cases() {
 }
 
 ControllerParams<Scara2> scara_preset(std::string_view name, GainSet set, const ScaraDesign& design) {
-  const PresetRow* row = nullptr;
-  for (const auto& r : table())
-    if (name == r.name) row = &r;
-  if (!row) {
-    std::string all;
-    for (const auto& n : preset_names()) all += (all.empty() ? "" : ", ") + n;
-    throw InputError("preset", "\"" + std::string(name) + "\"", "one of " + all);
-  }
+  const PresetRow* row = &find_row(name);
   const auto& g = (set == GainSet::simulation) ? row->sim : row->exp;
   if (!g)
     throw InputError("preset", "\"" + std::string(name) + "\" with experiment gains",
@@ -104,14 +112,7 @@ ControllerParams<Scara2> scara_preset(std::string_view name, GainSet set, const 
 }
 
 ControllerParams<DfkiArm> dfki_preset(std::string_view name, const DfkiArm& nominal, const DfkiDesign& design) {
-  const PresetRow* row = nullptr;
-  for (const auto& r : table())
-    if (name == r.name) row = &r;
-  if (!row) {
-    std::string all;
-    for (const auto& n : preset_names()) all += (all.empty() ? "" : ", ") + n;
-    throw InputError("preset", "\"" + std::string(name) + "\"", "one of " + all);
-  }
+  const PresetRow* row = &find_row(name);
   require_nonnegative("h_f", design.h_f);
   if (!(std::isfinite(design.nominal_error) && design.nominal_error > -0.5 && design.nominal_error < 0.5))
     throw InputError("nominal_error", format_value(design.nominal_error),

@@ -210,10 +210,9 @@ bool Reader::next(Message& m) {
     // The next top-level record.
     const std::uint64_t off = d.pos;
     const Where where_at{&path_, off};
-    const std::string where = where_at.str();
     if (d.file_size - off < 9) {
       if (d.file_size - off == 8) return false;  // only the closing magic is left
-      throw McapError(where + ": truncated inside a record (its header needs 9 bytes, the file has " +
+      throw McapError(where_at.str() + ": truncated inside a record (its header needs 9 bytes, the file has " +
                       std::to_string(d.file_size - off) + ")");
     }
     unsigned char h[9];
@@ -221,7 +220,7 @@ bool Reader::next(Message& m) {
     std::uint64_t n = 0;
     std::memcpy(&n, h + 1, 8);
     if (n > d.file_size - off - 9)
-      throw McapError(where + ": truncated inside a record (opcode 0x" + std::to_string(h[0]) + " of " + std::to_string(n) +
+      throw McapError(where_at.str() + ": truncated inside a record (opcode 0x" + std::to_string(h[0]) + " of " + std::to_string(n) +
                       " bytes, the file has " + std::to_string(d.file_size - off - 9) + " after its header)");
     d.pos = off + 9 + n;
     const std::uint8_t op = h[0];
@@ -248,15 +247,15 @@ bool Reader::next(Message& m) {
       const std::string_view records = fs.bytes(static_cast<std::size_t>(len), "chunk.records");
       // Checked before anything is allocated for it: a corrupt size must not cost memory.
       if (size > kMaxChunk)
-        throw McapError(where + ": chunk of " + std::to_string(size) + " bytes uncompressed: larger than the " +
+        throw McapError(where_at.str() + ": chunk of " + std::to_string(size) + " bytes uncompressed: larger than the " +
                         std::to_string(kMaxChunk >> 20) + " MiB this reader holds");
       if (compression.empty() && len != size)
-        throw McapError(where + ": uncompressed chunk of " + std::to_string(len) + " bytes, its header says " + std::to_string(size));
+        throw McapError(where_at.str() + ": uncompressed chunk of " + std::to_string(len) + " bytes, its header says " + std::to_string(size));
       if (compression == "zstd") {
         const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
-        if (framed == ZSTD_CONTENTSIZE_ERROR) throw McapError(where + ": zstd chunk: not a zstd frame");
+        if (framed == ZSTD_CONTENTSIZE_ERROR) throw McapError(where_at.str() + ": zstd chunk: not a zstd frame");
         if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)
-          throw McapError(where + ": zstd chunk: its frame holds " + std::to_string(framed) + " bytes, the chunk says " + std::to_string(size));
+          throw McapError(where_at.str() + ": zstd chunk: its frame holds " + std::to_string(framed) + " bytes, the chunk says " + std::to_string(size));
       }
       d.chunk.resize(static_cast<std::size_t>(size));
       if (compression.empty()) {
@@ -264,25 +263,25 @@ bool Reader::next(Message& m) {
       } else if (compression == "zstd") {
         const std::size_t got = ZSTD_decompress(d.chunk.data(), d.chunk.size(), records.data(), records.size());
         if (ZSTD_isError(got) || got != size)
-          throw McapError(where + ": zstd chunk does not decompress to its " + std::to_string(size) + " bytes (" +
+          throw McapError(where_at.str() + ": zstd chunk does not decompress to its " + std::to_string(size) + " bytes (" +
                           (ZSTD_isError(got) ? std::string(ZSTD_getErrorName(got)) : std::to_string(got) + " bytes") + ")");
       } else if (compression == "lz4") {
         if (!d.lz4 && LZ4F_isError(LZ4F_createDecompressionContext(&d.lz4, LZ4F_VERSION)))
-          throw McapError(where + ": cannot create an LZ4 decompression context");
+          throw McapError(where_at.str() + ": cannot create an LZ4 decompression context");
         LZ4F_resetDecompressionContext(d.lz4);
         std::size_t out_size = d.chunk.size(), in_size = records.size();
         const std::size_t r = LZ4F_decompress(d.lz4, d.chunk.data(), &out_size, records.data(), &in_size, nullptr);
         if (LZ4F_isError(r) || r != 0 || out_size != size || in_size != records.size())
-          throw McapError(where + ": lz4 chunk does not decompress to its " + std::to_string(size) + " bytes (" +
+          throw McapError(where_at.str() + ": lz4 chunk does not decompress to its " + std::to_string(size) + " bytes (" +
                           (LZ4F_isError(r) ? std::string(LZ4F_getErrorName(r)) : std::to_string(out_size) + " bytes") + ")");
       } else {
-        throw McapError(where + ": chunk compression \"" + compression + "\": expected \"\", \"lz4\" or \"zstd\"");
+        throw McapError(where_at.str() + ": chunk compression \"" + compression + "\": expected \"\", \"lz4\" or \"zstd\"");
       }
       if (crc != 0) {
         const auto got = static_cast<std::uint32_t>(
             crc32(0L, reinterpret_cast<const Bytef*>(d.chunk.data()), static_cast<uInt>(d.chunk.size())));
         if (got != crc)
-          throw McapError(where + ": chunk CRC-32 " + std::to_string(got) + " does not match the recorded " + std::to_string(crc));
+          throw McapError(where_at.str() + ": chunk CRC-32 " + std::to_string(got) + " does not match the recorded " + std::to_string(crc));
       }
       d.chunk_pos = 0;
       d.chunk_end = d.chunk.size();
