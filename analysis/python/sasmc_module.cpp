@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -19,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "sasmc/analysis/replay_cmd.hpp"
@@ -50,6 +52,40 @@ py::array_t<long long> owned_int(std::vector<long long>&& v) {
   py::capsule free_it(heap, [](void* p) { delete static_cast<std::vector<long long>*>(p); });
   return py::array_t<long long>({static_cast<py::ssize_t>(heap->size())}, {static_cast<py::ssize_t>(sizeof(long long))},
                                 heap->data(), free_it);
+}
+
+// -- a command's JSON results to Python (exact doubles; NaN stays NaN) ----------------------------
+
+// null → None, numbers → float/int, an array of numbers → a float64 NumPy array, an array of
+// anything else → list, an object → dict.
+py::object from_json(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      const bool numbers = !j.empty() && std::all_of(j.begin(), j.end(), [](const nlohmann::json& x) { return x.is_number(); });
+      if (numbers) {
+        std::vector<double> v;
+        v.reserve(j.size());
+        for (const auto& x : j) v.push_back(x.get<double>());
+        const auto n = static_cast<py::ssize_t>(v.size());
+        return owned(std::move(v), {n});
+      }
+      py::list l;
+      for (const auto& x : j) l.append(from_json(x));
+      return l;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = from_json(v);
+      return d;
+    }
+    default: return py::none();
+  }
 }
 
 // -- dicts to TOML (scenario_from_dict, sweep from a dict) ------------------------------------------
@@ -415,18 +451,20 @@ py::tuple replay(const std::string& log, const py::dict& opts) {
     else if (key == "horizon") o.horizon = py::cast<double>(v);
     else if (key == "stride") o.stride = py::cast<double>(v);
     else if (key == "reference") o.reference = str();
+    else if (key == "json") o.json_path = str();
     else
       throw py::type_error("replay: unknown option \"" + key + "\": expected one of modes, model, params, scenario, controller, "
                            "map, skip_bad_rows, out, residual_out, torque, velocity, sg_half_width, sg_degree, window, "
-                           "horizon, stride, reference");
+                           "horizon, stride, reference, json");
   }
   std::ostringstream text;
   int code = 0;
+  nlohmann::json results;
   {
     py::gil_scoped_release nogil;
-    code = replay_command(log, o, text);
+    code = replay_command(log, o, text, &results);
   }
-  return py::make_tuple(code, text.str());
+  return py::make_tuple(code, text.str(), from_json(results));
 }
 
 }  // namespace

@@ -253,21 +253,55 @@ def test_scenario_from_dict_equals_the_file():
             assert same(v, b[name]["indices"][k]), (name, k)
 
 
+def same_tree(py, js, where=""):
+    """A result of the module (dicts, lists, NumPy arrays, floats) against the CLI's JSON of it, bit
+    for bit (JSON null is NaN or an infinity, which JSON cannot hold)."""
+    if isinstance(js, dict):
+        assert isinstance(py, dict) and set(py) - {"series"} == set(js), (where, sorted(py), sorted(js))
+        for k in js:
+            same_tree(py[k], js[k], f"{where}.{k}")
+    elif isinstance(js, list) and js and all(isinstance(x, (int, float)) or x is None for x in js):
+        assert isinstance(py, np.ndarray) and py.dtype == np.float64 and py.shape == (len(js),), where
+        for a, b in zip(py, js):
+            assert same(a, b) or (b is None and not math.isfinite(a)), (where, a, b)
+    elif isinstance(js, list):
+        assert isinstance(py, list) and len(py) == len(js), where
+        for i, (a, b) in enumerate(zip(py, js)):
+            same_tree(a, b, f"{where}[{i}]")
+    elif js is None:
+        assert py is None or not math.isfinite(py), (where, py)
+    elif isinstance(js, (bool, str)):
+        assert py == js and type(py) is type(js), (where, py, js)
+    else:
+        assert same(py, js), (where, py, js)
+
+
 def test_replay_equals_cli(tmp_path):
     d = os.path.join(os.path.dirname(os.path.abspath(SRC)), "shared", "data", "dfki_double_pendulum_sysid")
     log = os.path.join(d, "design_C.0_sysid_trajectory_00.csv")
     params = os.path.join(d, "design_C.0_model_3.0_parameters.yml")
-    p = cli("replay", log, "--model", "dfki", "--params", params, "--map", "dfki", "--mode", "controller,residual",
-            "--out", tmp_path / "c.csv", "--residual-out", tmp_path / "r.csv")
-    got = sasmc.replay(log, modes=["controller", "residual"], model="dfki", params=params, map="dfki")
+    modes = "controller,indices,residual,resim"
+    p = cli("replay", log, "--model", "dfki", "--params", params, "--map", "dfki", "--mode", modes,
+            "--out", tmp_path / "c.csv", "--residual-out", tmp_path / "r.csv", "--json", tmp_path / "r.json")
+    got = sasmc.replay(log, modes=modes.split(","), model="dfki", params=params, map="dfki")
     assert got["code"] == 0 and got["text"] == p.stdout
+    with open(tmp_path / "r.json") as f:
+        js = json.load(f)
+    assert set(js) == {"log", "model", "map", "through", "controller", "indices", "residual", "resim"}
+    same_tree({k: v for k, v in got.items() if k not in ("code", "text")}, js)
+    # The dicts hold what the text prints, at full precision.
+    assert f"L2[e] {got['indices']['L2_e']:.4e}" in p.stdout
+    assert f"p99 {got['residual']['norm_quantiles']['p99']:.4g}" in p.stdout
+    assert f"windows {got['resim']['windows']}, diverged {got['resim']['diverged']}" in p.stdout
+    assert got["indices"]["eM"].shape == (2,) and len(got["residual"]["windows"]) >= 1
     for mode, f in (("controller", "c.csv"), ("residual", "r.csv")):
         with open(tmp_path / f) as fh:
             names = fh.readline().strip().split(",")
             rows = [list(map(float, line.split(","))) for line in fh]
-        assert list(got[mode]) == names
+        series = got[mode]["series"]
+        assert list(series) == names
         for i, n in enumerate(names):
-            col = got[mode][n]
+            col = series[n]
             assert col.shape == (len(rows),)
             assert all(same(a, r[i]) for a, r in zip(col, rows)), (mode, n)
     with pytest.raises(TypeError, match="unknown option"):
@@ -293,4 +327,4 @@ def test_replay_of_a_bag_equals_cli(tmp_path):
     got = sasmc.replay(bag, modes="residual", model="dfki", params=params, map=mapping)
     assert got["text"] == p.stdout and "bag: time from the JointState header stamps" in got["text"]
     ref = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
-    assert np.array_equal(got["residual"]["f_tilde1"], ref[:, 5])
+    assert np.array_equal(got["residual"]["series"]["f_tilde1"], ref[:, 5])

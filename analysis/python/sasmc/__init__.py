@@ -176,13 +176,24 @@ def replay(log: Union[str, os.PathLike], modes=("controller",), **options: Any) 
     the command's, without "--" and with "_" for "-": ``model`` ("scara2" or "dfki"), ``params``
     (dfki: upstream's model_parameters.yml), ``scenario``, ``controller``, ``map`` ("sasmc", "dfki"
     or a column-map file), ``skip_bad_rows``, ``torque``, ``velocity``, ``sg_half_width``,
-    ``sg_degree``, ``window``, ``horizon``, ``stride``, ``reference``.
+    ``sg_degree``, ``window``, ``horizon``, ``stride``, ``reference``, ``out``, ``residual_out``,
+    ``json`` (also write the files the command would).
 
     Returns ``code`` (0, or 1 when Ω_β invariance fails or a replayed torque is not finite),
-    ``text`` (the command's report: the indices, the ‖f̃‖ quantiles and least-squares windows, the
-    re-simulation errors) and, per mode that writes a series, its columns as NumPy arrays:
-    ``controller`` (time, tau1.., xi1.., beta_hat_E1.., z1..) and ``residual`` (time, q_dot1..,
-    q_ddot1.., f_tilde1..)."""
+    ``text`` (the command's report), ``log``, ``model``, ``map``, ``through`` (the controller and
+    where its q_d comes from), ``bag`` (a bag's alignment) and per mode run a dict of its figures at
+    full precision (those of ``sasmc replay --json``, with NaN kept; per-joint values and number
+    lists as NumPy arrays):
+
+    - ``controller``: rows, time_steps, skipped, max_tau, max_xi, finite, beta_hat_E_final,
+      omega_margin (36), has_logged_tau, max_tau_diff, max_tau_diff_at, and ``series`` (time, tau1..,
+      xi1.., beta_hat_E1.., z1.. as arrays);
+    - ``indices``: t0, t_end, torque, q_d ("log" or "scenario"), L2_e, eM, eF, Lef, Lu, Ldu;
+    - ``residual``: rows, fitted, norm_quantiles (p50 ... max), max_at, max_abs, rms, tau_rms,
+      beta_E_model, windows (a list of dicts: t0, t1, rows, cond, cond_scaled, rms_fit, rms_model,
+      beta_E), whole, and ``series`` (time, q_dot1.., q_ddot1.., f_tilde1..);
+    - ``resim``: rows, windows, diverged, first_diverged_at, horizons (a list of dicts: h, windows,
+      median, p90, max, first)."""
     import tempfile
     import numpy as np
     modes = [modes] if isinstance(modes, str) else list(modes)
@@ -193,15 +204,15 @@ def replay(log: Union[str, os.PathLike], modes=("controller",), **options: Any) 
             opts.setdefault("out", os.path.join(tmp, "controller.csv"))
         if "residual" in modes:
             opts.setdefault("residual_out", os.path.join(tmp, "residual.csv"))
-        for k in ("params", "scenario", "out", "residual_out", "map"):
+        for k in ("params", "scenario", "out", "residual_out", "map", "json"):
             if k in opts and isinstance(opts[k], os.PathLike):
                 opts[k] = os.fspath(opts[k])
-        code, text = _sasmc.replay(os.fspath(log), opts)
-        out: Dict[str, Any] = {"code": code, "text": text}
+        code, text, results = _sasmc.replay(os.fspath(log), opts)
+        out: Dict[str, Any] = {"code": code, "text": text, **results}
         for mode, key in (("controller", "out"), ("residual", "residual_out")):
-            if mode in modes and os.path.exists(opts[key]):
+            if mode in out and os.path.exists(opts[key]):
                 with open(opts[key]) as f:
                     names = f.readline().strip().split(",")
                 data = np.loadtxt(opts[key], delimiter=",", skiprows=1, ndmin=2)
-                out[mode] = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)}
+                out[mode]["series"] = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)}
         return out

@@ -357,6 +357,7 @@ int main(int argc, char** argv) {
                   "The controller's q_d: log (q_d1.. columns; derivatives by Savitzky-Golay when absent), scenario, zero, "
                   "or auto (scara2: the scenario; dfki: the log's q_d when it has them, else zero)")
       ->capture_default_str();
+  rpl->add_option("--json", rpo.json_path, "Every figure of the report, per mode, to this JSON file (NaN as null)");
 
   auto* lat = app.add_subcommand("latency", "Time every control step of a preset (percentiles, histogram, heap allocations)");
   sasmc::LatencyOptions lo;

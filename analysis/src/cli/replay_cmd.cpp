@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
@@ -51,6 +55,18 @@ void print_stream(std::ostream& out, const char* mode, long rows, long fitted, c
   for (const auto& sk : skipped) out << "    line " << sk.line << ": " << sk.problem << "\n";
 }
 
+// The figures print_stream prints, for --json.
+nlohmann::json stream_json(long rows, long fitted, const JitterStats& j, const std::vector<SkippedRow>& skipped) {
+  nlohmann::json s = {{"rows", rows},
+                      {"time_steps", {{"median", j.median_step}, {"max", j.max_step}, {"max_at", j.max_step_time},
+                                      {"long", j.long_steps}}}};
+  if (fitted >= 0) s["fitted"] = fitted;
+  nlohmann::json sk = nlohmann::json::array();
+  for (const auto& x : skipped) sk.push_back({{"line", x.line}, {"problem", x.problem}});
+  s["skipped"] = sk;
+  return s;
+}
+
 std::string vec_str(const std::vector<double>& v, const char* fmt = "%.6g") {
   std::string s = "[";
   char b[64];
@@ -64,9 +80,10 @@ std::string vec_str(const std::vector<double>& v, const char* fmt = "%.6g") {
 template <RobotModel Model, int Nc, typename Trajectory>
 int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::set<std::string>& modes,
               const ColumnMap& map, const LogColumns& cols, const Model& model, const Controller<Model, Nc>& ctrl,
-              const std::string& ctrl_name, const Trajectory& traj, std::ostream& out) {
+              const std::string& ctrl_name, const Trajectory& traj, std::ostream& out, nlohmann::json& res) {
   constexpr int n = Model::n, kE = Model::kE;
   int rc = 0;
+  res["through"] = ctrl_name;
   char b[768];
   StateStreamOptions so;
   so.torque = !o.torque.empty() ? o.torque : (cols.has("u1") ? "u" : "tau");
@@ -106,6 +123,15 @@ int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::
       out << "  the log has no commanded torques to compare with\n";
     }
     if (!r.finite || (!std::isnan(r.omega_margin) && r.omega_margin < 0.0)) rc = 1;
+    nlohmann::json& c = res["controller"] = stream_json(r.rows, -1, r.jitter, r.skipped);
+    c["max_tau"] = r.max_tau;
+    c["max_xi"] = r.max_xi;
+    c["finite"] = r.finite;
+    c["beta_hat_E_final"] = r.beta_hat_E_final;
+    c["omega_margin"] = r.omega_margin;  // (36); NaN without projection
+    c["has_logged_tau"] = r.has_logged_tau;
+    c["max_tau_diff"] = r.max_tau_diff;
+    c["max_tau_diff_at"] = r.max_tau_diff_time;
   }
 
   if (modes.count("indices")) {
@@ -120,6 +146,9 @@ int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::
                   vec_str(v2(x.eM), "%.4e").c_str(), vec_str(v2(x.eF), "%.4e").c_str(), vec_str(v2(x.Lef), "%.4e").c_str(),
                   vec_str(v2(x.Lu), "%.4e").c_str(), vec_str(v2(x.Ldu), "%.4e").c_str());
     out << b;
+    res["indices"] = {{"t0", li.t0}, {"t_end", li.t_end}, {"torque", so.torque}, {"q_d", q_d_log ? "log" : "scenario"},
+                      {"L2_e", x.L2_e}, {"eM", v2(x.eM)}, {"eF", v2(x.eF)}, {"Lef", v2(x.Lef)}, {"Lu", v2(x.Lu)},
+                      {"Ldu", v2(x.Ldu)}};
   }
 
   if (modes.count("residual")) {
@@ -153,6 +182,22 @@ int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::
     };
     for (const auto& lw : r.windows) line(lw, "");
     line(r.whole, "  (whole log)");
+    auto window = [](const LsWindow& lw) {
+      return nlohmann::json{{"t0", lw.t0},     {"t1", lw.t1},     {"rows", lw.rows},   {"cond", lw.cond},
+                            {"cond_scaled", lw.cond_scaled},      {"rms_fit", lw.rms_fit}, {"rms_model", lw.rms_model},
+                            {"beta_E", lw.beta_E}};
+    };
+    nlohmann::json& f = res["residual"] = stream_json(r.stream.rows, r.stream.fitted, r.stream.jitter, r.stream.skipped);
+    f["torque"] = so.torque;
+    f["norm_quantiles"] = {{"p50", r.p50}, {"p90", r.p90}, {"p95", r.p95}, {"p99", r.p99}, {"p99.9", r.p999}, {"max", r.max}};
+    f["max_at"] = r.t_max;
+    f["max_abs"] = r.max_abs;
+    f["rms"] = r.rms;
+    f["tau_rms"] = r.tau_rms;
+    f["beta_E_model"] = r.beta_E_model;
+    f["windows"] = nlohmann::json::array();
+    for (const auto& lw : r.windows) f["windows"].push_back(window(lw));
+    f["whole"] = window(r.whole);
   }
 
   if (modes.count("resim")) {
@@ -177,13 +222,45 @@ int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::
                     h.max, h.first);
       out << b;
     }
+    nlohmann::json& m = res["resim"] = stream_json(r.stream.rows, r.stream.fitted, r.stream.jitter, r.stream.skipped);
+    m["torque"] = so.torque;
+    m["windows"] = r.windows;
+    m["diverged"] = r.diverged;
+    m["first_diverged_at"] = r.first_diverged_time;
+    m["horizons"] = nlohmann::json::array();
+    for (const auto& h : r.horizons)
+      m["horizons"].push_back({{"h", h.h}, {"windows", h.windows}, {"median", h.median}, {"p90", h.p90}, {"max", h.max},
+                               {"first", h.first}});
   }
   return rc;
 }
 
+int replay_modes(const std::string& log, const ReplayCommandOptions& o, std::ostream& out, nlohmann::json& res);
+
 }  // namespace
 
-int replay_command(const std::string& log, const ReplayCommandOptions& o, std::ostream& out) {
+int replay_command(const std::string& log, const ReplayCommandOptions& o, std::ostream& out, nlohmann::json* results) {
+  nlohmann::json res = nlohmann::json::object();
+  const int rc = replay_modes(log, o, out, res);
+  if (!o.json_path.empty()) {
+    const std::string part = o.json_path + ".partial";  // renamed when complete: never half a file
+    std::ofstream f(part);
+    f << res.dump(2) << "\n";
+    f.close();
+    std::error_code ec;
+    if (f) std::filesystem::rename(part, o.json_path, ec);
+    if (!f || ec) {
+      std::filesystem::remove(part, ec);
+      throw InputError("--json", o.json_path, "a file that can be written");
+    }
+  }
+  if (results) *results = std::move(res);
+  return rc;
+}
+
+namespace {
+
+int replay_modes(const std::string& log, const ReplayCommandOptions& o, std::ostream& out, nlohmann::json& res) {
   std::set<std::string> modes;
   for (const auto& m : o.modes) {
     if (std::find(kModes.begin(), kModes.end(), m) == kModes.end())
@@ -223,7 +300,13 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
                                             ", degree " + std::to_string(ref_sg.degree) + ")");
   };
   out << "sasmc replay " << log << " (model " << o.model << ", map " << map_name << ")\n";
-  if (map.bag) out << "  bag: " << bag_alignment(*map.bag) << "\n";
+  res["log"] = log;
+  res["model"] = o.model;
+  res["map"] = map_name;
+  if (map.bag) {
+    out << "  bag: " << bag_alignment(*map.bag) << "\n";
+    res["bag"] = bag_alignment(*map.bag);
+  }
   if (o.model == "scara2") {
     if (o.scenario.empty()) throw InputError("--scenario", "(none)", "the scenario file (plant, controller, q_d) for --model scara2");
     if (!o.params.empty()) throw InputError("--params", o.params, "no parameter file with --model scara2 (the scenario gives the plant)");
@@ -240,10 +323,10 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
     const std::string name = (c ? c->name : "") + " of " + o.scenario;
     if (ref == "log") {
       const auto tr = load_log_reference();
-      return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + describe(tr) + ")", tr, out);
+      return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + describe(tr) + ")", tr, out, res);
     }
-    if (ref == "zero") return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d = 0: --reference zero)", DfkiHanging{}, out);
-    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d of the scenario)", s.trajectory, out);
+    if (ref == "zero") return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d = 0: --reference zero)", DfkiHanging{}, out, res);
+    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d of the scenario)", s.trajectory, out, res);
   }
   if (o.model == "dfki") {
     if (o.params.empty())
@@ -262,13 +345,15 @@ int replay_command(const std::string& log, const ReplayCommandOptions& o, std::o
     const std::string of = ", parameters of " + o.params + ")";
     if (ref == "log" || (ref == "auto" && log_has_q_d)) {
       const auto tr = load_log_reference();
-      return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + describe(tr) + of, tr, out);
+      return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + describe(tr) + of, tr, out, res);
     }
     return run_modes(log, o, modes, map, cols, arm, ctrl,
                      p.name + " (q_d = 0: " + (ref == "zero" ? std::string("--reference zero") : std::string("the log has no q_d columns")) + of,
-                     DfkiHanging{}, out);
+                     DfkiHanging{}, out, res);
   }
   throw InputError("--model", "\"" + o.model + "\"", "scara2 or dfki");
 }
+
+}  // namespace
 
 }  // namespace sasmc

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace sasmc {
 
 struct ReplayCommandOptions {
@@ -40,9 +42,16 @@ struct ReplayCommandOptions {
   // zero (q_d = 0), or auto: scara2 the scenario, dfki the log when it has q_d columns, else zero
   // (said next to the torques). Issue 15, item 8.
   std::string reference = "auto";
+  // --json FILE: every number of the report (per mode, as `results` below) to this file; NaN and
+  // infinities as null (JSON has neither).
+  std::string json_path;
 };
 
-// 0 ok; 1 when Ω_β invariance fails or the replayed torques are not finite.
-int replay_command(const std::string& log, const ReplayCommandOptions& o, std::ostream& out);
+// 0 ok; 1 when Ω_β invariance fails or the replayed torques are not finite. With `results`, the
+// report's numbers too, at full precision: {"log", "model", "map", "through" (the controller and its
+// q_d), "bag" (the alignment, for a bag), and per mode run "controller" | "indices" | "residual" |
+// "resim": an object of that mode's figures (README: Replay)}. NaN stays NaN in memory.
+int replay_command(const std::string& log, const ReplayCommandOptions& o, std::ostream& out,
+                   nlohmann::json* results = nullptr);
 
 }  // namespace sasmc
