@@ -25,8 +25,9 @@ fig, ax = plt.subplots(figsize=(7, 4.2))
 for log in ("design_C.0_sysid_trajectory_00.csv", "design_C.0_sysid_trajectory_02.csv"):
     r = sasmc.replay(os.path.join(data, log), modes="residual", model="dfki",
                      params=os.path.join(data, "design_C.0_model_3.0_parameters.yml"), map="dfki")["residual"]
-    f = np.hypot(r["f_tilde1"], r["f_tilde2"])
-    ax.hist(f, bins=60, histtype="step", lw=1.5, label=f"{log}: p99 {np.quantile(f, 0.99):.3f}, max {f.max():.3f} N*m")
+    f = np.hypot(r["series"]["f_tilde1"], r["series"]["f_tilde2"])
+    q = r["norm_quantiles"]  # sasmc's own quantiles of ||f~|| (the rows with a centred differentiator window)
+    ax.hist(f[np.isfinite(f)], bins=60, histtype="step", lw=1.5, label=f"{log}: p99 {q['p99']:.3f}, max {q['max']:.3f} N*m")
 ax.axvline(0.5, color="k", ls="--", lw=1, label="h_f = 0.5 N*m of the DFKI presets")
 ax.set_xlabel("||f~|| [N*m]")
 ax.set_ylabel("samples")

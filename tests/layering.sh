@@ -7,7 +7,7 @@ set -euo pipefail
 root="$1"
 declare -A rank=([run]=0 [stats]=0 [sweep]=1 [report]=2 [cli]=3)
 declare -A owner=(
-  [reproduce]=run [claims]=run [output]=run [source_paths]=run
+  [reproduce]=run [claims]=run [output]=run [source_paths]=run [json_file]=run
   [stats]=stats
   [sweep]=sweep [store]=sweep [merge]=sweep [mpi_sweep]=sweep [estimate]=sweep [sample_cmd]=sweep
   [report]=report [summary]=report [sweep_table]=report [by_parameter]=report [mutation_table]=report

@@ -26,6 +26,7 @@
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/summary.hpp"
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
@@ -467,6 +468,29 @@ py::tuple replay(const std::string& log, const py::dict& opts) {
   return py::make_tuple(code, text.str(), from_json(results));
 }
 
+// -- summary ---------------------------------------------------------------------------------------
+
+// `sasmc summary DB` with the options of the Python call: (its text, its figures).
+py::tuple summary(const std::string& db, const std::vector<std::string>& metrics, const std::string& by, int bins,
+                  const py::object& chatter_threshold, bool full) {
+  SummaryOptions o;
+  if (!metrics.empty()) o.metrics = metrics;
+  o.by = by;
+  o.bins = bins;
+  o.full = full;
+  if (!chatter_threshold.is_none()) {
+    o.chatter_threshold = py::cast<double>(chatter_threshold);
+    o.chatter_given = true;
+  }
+  std::ostringstream text;
+  nlohmann::json results;
+  {
+    py::gil_scoped_release nogil;
+    summary_command(db, o, text, &results);
+  }
+  return py::make_tuple(text.str(), from_json(results));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_sasmc, m) {
@@ -513,6 +537,7 @@ PYBIND11_MODULE(_sasmc, m) {
   m.def("sweep", &sweep, py::arg("sweep"), py::arg("db") = py::none(), py::arg("threads") = 0,
         py::arg("progress") = py::none(), py::arg("lanes") = 0, py::arg("resume") = false);
   m.def("replay", &replay, py::arg("log"), py::arg("options"));
+  m.def("summary", &summary, py::arg("db"), py::arg("metrics"), py::arg("by"), py::arg("bins"), py::arg("chatter_threshold"), py::arg("full"));
   m.def("store_columns", [](const py::object& db) { return store_columns(ResultStore::open(py::str(db))); }, py::arg("db"));
   m.def("store_definition", [](const py::object& db) { return store_definition(ResultStore::open(py::str(db))); }, py::arg("db"));
 }

@@ -143,9 +143,25 @@ def test_sweep_200_equals_cli_export(tmp_path):
     for k in rows:
         a, b = rows[k], back[k]
         assert (list(a) == list(b)) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
-    s = store.summary(["L2_e"])
-    assert s["SASMC II"]["L2_e"]["n"] + s["SASMC II"]["L2_e"]["not_ok"] == 200
-    assert s["SASMC II"]["L2_e"]["median"] == np.median(rows.where("SASMC II")["L2_e"][np.array(rows.where("SASMC II")["status"]) == "ok"])
+    # summary: the CLI's statistics (bootstrap intervals, rates, pairs), its text and its JSON bit for bit
+    p = cli("summary", tmp_path / "py.db", "--json", tmp_path / "s.json")
+    s = store.summary()
+    assert s["text"] == p.stdout
+    with open(tmp_path / "s.json") as f:
+        same_tree({k: v for k, v in s.items() if k != "text"}, json.load(f))
+    m = s["metrics"]["SASMC II"]["L2_e"]
+    ok = rows.where("SASMC II")
+    ok = ok["L2_e"][np.array(ok["status"]) != "diverged"]
+    assert m["n"] == ok.size and m["p50"] == np.median(ok)
+    assert m["median_ci"]["lo"] <= m["p50"] <= m["median_ci"]["hi"] < m["max"]
+    assert f"{m['p50']:.4g}" in p.stdout and f"[{m['median_ci']['lo']:.4g}, {m['median_ci']['hi']:.4g}]" in p.stdout
+    r = s["rates"]["SASMC II"]
+    assert r["runs"] == 200 and 0 <= r["diverged"]["ci"]["lo"] <= r["diverged"]["rate"] <= r["diverged"]["ci"]["hi"]
+    by = store.summary(metrics=["L2_e"], by=store.definition["parameters"][0])
+    p = cli("summary", tmp_path / "py.db", "--metrics", "L2_e", "--by", store.definition["parameters"][0])
+    assert by["text"] == p.stdout and by["by"]["rows"] and set(by) == {"store", "by", "text"}
+    with pytest.raises(ValueError, match="--metrics"):
+        store.summary(["no_such_metric"])
 
 
 def test_sweep_from_a_dict_and_without_a_store():

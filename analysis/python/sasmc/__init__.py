@@ -80,30 +80,32 @@ class Store:
         """Every row of the store (see Rows)."""
         return Rows(_sasmc.store_columns(self.db), self.definition, db=self.db)
 
-    def summary(self, metrics: Optional[List[str]] = None) -> Dict[str, Dict[str, Dict[str, float]]]:
-        """Per controller and metric: n (runs that ended ok), median, p05, p95, min, max, and the
-        count of runs that did not end ok (``not_ok``). Plain order statistics of the stored values
-        (``sasmc summary`` adds bootstrap intervals and tests)."""
-        import numpy as np
-        rows = self.rows()
-        fixed = {"sample", "controller", "status", "t_end", "reason", *self.definition["parameters"]}
-        names = metrics or [k for k in rows if k not in fixed]
-        status = rows["status"]
-        out: Dict[str, Dict[str, Dict[str, float]]] = {}
-        for c in self.definition["controllers"]:
-            mine = np.array([x == c for x in rows["controller"]], dtype=bool)
-            ok = mine & np.array([s == "ok" for s in status], dtype=bool)
-            out[c] = {}
-            for m in names:
-                if m not in rows:
-                    raise ValueError(f"summary: metric \"{m}\": expected a metric of {self.db}: "
-                                     + ", ".join(k for k in rows if k not in fixed))
-                v = rows[m][ok]
-                v = v[~np.isnan(v)]
-                q = (lambda p: float(np.quantile(v, p))) if v.size else (lambda p: math.nan)
-                out[c][m] = {"n": int(v.size), "median": q(0.5), "p05": q(0.05), "p95": q(0.95),
-                             "min": q(0.0), "max": q(1.0), "not_ok": int(mine.sum() - ok.sum())}
-        return out
+    def summary(self, metrics: Optional[List[str]] = None, by: Optional[str] = None, bins: int = 5,
+                chatter_threshold: Optional[float] = None, full: bool = False) -> Dict[str, Any]:
+        """The statistics of ``sasmc summary`` (the same code, the same bootstrap streams), as dicts at
+        full precision (those of ``sasmc summary --json``; intervals as ``{"lo", "hi"}``):
+
+        - ``store``: sweep hash, seed, samples, status, base scenario, controllers, parameters, level;
+        - ``metrics``: per controller and metric, ``unit``, ``n`` (runs that ran to the end), ``mean``,
+          ``sd``, ``p5``, ``p50``, ``p95``, ``p99``, ``max`` and ``median_ci`` (95 % percentile
+          bootstrap interval of the median);
+        - ``rates``: per controller ``runs``, ``chatter_threshold`` and ``diverged``, ``failed``,
+          ``above_limit``, ``chatter``, each ``{k, rate, ci}`` (Clopper-Pearson);
+        - ``checks``: per controller and theorem check, the verdict counts, their intervals and the
+          tightness quantiles;
+        - ``pairs``: each SASMC against its SSMC counterpart (every pair with ``full``): win rate with
+          its interval, median ratio, Wilcoxon p;
+        - ``sensitivity``: Spearman's rho with its interval and S1 per controller, metric, parameter
+          (from 100 samples; 10 with ``full``);
+        - ``text``: the report ``sasmc summary`` prints.
+
+        With ``by`` (a parameter of the sweep): ``store`` and ``by`` (``parameter``, ``binned``,
+        ``labels``, ``rows``: per controller, metric and group the median, its interval and the
+        divergence rate) instead. ``metrics`` default to the paper's indices of 6-2 and the final
+        estimates; ``chatter_threshold`` [N*m] to 5 x the nominal run's."""
+        text, res = _sasmc.summary(self.db, list(metrics or []), by or "", int(bins), chatter_threshold, bool(full))
+        res["text"] = text
+        return res
 
 
 def load_scenario(path: Union[str, os.PathLike]) -> Scenario:

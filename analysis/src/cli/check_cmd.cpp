@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
@@ -142,9 +143,7 @@ int check_command(const std::string& scenario_path, const CheckCommandOptions& o
       }
       j["results"].push_back(c);
     }
-    std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file");
-    f << j.dump(2) << "\n";
+    write_json_file(o.json_path, j);
   }
   return t.violated > 0 ? 1 : 0;
 }

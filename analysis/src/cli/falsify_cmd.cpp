@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {
@@ -135,9 +136,7 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
     }
     j["worst_case_file"] = o.out_path;
     j["reproduced"] = same;
-    std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file");
-    f << j.dump(2) << "\n";
+    write_json_file(o.json_path, j);
   }
   if (!same) return 3;
   return v == checks::Verdict::violated ? 1 : 0;

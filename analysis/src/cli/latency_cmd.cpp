@@ -1,4 +1,5 @@
 #include "sasmc/analysis/latency_cmd.hpp"
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/source_paths.hpp"
 
 #include <sched.h>
@@ -341,10 +342,7 @@ int run_latency(const LatencyOptions& o, const Controller<Model>& ctrl, const Tr
     j["allocations"] = r.allocations;
     j["torques_compared"] = r.compared;
     j["torques_mismatched"] = r.mismatched;
-    std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a file that can be written");
-    f << j.dump(2) << "\n";
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a file that can be written");
+    write_json_file(o.json_path, j);
   }
   return (r.allocations == 0 && r.finite && r.mismatched == 0) ? 0 : 1;
 }

@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
   sum->add_option("--by", sumo.by, "A parameter of the sweep (e.g. actuator.delay): the metrics per value or bin of it");
   sum->add_option("--bins", sumo.bins, "Bins of equal counts for --by on a parameter with more than 12 values")
       ->capture_default_str();
+  sum->add_option("--json", sumo.json_path, "The figures of the report to this JSON file (full precision; NaN as null)");
   sum->add_flag("--full", sumo.full, "Every statistic (mean, sd, quantiles), every controller pair, sensitivity from 10 samples");
 
   auto* rpt = app.add_subcommand("report", "A report (index.html, PNG/SVG figures by gnuplot) of sweep stores, newest first");

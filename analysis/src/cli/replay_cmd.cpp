@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/bag.hpp"
@@ -242,18 +241,7 @@ int replay_modes(const std::string& log, const ReplayCommandOptions& o, std::ost
 int replay_command(const std::string& log, const ReplayCommandOptions& o, std::ostream& out, nlohmann::json* results) {
   nlohmann::json res = nlohmann::json::object();
   const int rc = replay_modes(log, o, out, res);
-  if (!o.json_path.empty()) {
-    const std::string part = o.json_path + ".partial";  // renamed when complete: never half a file
-    std::ofstream f(part);
-    f << res.dump(2) << "\n";
-    f.close();
-    std::error_code ec;
-    if (f) std::filesystem::rename(part, o.json_path, ec);
-    if (!f || ec) {
-      std::filesystem::remove(part, ec);
-      throw InputError("--json", o.json_path, "a file that can be written");
-    }
-  }
+  if (!o.json_path.empty()) write_json_file(o.json_path, res);
   if (results) *results = std::move(res);
   return rc;
 }

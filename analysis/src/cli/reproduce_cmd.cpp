@@ -1,5 +1,6 @@
 // sasmc reproduce and sasmc run (reproduce_cmd.hpp): the runs of reproduce.hpp, the claims, the
 // outputs and the reproduction report.
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/reproduce_cmd.hpp"
 
 #include <chrono>
@@ -219,10 +220,7 @@ int run_dfki_scenario(const std::string& path, const Scenario& sc, const OutputO
       for (const auto& [k, v] : r.indices) c[k] = std::isfinite(v) ? json(v) : json(nullptr);
       j[r.name] = c;
     }
-    std::ofstream f(o.json_path);
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a writable file path");
-    f << j.dump(2) << "\n";
-    if (!f) throw InputError("--json", "\"" + o.json_path + "\"", "a file that can be written completely");
+    write_json_file(o.json_path, j);
   }
   print_wall(out, t0);
   out_final << out.str();

@@ -8,7 +8,10 @@
 #include <ostream>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
 #include "sasmc/analysis/store.hpp"
@@ -82,9 +85,24 @@ ChatterThresholds chatter_thresholds(const SweepTable& t, const SummaryOptions& 
   return r;
 }
 
+
+nlohmann::json interval(const stats::Interval& i) { return {{"lo", i.lo}, {"hi", i.hi}}; }
+
+int summary_report(const std::string& db, const SummaryOptions& given, std::ostream& out, nlohmann::json& res);
+
 }  // namespace
 
-int summary_command(const std::string& db, const SummaryOptions& given, std::ostream& out) {
+int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out, nlohmann::json* results) {
+  nlohmann::json res = nlohmann::json::object();
+  const int rc = summary_report(db, o, out, res);
+  if (!o.json_path.empty()) write_json_file(o.json_path, res, "--json");
+  if (results) *results = std::move(res);
+  return rc;
+}
+
+namespace {
+
+int summary_report(const std::string& db, const SummaryOptions& given, std::ostream& out, nlohmann::json& res) {
   if (given.chatter_threshold < 0.0 || !std::isfinite(given.chatter_threshold) || (given.chatter_threshold == 0.0 && given.chatter_given))
     throw InputError("--chatter-threshold", format_value(given.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the nominal run's)");
   const SweepTable t = load_sweep_table(db);
@@ -100,6 +118,18 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
   out << "sasmc summary " << db << ": sweep " << t.info.sweep_hash << ", seed " << t.info.seed << ", "
       << t.samples.size() << "/" << t.info.n_samples << " samples, status " << t.info.status << "\n";
   if (!t.info.base_path.empty()) out << "base scenario " << t.info.base_path << " (hash " << t.info.base_hash << ")\n";
+  res["store"] = {{"db", db},
+                  {"sweep_hash", t.info.sweep_hash},
+                  {"seed", t.info.seed},
+                  {"samples", t.samples.size()},
+                  {"n_samples", t.info.n_samples},
+                  {"status", t.info.status},
+                  {"base_scenario", t.info.base_path},
+                  {"base_hash", t.info.base_hash},
+                  {"controllers", t.info.controllers},
+                  {"parameters", t.info.parameters},
+                  {"level", o.level},
+                  {"bootstrap", o.bootstrap}};
 
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
@@ -110,6 +140,8 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
                   "median", "interval", "diverged");
     out << line;
     const auto per_group = runs_per_group(db, gr);
+    nlohmann::json& by = res["by"] = {{"parameter", o.by}, {"binned", gr.binned}, {"labels", gr.labels}};
+    by["rows"] = nlohmann::json::array();
     for (const auto& c : t.info.controllers) {
       for (const auto& m : o.metrics) {
         for (std::size_t k = 0; k < gr.labels.size(); ++k) {
@@ -119,6 +151,9 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
           const auto ci = stats::clopper_pearson(div, n, o.level);
           char dv[48], iv[64], med[24];
           std::snprintf(dv, sizeof dv, "%zu/%zu [%.3f, %.3f]", div, n, ci.lo, ci.hi);
+          nlohmann::json row = {{"controller", c}, {"metric", m},       {"unit", metric_unit(m)}, {"group", gr.labels[k]},
+                                {"n", v.size()},   {"runs", n},         {"diverged", div},        {"diverged_ci", interval(ci)},
+                                {"median", nullptr}, {"median_ci", nullptr}};
           if (v.empty()) {
             std::snprintf(med, sizeof med, "—");
             std::snprintf(iv, sizeof iv, "—");
@@ -126,7 +161,10 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
             const auto s = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
             std::snprintf(med, sizeof med, "%.4g", s.p50);
             std::snprintf(iv, sizeof iv, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
+            row["median"] = s.p50;
+            row["median_ci"] = interval(s.median_ci);
           }
+          by["rows"].push_back(std::move(row));
           const std::string label = m + " [" + metric_unit(m) + "]";
           std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6zu %11s %25s %22s\n", c.c_str(), label.c_str(),
                         gr.labels[k].c_str(), v.size(), med, iv, dv);
@@ -148,6 +186,7 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
                   "interval", "p95", "max");
   }
   out << line;
+  nlohmann::json& metrics = res["metrics"] = nlohmann::json::object();
   for (const auto& c : t.info.controllers) {
     auto it = t.values.find(c);
     if (it == t.values.end()) {
@@ -159,6 +198,9 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
       if (jt == it->second.end() || jt->second.empty()) continue;
       const auto s = stats::summarize(column(jt->second), o.level, o.bootstrap, t.info.seed);
       const std::string label = m + " [" + metric_unit(m) + "]";
+      metrics[c][m] = {{"unit", metric_unit(m)}, {"n", s.n},     {"mean", s.mean}, {"sd", s.sd},
+                       {"p5", s.p5},             {"p50", s.p50}, {"p95", s.p95},   {"p99", s.p99},
+                       {"max", s.max},           {"median_ci", interval(s.median_ci)}};
       if (o.full)
         std::snprintf(line, sizeof line, "%-12s %-14s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  [%.4g, %.4g]\n",
                       c.c_str(), label.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, s.median_ci.lo,
@@ -178,6 +220,8 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
   const auto thresholds = chatter_thresholds(t, o);
   out << "\nRates (Clopper-Pearson " << g(100 * o.level) << "% intervals; chatter: max_i L[du_i] > " << thresholds.how
       << "):\n";
+  nlohmann::json& rates = res["rates"] = nlohmann::json::object();
+  res["chatter_threshold"] = thresholds.how;
   for (const auto& c : t.info.controllers) {
     const long n = t.runs.count(c) ? t.runs.at(c) : 0;
     if (n == 0) continue;
@@ -188,6 +232,13 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
     std::vector<std::pair<std::string, long>> rows = {{"diverged", count("diverged")}, {"failed", count("failed")}};
     if (count("failed_limit") > 0 || o.full) rows.emplace_back("above limit", count("failed_limit"));
     rows.emplace_back("chatter > " + g(thr), chatter);
+    nlohmann::json& rc = rates[c] = {{"runs", n}, {"chatter_threshold", thr}};
+    const std::pair<const char*, long> counts[] = {
+        {"diverged", count("diverged")}, {"failed", count("failed")}, {"above_limit", count("failed_limit")}, {"chatter", chatter}};
+    for (const auto& [key, k] : counts)
+      rc[key] = {{"k", k},
+                 {"rate", static_cast<double>(k) / static_cast<double>(n)},
+                 {"ci", interval(stats::clopper_pearson(static_cast<std::size_t>(k), un, o.level))}};
     for (const auto& [label, k] : rows) {
       const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), un, o.level);
       std::snprintf(line, sizeof line, "%-12s %-16s %6ld/%-6ld = %7.4f  [%.4f, %.4f]\n", c.c_str(), label.c_str(), k, n,
@@ -196,6 +247,7 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
     }
   }
 
+  nlohmann::json& checks_json = res["checks"] = nlohmann::json::object();
   if (!t.checks.empty()) {
     out << "\nTheorem checks (every run; Clopper-Pearson " << g(100 * o.level)
         << "% intervals). violated: the check applies and fails; fails outside: not applicable (sampled data,\n"
@@ -226,6 +278,14 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
           return std::string(b);
         };
         std::string q50 = "—", q95 = "—", qmax = "—";
+        nlohmann::json& cj = checks_json[c][ci.name] = {
+            {"n", v.size()}, {"applies", applies}, {"violated", viol}, {"outside", outside}, {"fails_outside", outside_fail},
+            {"violated_ci", applies ? interval(stats::clopper_pearson(viol, applies, o.level)) : nlohmann::json()},
+            {"fails_outside_ci", outside ? interval(stats::clopper_pearson(outside_fail, outside, o.level)) : nlohmann::json()},
+            {"tightness", nullptr}};
+        if (!tight.empty())
+          cj["tightness"] = {{"p50", stats::quantile(tight, 0.5)}, {"p95", stats::quantile(tight, 0.95)},
+                             {"max", *std::max_element(tight.begin(), tight.end())}};
         if (!tight.empty()) {
           q50 = g(stats::quantile(tight, 0.5));
           q95 = g(stats::quantile(tight, 0.95));
@@ -249,6 +309,7 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
     }
   out << "\nPaired comparisons on common samples (" << (o.full ? "every pair" : "each SASMC against its SSMC counterpart")
       << "; win: smaller; Wilcoxon signed-rank, two-sided):\n";
+  nlohmann::json& pairs_json = res["pairs"] = nlohmann::json::array();
   if (pairs.empty()) out << "(no pair" << (o.full ? "" : ": no SASMC with its SSMC counterpart in the store; --full for every pair") << ")\n";
   for (const auto& [a, b] : pairs)
       for (const auto& m : o.metrics) {
@@ -262,6 +323,10 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
         if (x.size() < 2) continue;
         const auto w = stats::win_rate(x, y, o.level);
         const auto wt = stats::wilcoxon_signed_rank(x, y);
+        pairs_json.push_back({{"a", cs[a]},        {"b", cs[b]},          {"metric", m},
+                              {"n", x.size()},     {"ties", w.ties},      {"win_rate", w.rate},
+                              {"win_ci", interval(w.ci)}, {"median_ratio", stats::median_paired_ratio(x, y)},
+                              {"p_value", wt.p_value}});
         std::snprintf(line, sizeof line,
                       "%-12s vs %-12s %-8s n=%-6zu ties %-5zu win %.3f [%.3f, %.3f]  median ratio %.4g  p=%.3g\n",
                       cs[a].c_str(), cs[b].c_str(), m.c_str(), x.size(), w.ties, w.rate, w.ci.lo, w.ci.hi,
@@ -269,6 +334,7 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
         out << line;
       }
 
+  nlohmann::json& sens = res["sensitivity"] = nlohmann::json::array();
   if (!t.info.parameters.empty()) {
     const std::size_t n_min = o.full ? 10 : 100;
     if (t.samples.size() < n_min) {
@@ -289,7 +355,10 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
               if (col.count(s.index)) { x.push_back(s.params[p]); y.push_back(col.at(s.index)); }
             if (x.size() < n_min) continue;
             const double rho = stats::spearman(x, y);
+            nlohmann::json sj = {{"controller", c}, {"metric", m}, {"parameter", t.info.parameters[p]}, {"n", x.size()},
+                                 {"spearman", nullptr}, {"spearman_ci", nullptr}, {"S1", nullptr}};
             if (!std::isfinite(rho)) {  // a constant column (e.g. an estimate at its bound in every run)
+              sens.push_back(std::move(sj));
               std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman n/a (a constant column)\n", c.c_str(), m.c_str(),
                             t.info.parameters[p].c_str());
               out << line;
@@ -297,6 +366,10 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
             }
             const auto ci = stats::spearman_interval(rho, x.size(), o.level);
             const double s1 = stats::sobol_first_order(x, y);
+            sj["spearman"] = rho;
+            sj["spearman_ci"] = interval(ci);
+            sj["S1"] = s1;
+            sens.push_back(std::move(sj));
             std::snprintf(line, sizeof line, "%-12s %-8s %-20s spearman %+.3f [%+.3f, %+.3f]  S1 %.3f\n", c.c_str(), m.c_str(),
                           t.info.parameters[p].c_str(), rho, ci.lo, ci.hi, s1);
             out << line;
@@ -307,6 +380,8 @@ int summary_command(const std::string& db, const SummaryOptions& given, std::ost
   }
   return 0;
 }
+
+}  // namespace
 
 // What makes two stores the same sweep (issue 15, item 2): the hash of the sweep file and its base
 // scenario, the seed, the sample count and the varied parameters. One line per difference.

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sasmc/analysis/json_file.hpp"
+
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {
@@ -38,10 +40,20 @@ void write_json(const std::string& path, const std::vector<NamedRun>& runs) {
                {"Lef", pair(x.Lef)},  {"Lu", pair(x.Lu)},   {"Ldu", pair(x.Ldu)},
                {"mp_hat_final", num(x.beta_hat_E_final[0])}, {"xi_max", num(x.xi_max)}};
   }
-  std::ofstream f(path);
-  if (!f) throw InputError("--json", "\"" + path + "\"", "a writable file path");
-  f << j.dump(2) << "\n";
-  if (!f) throw InputError("--json", "\"" + path + "\"", "a file that can be written completely");
+  write_json_file(path, j);
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& j, const std::string& option) {
+  const std::string part = path + ".partial";
+  std::ofstream f(part);
+  if (f) f << j.dump(2) << "\n";
+  f.close();
+  std::error_code ec;
+  if (f) std::filesystem::rename(part, path, ec);
+  if (!f || ec) {
+    std::filesystem::remove(part, ec);
+    throw InputError(option, "\"" + path + "\"", "a file that can be written");
+  }
 }
 
 std::string file_stem(const std::string& case_name) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace sasmc {
 
 struct SummaryOptions {
@@ -22,6 +24,7 @@ struct SummaryOptions {
   // that parameter, instead of over the whole sweep (by_parameter.hpp); --bins for a continuous one.
   std::string by;
   int bins = 5;
+  std::string json_path;  // --json FILE: the figures of the report (as `results` of summary_command)
 };
 
 struct CompareOptions {
@@ -43,7 +46,11 @@ struct CompareOptions {
 
 // Each prints to out and returns the exit code (0 ok; compare: 1 when a regression passes the
 // threshold).
-int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out);
+// With `results`, the printed figures at full precision: {"store": {...}, "metrics": {controller:
+// {metric: {unit, n, mean, sd, p5, p50, p95, p99, max, median_ci: {lo, hi}}}}, "rates": {controller:
+// {runs, chatter_threshold, diverged|failed|above_limit|chatter: {k, rate, ci}}}, "checks", "pairs",
+// "sensitivity"} or, with --by, {"store", "by": {parameter, binned, labels, rows: [...]}}.
+int summary_command(const std::string& db, const SummaryOptions& o, std::ostream& out, nlohmann::json* results = nullptr);
 struct RunInfo;
 // The differences that make two stores different sweeps (hash of sweep file + base scenario, seed,
 // samples, parameters), one line each; empty when they are runs of one sweep.
