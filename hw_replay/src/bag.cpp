@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cctype>
 #include <deque>
 #include <cstdio>
 #include <filesystem>
@@ -38,6 +39,13 @@ std::vector<std::string> BagMapping::columns() const {
     for (std::size_t i = 1; i <= n; ++i) c.push_back("tau_meas" + std::to_string(i));
   if (!command_topic.empty())
     for (std::size_t i = 1; i <= n; ++i) c.push_back("tau" + std::to_string(i));
+  if (!reference_topic.empty()) {
+    for (std::size_t i = 1; i <= n; ++i) c.push_back("q_d" + std::to_string(i));
+    if (!reference_velocities.empty())
+      for (std::size_t i = 1; i <= n; ++i) c.push_back("q_d_dot" + std::to_string(i));
+    if (!reference_accelerations.empty())
+      for (std::size_t i = 1; i <= n; ++i) c.push_back("q_d_ddot" + std::to_string(i));
+  }
   return c;
 }
 
@@ -72,10 +80,10 @@ BagMapping load_bag_mapping(const std::string& path) {
   };
   BagMapping m;
   m.path = path;
-  const std::vector<std::string> tables = {"bag", "state", "command"};
+  const std::vector<std::string> tables = {"bag", "state", "command", "reference"};
   for (const auto& [k, v] : root)
     if (std::find(tables.begin(), tables.end(), std::string(k.str())) == tables.end() || !v.is_table())
-      fail(&v, std::string(k.str()), show(v), "one of the tables [bag], [state], [command]");
+      fail(&v, std::string(k.str()), show(v), "one of the tables [bag], [state], [command], [reference]");
   auto keys = [&](const char* table, std::initializer_list<std::string_view> allowed) -> const toml::table* {
     const auto* t = root[table].as_table();
     if (!t) return nullptr;
@@ -124,6 +132,35 @@ BagMapping load_bag_mapping(const std::string& path) {
     m.command_topic = t->as_string()->get();
     if (m.command_topic == m.state_topic) fail(t, "command.topic", show(*t), "a topic other than state.topic");
   }
+  if (const toml::table* rt = keys("reference", {"topic", "names", "positions", "velocities", "accelerations", "definition"})) {
+    const toml::node* t = rt->get("topic");
+    if (!t) throw InputError(path + ":1: reference.topic", "(missing)", "the topic of the controller's state (q_d)");
+    if (!t->is_string() || t->as_string()->get().empty()) fail(t, "reference.topic", show(*t), "a topic name");
+    m.reference_topic = t->as_string()->get();
+    if (m.reference_topic == m.state_topic || m.reference_topic == m.command_topic)
+      fail(t, "reference.topic", show(*t), "a topic other than state.topic and command.topic");
+    auto field = [&](const char* key, std::string& out) {
+      if (const toml::node* f = rt->get(key)) {
+        const auto* v = f->as_string();
+        bool ok = v && !v->get().empty();
+        if (ok)
+          for (char c : v->get()) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.');
+        if (!ok) fail(f, std::string("reference.") + key, show(*f), "a field path of the message, e.g. \"reference.positions\"");
+        out = v->get();
+      }
+    };
+    field("names", m.reference_names);
+    field("positions", m.reference_positions);
+    field("velocities", m.reference_velocities);
+    field("accelerations", m.reference_accelerations);
+    if (const toml::node* f = rt->get("definition")) {
+      if (!f->is_string() || f->as_string()->get().empty()) fail(f, "reference.definition", show(*f), "a ros2msg file name");
+      const fs::path d(f->as_string()->get());
+      m.reference_definition = d.is_absolute() ? d.string() : (fs::path(path).parent_path() / d).string();
+      if (!fs::exists(m.reference_definition))
+        fail(f, "reference.definition", show(*f), "an existing ros2msg file (" + m.reference_definition + " is missing)");
+    }
+  }
   return m;
 }
 
@@ -138,7 +175,24 @@ bool is_bag(const std::string& path) {
 
 namespace {
 
-enum class Topic : std::uint8_t { other, state, command };
+enum class Topic : std::uint8_t { other, state, command, reference };
+
+// The mapping's topics and their roles.
+struct Wanted {
+  std::string state, command, reference;
+  Topic role(std::string_view topic) const {
+    if (topic == state) return Topic::state;
+    if (!command.empty() && topic == command) return Topic::command;
+    if (!reference.empty() && topic == reference) return Topic::reference;
+    return Topic::other;
+  }
+  std::vector<std::string> names() const {
+    std::vector<std::string> v = {state};
+    if (!command.empty()) v.push_back(command);
+    if (!reference.empty()) v.push_back(reference);
+    return v;
+  }
+};
 
 struct BagMessage {
   Topic which = Topic::other;  // the mapping's state or command topic
@@ -157,12 +211,13 @@ class Storage {
   virtual bool topics_complete() const = 0;
   virtual std::string format() const = 0;
   virtual std::string file() const = 0;
+  // The ros2msg definition of a topic's type as the bag carries it ("" when it has none).
+  virtual std::string definition(const std::string& topic) const = 0;
 };
 
 class McapStorage : public Storage {
  public:
-  McapStorage(const std::string& path, std::string state, std::string command)
-      : r_(path), state_(std::move(state)), command_(std::move(command)) {}
+  McapStorage(const std::string& path, Wanted wanted) : r_(path), wanted_(std::move(wanted)) {}
   bool next(BagMessage& m) override {
     mcap::Message msg;
     try {
@@ -175,7 +230,7 @@ class McapStorage : public Storage {
     const Role* role = role_[msg.channel];
     if (!role) {
       const auto& c = r_.channels().at(msg.channel);
-      roles_.push_back({c.topic == state_ ? Topic::state : c.topic == command_ && !command_.empty() ? Topic::command : Topic::other, &c});
+      roles_.push_back({wanted_.role(c.topic), &c});
       role = role_[msg.channel] = &roles_.back();
     }
     const auto& c = *role->channel;
@@ -196,6 +251,11 @@ class McapStorage : public Storage {
   bool topics_complete() const override { return r_.has_summary(); }
   std::string format() const override { return "MCAP"; }
   std::string file() const override { return r_.path(); }
+  std::string definition(const std::string& topic) const override {
+    for (const auto& [id, c] : r_.channels())
+      if (c.topic == topic && c.schema_encoding == "ros2msg") return c.schema_data;
+    return "";
+  }
 
  private:
   struct Role {
@@ -203,7 +263,7 @@ class McapStorage : public Storage {
     const mcap::Channel* channel;
   };
   mcap::Reader r_;
-  std::string state_, command_;
+  Wanted wanted_;
   std::deque<Role> roles_;              // stable addresses
   std::vector<const Role*> role_;      // channel id -> its role (null: not seen yet)
 };
@@ -219,11 +279,13 @@ using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalizer>;
 
 class Db3Storage : public Storage {
  public:
-  Db3Storage(const std::string& path, const std::vector<std::string>& wanted) : path_(path) {
+  Db3Storage(const std::string& path, const Wanted& wanted) : path_(path) {
     sqlite3* raw = nullptr;
-    const int rc_open = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    // One thread per connection (no mutexes); the file mapped rather than read page by page.
+    const int rc_open = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr);
     db_.reset(raw);  // closed on every path, also when the open failed
     if (rc_open != SQLITE_OK) fail("cannot be opened: " + err());
+    sqlite3_exec(db_.get(), "PRAGMA mmap_size = 1073741824", nullptr, nullptr, nullptr);
     auto has_table = [&](const char* name) {
       const Stmt s = prepare("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
       sqlite3_bind_text(s.get(), 1, name, -1, SQLITE_STATIC);
@@ -247,12 +309,17 @@ class Db3Storage : public Storage {
       const int id = sqlite3_column_int(s.get(), 0);
       const std::string name = text(s.get(), 1), type = text(s.get(), 2), format = text(s.get(), 3);
       topics_[name] = type;
-      names_[id] = {name, !wanted.empty() && name == wanted[0] ? Topic::state : wanted.size() > 1 && name == wanted[1] ? Topic::command : Topic::other};
-      if (std::find(wanted.begin(), wanted.end(), name) != wanted.end()) {
+      names_[id] = {name, wanted.role(name)};
+      if (wanted.role(name) != Topic::other) {
         if (format != "cdr")
           throw InputError(path + ": topic " + name, "serialization format \"" + format + "\"", "\"cdr\" (ROS 2)");
         ids_ += (ids_.empty() ? "" : ",") + std::to_string(id);
       }
+    }
+    if (version_ >= 4 && has_table("message_definitions")) {  // schema 4: the types' definitions
+      const Stmt d = prepare("SELECT topic_type, encoding, encoded_message_definition FROM message_definitions");
+      while (sqlite3_step(d.get()) == SQLITE_ROW)
+        if (text(d.get(), 1) == "ros2msg") definitions_[text(d.get(), 0)] = text(d.get(), 2);
     }
     msgs_ = prepare(("SELECT topic_id, timestamp, data FROM messages WHERE topic_id IN (" + (ids_.empty() ? "-1" : ids_) +
                      ") ORDER BY timestamp, id").c_str());
@@ -275,6 +342,12 @@ class Db3Storage : public Storage {
   bool topics_complete() const override { return true; }
   std::string format() const override { return "rosbag2 sqlite3, schema " + std::to_string(version_); }
   std::string file() const override { return path_; }
+  std::string definition(const std::string& topic) const override {
+    const auto t = topics_.find(topic);
+    if (t == topics_.end()) return "";
+    const auto d = definitions_.find(t->second);
+    return d == definitions_.end() ? "" : d->second;
+  }
 
  private:
   [[noreturn]] void fail(const std::string& why) const { throw InputError(path_, "(a .db3 file)", "a rosbag2 sqlite3 bag: it " + why); }
@@ -297,16 +370,17 @@ class Db3Storage : public Storage {
   long index_ = 0;
   std::string ids_;
   std::map<std::string, std::string> topics_;
+  std::map<std::string, std::string> definitions_;  // type -> ros2msg text (schema 4)
   std::map<int, std::pair<std::string, Topic>> names_;
 };
 
-// A bag folder (metadata.yaml): its storage and file, read with yaml-cpp.
-std::string bag_file(const std::string& path, bool& is_mcap) {
+// A bag's files: the file itself, or a bag folder's (metadata.yaml, read with yaml-cpp), in its order.
+std::vector<std::string> bag_files(const std::string& path, bool& is_mcap) {
   const fs::path p(path);
   if (!fs::is_directory(p)) {
     is_mcap = p.extension() == ".mcap";
     if (!fs::exists(p)) throw InputError(path, "(missing)", "an existing bag (.mcap, .db3, or a folder with metadata.yaml)");
-    return path;
+    return {path};
   }
   const std::string meta = (p / "metadata.yaml").string();
   YAML::Node y;
@@ -320,11 +394,21 @@ std::string bag_file(const std::string& path, bool& is_mcap) {
   if (storage != "sqlite3" && storage != "mcap")
     throw InputError(meta + ": storage_identifier", "\"" + storage + "\"", "sqlite3 or mcap");
   const auto files = y["relative_file_paths"];
-  if (!files || !files.IsSequence() || files.size() != 1)
-    throw InputError(meta + ": relative_file_paths", files && files.IsSequence() ? std::to_string(files.size()) + " files" : "(missing)",
-                     "one file (split bags: replay each file)");
+  if (!files || !files.IsSequence() || files.size() == 0)
+    throw InputError(meta + ": relative_file_paths", files && files.IsSequence() ? "[]" : "(missing)",
+                     "the bag's files, one or more (a split bag lists them in recording order)");
   is_mcap = storage == "mcap";
-  return (p / files[0].as<std::string>()).string();
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!files[i].IsScalar())
+      throw InputError(meta + ": relative_file_paths[" + std::to_string(i) + "]", "(not a file name)", "a file name");
+    const std::string f = (p / files[i].as<std::string>()).string();
+    if (!fs::exists(f))
+      throw InputError(meta + ": relative_file_paths[" + std::to_string(i) + "]", "\"" + files[i].as<std::string>() + "\"",
+                       "a file of the bag folder (" + f + " is missing)");
+    out.push_back(f);
+  }
+  return out;
 }
 
 std::string stamp_text(std::int64_t ns) { return std::to_string(ns) + " ns"; }
@@ -335,6 +419,10 @@ std::string stamp_text(std::int64_t ns) { return std::to_string(ns) + " ns"; }
 
 struct BagRows::Impl {
   BagMapping map;
+  Wanted wanted;
+  std::vector<std::string> files;          // a split bag's, in order
+  std::size_t file = 0;                    // the one being read
+  bool is_mcap = false;
   std::unique_ptr<Storage> storage;
   std::vector<std::string> columns;
   cdr::JointState js;
@@ -342,6 +430,12 @@ struct BagRows::Impl {
   std::vector<std::size_t> slot;           // model joint i -> index in the message's arrays
   std::vector<double> command;
   bool have_command = false;
+  // [reference]: its reader (made at the first message, from the type's definition), the held values
+  std::optional<cdr::FieldReader> ref_reader;
+  std::vector<std::string> ref_cached_names;
+  std::vector<std::size_t> ref_slot;
+  std::vector<double> reference;           // q_d, then q_d_dot, q_d_ddot as mapped, per model joint
+  bool have_reference = false;
   bool have_t0 = false;
   std::int64_t t0 = 0;
   long skipped = 0, state_messages = 0, last_index = -1;
@@ -351,32 +445,110 @@ struct BagRows::Impl {
     return storage->file() + ": topic " + map.state_topic + ", message " + std::to_string(last_index) + " (stamp " +
            stamp_text(last_stamp) + ")";
   }
-};
 
-BagRows::BagRows(const std::string& bag, const BagMapping& map) : impl_(std::make_unique<Impl>()) {
-  auto& d = *impl_;
-  d.map = map;
-  d.columns = map.columns();
-  bool is_mcap = false;
-  const std::string file = bag_file(bag, is_mcap);
-  std::vector<std::string> wanted = {map.state_topic};
-  if (!map.command_topic.empty()) wanted.push_back(map.command_topic);
-  if (is_mcap) d.storage = std::make_unique<McapStorage>(file, map.state_topic, map.command_topic);
-  else d.storage = std::make_unique<Db3Storage>(file, wanted);
-  if (d.storage->topics_complete()) {
-    const auto topics = d.storage->topics();
+  void open(std::size_t i) {
+    storage.reset();
+    if (is_mcap) storage = std::make_unique<McapStorage>(files[i], wanted);
+    else storage = std::make_unique<Db3Storage>(files[i], wanted);
+    file = i;
+    if (!storage->topics_complete()) return;
+    const auto topics = storage->topics();
     std::string all;
     for (const auto& [t, type] : topics) all += (all.empty() ? "" : ", ") + t + " (" + type + ")";
     auto expect = [&](const std::string& topic, const std::string& type, const char* key) {
       const auto it = topics.find(topic);
       if (it == topics.end())
-        throw InputError(map.path + ": " + key, "\"" + topic + "\"", "a topic of " + file + ": " + all);
-      if (!it->second.empty() && it->second != type)
-        throw InputError(file + ": topic " + topic, "type " + it->second, type);
+        throw InputError(map.path + ": " + key, "\"" + topic + "\"", "a topic of " + files[i] + ": " + all);
+      if (!type.empty() && !it->second.empty() && it->second != type)
+        throw InputError(files[i] + ": topic " + topic, "type " + it->second, type);
     };
     expect(map.state_topic, "sensor_msgs/msg/JointState", "state.topic");
     if (!map.command_topic.empty()) expect(map.command_topic, "std_msgs/msg/Float64MultiArray", "command.topic");
+    if (!map.reference_topic.empty()) expect(map.reference_topic, "", "reference.topic");
   }
+
+  // The reference's reader, from the definition the bag carries or the mapping's file.
+  void make_reference_reader() {
+    const auto topics = storage->topics();
+    const auto t = topics.find(map.reference_topic);
+    const std::string type = t == topics.end() ? std::string() : t->second;
+    std::string text, source;
+    if (!map.reference_definition.empty()) {
+      std::ifstream in(map.reference_definition, std::ios::binary);
+      std::ostringstream os;
+      os << in.rdbuf();
+      if (!in) throw InputError(map.path + ": reference.definition", map.reference_definition, "a readable ros2msg file");
+      text = os.str();
+      source = map.reference_definition;
+    } else {
+      text = storage->definition(map.reference_topic);
+      source = storage->file() + ": the definition of " + type;
+      if (text.empty())
+        throw InputError(storage->file() + ": topic " + map.reference_topic, "type " + (type.empty() ? "(unknown)" : type) + " without a ros2msg definition",
+                         "a bag that carries its types' definitions (MCAP, rosbag2 sqlite3 schema 4), or reference.definition = "
+                         "\"FILE.msg\" in " + map.path + " with the type's ros2msg text");
+    }
+    if (type.empty())
+      throw InputError(storage->file() + ": topic " + map.reference_topic, "(no type)", "a topic with a message type");
+    try {
+      cdr::MessageType mt(type, text, source);
+      std::string positions = map.reference_positions;
+      if (positions.empty()) positions = mt.has("reference.positions") || !mt.has("desired.positions") ? "reference.positions" : "desired.positions";
+      std::vector<std::string> paths = {positions};
+      if (!map.reference_velocities.empty()) paths.push_back(map.reference_velocities);
+      if (!map.reference_accelerations.empty()) paths.push_back(map.reference_accelerations);
+      ref_reader.emplace(std::move(mt), paths, std::vector<std::string>{map.reference_names});
+    } catch (const cdr::CdrError& e) {
+      throw InputError(map.path + ": [reference] of topic " + map.reference_topic + " (" + type + ")", "(does not fit the type)", e.what());
+    }
+  }
+
+  void take_reference(const BagMessage& m) {
+    if (!ref_reader) make_reference_reader();
+    const std::string at = storage->file() + ": topic " + map.reference_topic + ", message " + std::to_string(m.index) +
+                           " (received " + stamp_text(m.receive_ns) + ")";
+    try {
+      ref_reader->decode(m.data);
+    } catch (const cdr::CdrError& e) {
+      throw InputError(at, "(malformed)", std::string("a message of its type: ") + e.what());
+    }
+    const auto& names = ref_reader->strings(0);
+    const std::size_t n = map.joints.size();
+    if (names != ref_cached_names) {
+      ref_slot.assign(n, 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto it = std::find(names.begin(), names.end(), map.joints[i]);
+        if (it == names.end()) {
+          std::string all;
+          for (const auto& x : names) all += (all.empty() ? "" : ", ") + x;
+          throw InputError(at + ": " + map.reference_names, "[" + all + "]", "names that include joint \"" + map.joints[i] + "\" of bag.joints");
+        }
+        ref_slot[i] = static_cast<std::size_t>(it - names.begin());
+      }
+      ref_cached_names = names;
+    }
+    const std::size_t fields = 1 + !map.reference_velocities.empty() + !map.reference_accelerations.empty();
+    reference.resize(fields * n);
+    for (std::size_t k = 0; k < fields; ++k) {
+      const auto& v = ref_reader->doubles(k);
+      if (v.size() < names.size()) {
+        const std::string key = k == 0 ? (map.reference_positions.empty() ? std::string("positions") : map.reference_positions)
+                                       : k == 1 && !map.reference_velocities.empty() ? map.reference_velocities : map.reference_accelerations;
+        throw InputError(at + ": " + key, std::to_string(v.size()) + " values", std::to_string(names.size()) + " (one per name)");
+      }
+      for (std::size_t i = 0; i < n; ++i) reference[k * n + i] = v[ref_slot[i]];
+    }
+    have_reference = true;
+  }
+};
+
+BagRows::BagRows(const std::string& bag, const BagMapping& map) : impl_(std::make_unique<Impl>()) {
+  auto& d = *impl_;
+  d.map = map;
+  d.wanted = {map.state_topic, map.command_topic, map.reference_topic};
+  d.columns = map.columns();
+  d.files = bag_files(bag, d.is_mcap);
+  d.open(0);
 }
 
 BagRows::~BagRows() = default;
@@ -391,12 +563,22 @@ std::string bag_alignment(const BagMapping& m) {
   if (!m.command_topic.empty())
     s += "; tau = the latest " + m.command_topic + " received at or before each " + m.state_topic +
          " message (sample-and-hold)";
+  if (!m.reference_topic.empty()) {
+    s += "; q_d";
+    if (!m.reference_velocities.empty()) s += ", q_d_dot";
+    if (!m.reference_accelerations.empty()) s += ", q_d_ddot";
+    s += " = " + (m.reference_positions.empty() ? std::string("reference.positions (or desired.positions)") : m.reference_positions);
+    if (!m.reference_velocities.empty()) s += ", " + m.reference_velocities;
+    if (!m.reference_accelerations.empty()) s += ", " + m.reference_accelerations;
+    s += " of the latest " + m.reference_topic + " (sample-and-hold, joints by " + m.reference_names + ")";
+  }
   return s;
 }
 
 std::string BagRows::alignment() const {
   std::string s = bag_alignment(impl_->map);
-  if (!impl_->map.command_topic.empty()) s += ", " + std::to_string(impl_->skipped) + " state messages before the first command skipped";
+  if (!impl_->map.command_topic.empty() || !impl_->map.reference_topic.empty())
+    s += ", " + std::to_string(impl_->skipped) + " state messages before the first command/reference skipped";
   return s;
 }
 
@@ -431,7 +613,16 @@ bool BagRows::next(double& time, std::vector<double>& values) {
   const std::size_t n = d.map.joints.size();
   values.resize(d.columns.size());
   BagMessage m;
-  while (d.storage->next(m)) {
+  while (true) {
+    if (!d.storage->next(m)) {
+      if (d.file + 1 >= d.files.size()) break;
+      d.open(d.file + 1);  // a split bag: its next file
+      continue;
+    }
+    if (m.which == Topic::reference) {
+      d.take_reference(m);
+      continue;
+    }
     if (m.which == Topic::command) {
       try {
         cdr::decode_float64_multi_array(m.data, d.command);
@@ -478,7 +669,7 @@ bool BagRows::next(double& time, std::vector<double>& values) {
       }
       d.cached_names = d.js.name;
     }
-    if (!d.map.command_topic.empty() && !d.have_command) {
+    if ((!d.map.command_topic.empty() && !d.have_command) || (!d.map.reference_topic.empty() && !d.have_reference)) {
       ++d.skipped;
       continue;
     }
@@ -495,10 +686,14 @@ bool BagRows::next(double& time, std::vector<double>& values) {
       for (std::size_t i = 0; i < n; ++i) values[c++] = d.js.effort[d.slot[i]];
     if (!d.map.command_topic.empty())
       for (std::size_t i = 0; i < n; ++i) values[c++] = d.command[i];
+    for (double v : d.reference) values[c++] = v;
     return true;
   }
   if (!d.map.command_topic.empty() && !d.have_command)
     throw InputError(d.map.path + ": command.topic", "\"" + d.map.command_topic + "\"",
+                     "a topic with messages in " + d.storage->file() + " (none came; sample-and-hold has nothing to hold)");
+  if (!d.map.reference_topic.empty() && !d.have_reference)
+    throw InputError(d.map.path + ": reference.topic", "\"" + d.map.reference_topic + "\"",
                      "a topic with messages in " + d.storage->file() + " (none came; sample-and-hold has nothing to hold)");
   if (!d.storage->topics_complete() && d.state_messages == 0) {
     std::string all;

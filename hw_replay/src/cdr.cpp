@@ -2,7 +2,9 @@
 #include "sasmc/hw_replay/cdr.hpp"
 
 #include <bit>
+#include <cctype>
 #include <cstring>
+#include <functional>
 
 namespace sasmc::cdr {
 namespace {
@@ -50,8 +52,10 @@ class Cursor {
     return n;
   }
 
-  void doubles(std::vector<double>& out, const char* what) {
-    const std::uint32_t n = count(sizeof(double), what);
+  void doubles(std::vector<double>& out, const char* what) { doubles(out, count(sizeof(double), what), what); }
+
+  // n doubles (a fixed array has no count before it).
+  void doubles(std::vector<double>& out, std::uint32_t n, const char* what) {
     if (n == 0) {
       out.clear();
       return;
@@ -63,14 +67,38 @@ class Cursor {
     pos_ += static_cast<std::size_t>(n) * 8;
   }
 
+  // Past n primitives of `size` bytes (aligned to their size) or one string.
+  void skip(std::size_t size, std::uint32_t n, const char* what) {
+    if (n == 0) return;
+    align(size);
+    need(size * n, what);
+    pos_ += size * n;
+  }
+  void skip_string(const char* what) {
+    const std::uint32_t n = read<std::uint32_t>(what);
+    if (n == 0) fail(pos_ - 4, std::string(what) + ": string length 0 (a CDR string counts its NUL, so at least 1)");
+    need(n, what);
+    if (b_[pos_ + n - 1] != '\0') fail(pos_ + n - 1, std::string(what) + ": string without its NUL terminator");
+    pos_ += n;
+  }
+  std::size_t left() const noexcept { return pos_ > b_.size() ? 0 : b_.size() - pos_; }
+  void at_end(const char* type) const {
+    // XCDR1 may pad a message to a multiple of 4 bytes; more than that is not this type's message.
+    if (left() > 3) fail(pos_, std::to_string(left()) + " bytes after the end of a " + type + " (a different type?)");
+  }
+
  private:
   static std::string hex(unsigned v) {
     const char* d = "0123456789abcdef";
     return {d[v >> 4], d[v & 15]};
   }
+
+ public:
   [[noreturn]] static void fail(std::size_t at, const std::string& what) {
     throw CdrError("CDR offset " + std::to_string(at) + ": " + what);
   }
+
+ private:
   void align(std::size_t n) {
     const std::size_t off = pos_ - 4;  // alignment counts from the byte after the encapsulation header
     pos_ += (n - off % n) % n;
@@ -112,6 +140,337 @@ void decode_float64_multi_array(std::string_view bytes, std::vector<double>& dat
   }
   (void)c.read<std::uint32_t>("layout.data_offset");
   c.doubles(data, "data");
+}
+
+// -- ros2msg definitions ---------------------------------------------------------------------------
+
+namespace {
+
+struct PrimInfo {
+  const char* name;
+  Prim prim;
+  std::size_t size;
+};
+constexpr PrimInfo kPrims[] = {
+    {"bool", Prim::bool_, 1},    {"byte", Prim::byte_, 1},     {"char", Prim::char_, 1},     {"int8", Prim::int8, 1},
+    {"uint8", Prim::uint8, 1},   {"int16", Prim::int16, 2},    {"uint16", Prim::uint16, 2},  {"int32", Prim::int32, 4},
+    {"uint32", Prim::uint32, 4}, {"int64", Prim::int64, 8},    {"uint64", Prim::uint64, 8},  {"float32", Prim::float32, 4},
+    {"float64", Prim::float64, 8}, {"string", Prim::string, 0}, {"wstring", Prim::wstring, 0},
+};
+std::size_t prim_size(Prim p) {
+  for (const auto& x : kPrims)
+    if (x.prim == p) return x.size;
+  return 0;
+}
+
+// "pkg/msg/Type" -> "pkg/Type"
+std::string normal_name(std::string n) {
+  const auto a = n.find('/');
+  if (a != std::string::npos && n.compare(a, 5, "/msg/") == 0) n.erase(a, 4);
+  return n;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool is_ident(std::string_view s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])))) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+std::uint32_t parse_count(std::string_view s, const std::function<void(const std::string&)>& fail) {
+  if (s.empty() || s.size() > 9) fail("array size \"" + std::string(s) + "\": expected a positive integer");
+  std::uint32_t n = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') fail("array size \"" + std::string(s) + "\": expected a positive integer");
+    n = n * 10 + static_cast<std::uint32_t>(c - '0');
+  }
+  return n;
+}
+
+}  // namespace
+
+MessageType::MessageType(const std::string& root, std::string_view text, const std::string& source) {
+  defs_.push_back({normal_name(root), {}});
+  std::size_t cur = 0;
+  std::size_t line_no = 0;
+  std::vector<std::size_t> def_line = {1};
+  auto fail_at = [&](std::size_t line, const std::string& what) {
+    throw CdrError(source + ": line " + std::to_string(line) + " of the definition of " + defs_.front().name + ": " + what);
+  };
+  while (!text.empty()) {
+    const auto nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
+    ++line_no;
+    const std::function<void(const std::string&)> fail = [&](const std::string& w) { fail_at(line_no, w); };
+    line = trim(line);
+    if (line.size() >= 3 && line.find_first_not_of('=') == std::string_view::npos) continue;  // a separator
+    if (line.rfind("MSG:", 0) == 0) {
+      const std::string name = normal_name(std::string(trim(line.substr(4))));
+      if (name.find('/') == std::string::npos) fail("\"MSG: " + name + "\": expected MSG: pkg/Type");
+      for (const auto& d : defs_)
+        if (d.name == name) fail("MSG: " + name + " defined twice");
+      defs_.push_back({name, {}});
+      def_line.push_back(line_no);
+      cur = defs_.size() - 1;
+      continue;
+    }
+    if (const auto h = line.find('#'); h != std::string_view::npos) {
+      // A '#' inside a quoted default or constant value is not a comment; those lines are rare and
+      // their value is not read, so a comment starts at the first '#' outside quotes.
+      bool q1 = false, q2 = false;
+      std::size_t cut = std::string_view::npos;
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        if (line[i] == '\'' && !q2) q1 = !q1;
+        else if (line[i] == '"' && !q1) q2 = !q2;
+        else if (line[i] == '#' && !q1 && !q2) {
+          cut = i;
+          break;
+        }
+      }
+      (void)h;
+      if (cut != std::string_view::npos) line = trim(line.substr(0, cut));
+    }
+    if (line.empty()) continue;
+    const auto sp = line.find_first_of(" \t");
+    if (sp == std::string_view::npos) fail("\"" + std::string(line) + "\": expected TYPE NAME");
+    std::string_view type = line.substr(0, sp);
+    std::string_view rest = trim(line.substr(sp));
+    // A constant: NAME=VALUE (spaces around '=' allowed).
+    {
+      std::size_t i = 0;
+      while (i < rest.size() && (std::isalnum(static_cast<unsigned char>(rest[i])) || rest[i] == '_')) ++i;
+      const auto after = trim(rest.substr(i));
+      if (i > 0 && !after.empty() && after.front() == '=') continue;
+    }
+    const auto sp2 = rest.find_first_of(" \t");
+    const std::string_view name = rest.substr(0, sp2);
+    if (!is_ident(name)) fail("field name \"" + std::string(name) + "\": expected a name of letters, digits and _");
+    FieldDef f;
+    f.name = std::string(name);
+    if (const auto lb = type.find('['); lb != std::string_view::npos) {
+      if (type.back() != ']') fail("type \"" + std::string(type) + "\": expected TYPE[], TYPE[N] or TYPE[<=N]");
+      const auto inner = type.substr(lb + 1, type.size() - lb - 2);
+      if (inner.empty()) f.array = Array::sequence;
+      else if (inner.rfind("<=", 0) == 0) {
+        f.array = Array::bounded;
+        f.size = parse_count(inner.substr(2), fail);
+      } else {
+        f.array = Array::fixed;
+        f.size = parse_count(inner, fail);
+      }
+      type = type.substr(0, lb);
+    }
+    if (const auto le = type.find("<="); le != std::string_view::npos) {  // string<=N: a bounded string
+      if (type.substr(0, le) != "string" && type.substr(0, le) != "wstring")
+        fail("type \"" + std::string(type) + "\": only strings take a bound <=N");
+      (void)parse_count(type.substr(le + 2), fail);
+      type = type.substr(0, le);
+    }
+    for (const auto& p : kPrims)
+      if (type == p.name) f.prim = p.prim;
+    if (f.prim == Prim::wstring) fail("field " + f.name + ": wstring is not supported (its CDR encoding is the rmw's choice)");
+    if (f.prim != Prim::none) {
+      f.type = std::string(type);
+    } else if (type == "time" || type == "duration") {  // ROS 1 names some definitions still use
+      f.type = type == "time" ? "builtin_interfaces/Time" : "builtin_interfaces/Duration";
+    } else if (type == "Header") {
+      f.type = "std_msgs/Header";
+    } else if (type.find('/') != std::string_view::npos) {
+      f.type = normal_name(std::string(type));
+    } else {
+      const std::string& owner = defs_[cur].name;
+      f.type = owner.substr(0, owner.find('/')) + "/" + std::string(type);
+    }
+    defs_[cur].fields.push_back(std::move(f));
+  }
+  for (const char* b : {"builtin_interfaces/Time", "builtin_interfaces/Duration"}) {
+    bool have = false;
+    for (const auto& d : defs_) have = have || d.name == b;
+    if (!have)
+      defs_.push_back({b, {{"sec", Prim::int32, "int32", Array::none, 0, -1}, {"nanosec", Prim::uint32, "uint32", Array::none, 0, -1}}});
+  }
+  for (std::size_t k = 0; k < defs_.size(); ++k)
+    for (auto& f : defs_[k].fields) {
+      if (f.prim != Prim::none) continue;
+      for (std::size_t j = 0; j < defs_.size(); ++j)
+        if (defs_[j].name == f.type) f.def = static_cast<int>(j);
+      if (f.def < 0)
+        fail_at(k < def_line.size() ? def_line[k] : 1,
+                "field " + f.name + " of " + defs_[k].name + ": type " + f.type + " has no definition in the text (no MSG: " + f.type + ")");
+    }
+  // A type may not contain itself (a message of infinite size).
+  std::vector<int> state(defs_.size(), 0);
+  const std::function<void(int)> visit = [&](int d) {
+    state[static_cast<std::size_t>(d)] = 1;
+    for (const auto& f : defs_[static_cast<std::size_t>(d)].fields) {
+      if (f.def < 0) continue;
+      if (state[static_cast<std::size_t>(f.def)] == 1)
+        fail_at(1, "type " + defs_[static_cast<std::size_t>(f.def)].name + " contains itself (through " + defs_[static_cast<std::size_t>(d)].name + "." + f.name + ")");
+      if (state[static_cast<std::size_t>(f.def)] == 0) visit(f.def);
+    }
+    state[static_cast<std::size_t>(d)] = 2;
+  };
+  visit(0);
+}
+
+bool MessageType::has(const std::string& path) const {
+  std::size_t d = 0, start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const FieldDef* f = nullptr;
+    for (const auto& x : defs_[d].fields)
+      if (x.name == part) f = &x;
+    if (!f) return false;
+    if (dot == std::string::npos) return true;
+    if (f->def < 0 || f->array != Array::none) return false;
+    d = static_cast<std::size_t>(f->def);
+    start = dot + 1;
+  }
+}
+
+// -- reading fields by path -------------------------------------------------------------------------
+
+struct FieldReader::Node {
+  const FieldDef* field = nullptr;
+  int doubles = -1, strings = -1;  // the output slot it fills, if any
+  std::vector<Node> children;      // a message field that is not an array: its fields, with their slots
+  std::string path;
+};
+
+namespace {
+
+void skip_message(const std::vector<MsgDef>& defs, int d, Cursor& c);
+
+void skip_field(const std::vector<MsgDef>& defs, const FieldDef& f, Cursor& c) {
+  const char* what = f.name.c_str();
+  std::uint32_t n = 1;
+  if (f.array == Array::fixed) n = f.size;
+  else if (f.array != Array::none) {
+    const std::size_t min = f.prim == Prim::string ? 5 : f.prim == Prim::none ? 1 : prim_size(f.prim);
+    n = c.count(min, what);
+    if (f.array == Array::bounded && n > f.size)
+      Cursor::fail(0, std::string(what) + ": " + std::to_string(n) + " elements in a sequence bounded by " + std::to_string(f.size));
+  }
+  if (f.prim == Prim::string) {
+    for (std::uint32_t i = 0; i < n; ++i) c.skip_string(what);
+  } else if (f.prim == Prim::none) {
+    for (std::uint32_t i = 0; i < n; ++i) skip_message(defs, f.def, c);
+  } else {
+    c.skip(prim_size(f.prim), n, what);
+  }
+}
+
+void skip_message(const std::vector<MsgDef>& defs, int d, Cursor& c) {
+  const auto& m = defs[static_cast<std::size_t>(d)];
+  if (m.fields.empty()) {  // ROS 2 gives an empty message one uint8 member
+    c.skip(1, 1, m.name.c_str());
+    return;
+  }
+  for (const auto& f : m.fields) skip_field(defs, f, c);
+}
+
+}  // namespace
+
+FieldReader::FieldReader(MessageType type, const std::vector<std::string>& double_paths, const std::vector<std::string>& string_paths)
+    : type_(std::move(type)), root_(std::make_unique<std::vector<Node>>()) {
+  const auto& defs = type_.defs();
+  // The root's fields, with each message field that is not an array expanded (its own nodes), so that
+  // a path's slot sits on its node.
+  const std::function<void(std::vector<Node>&, int, const std::string&)> expand = [&](std::vector<Node>& out, int d,
+                                                                                     const std::string& prefix) {
+    for (const auto& f : defs[static_cast<std::size_t>(d)].fields) {
+      Node n;
+      n.field = &f;
+      n.path = prefix + f.name;
+      if (f.prim == Prim::none && f.array == Array::none) expand(n.children, f.def, n.path + ".");
+      out.push_back(std::move(n));
+    }
+  };
+  expand(*root_, 0, "");
+  auto find = [&](const std::string& path) -> Node* {
+    std::vector<Node>* level = root_.get();
+    Node* hit = nullptr;
+    std::size_t start = 0;
+    while (true) {
+      const auto dot = path.find('.', start);
+      const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      hit = nullptr;
+      std::string names;
+      for (auto& n : *level) {
+        names += (names.empty() ? "" : ", ") + n.field->name;
+        if (n.field->name == part) hit = &n;
+      }
+      if (!hit)
+        throw CdrError("field \"" + path + "\": " + type_.name() + " has no field \"" + part + "\"" +
+                       (start ? " at " + path.substr(0, start - 1) : std::string()) + " (its fields: " + names + ")");
+      if (dot == std::string::npos) return hit;
+      if (hit->children.empty())
+        throw CdrError("field \"" + path + "\": " + hit->path + " is " +
+                       (hit->field->array != Array::none ? "an array" : "a " + hit->field->type) + ", not a message to look into");
+      level = &hit->children;
+      start = dot + 1;
+    }
+  };
+  for (const auto& p : double_paths) {
+    Node* n = find(p);
+    if (n->field->prim != Prim::float64 || n->field->array == Array::none)
+      throw CdrError("field \"" + p + "\": a " + n->field->type + (n->field->array != Array::none ? "[]" : "") +
+                     ", expected a float64[] (one value per joint)");
+    n->doubles = static_cast<int>(doubles_.size());
+    doubles_.emplace_back();
+  }
+  for (const auto& p : string_paths) {
+    Node* n = find(p);
+    if (n->field->prim != Prim::string || n->field->array == Array::none)
+      throw CdrError("field \"" + p + "\": a " + n->field->type + (n->field->array != Array::none ? "[]" : "") +
+                     ", expected a string[] (the joint names)");
+    n->strings = static_cast<int>(strings_.size());
+    strings_.emplace_back();
+  }
+}
+
+FieldReader::~FieldReader() = default;
+FieldReader::FieldReader(FieldReader&&) noexcept = default;
+FieldReader& FieldReader::operator=(FieldReader&&) noexcept = default;
+
+void FieldReader::decode(std::string_view bytes) {
+  Cursor c(bytes);
+  const auto& defs = type_.defs();
+  const std::function<void(const std::vector<Node>&)> walk = [&](const std::vector<Node>& nodes) {
+    for (const auto& n : nodes) {
+      const FieldDef& f = *n.field;
+      if (!n.children.empty()) {
+        walk(n.children);
+      } else if (n.doubles >= 0) {
+        auto& out = doubles_[static_cast<std::size_t>(n.doubles)];
+        if (f.array == Array::fixed) c.doubles(out, f.size, n.path.c_str());
+        else {
+          c.doubles(out, n.path.c_str());
+          if (f.array == Array::bounded && out.size() > f.size)
+            Cursor::fail(0, n.path + ": " + std::to_string(out.size()) + " elements in a sequence bounded by " + std::to_string(f.size));
+        }
+      } else if (n.strings >= 0) {
+        auto& out = strings_[static_cast<std::size_t>(n.strings)];
+        const std::uint32_t k = f.array == Array::fixed ? f.size : c.count(5, n.path.c_str());
+        out.resize(k);
+        for (auto& s : out) c.string(s, n.path.c_str());
+      } else if (f.prim == Prim::none && f.array == Array::none) {
+        skip_message(defs, f.def, c);  // an empty message (no children)
+      } else {
+        skip_field(defs, f, c);
+      }
+    }
+  };
+  walk(*root_);
+  c.at_end(type_.name().c_str());
 }
 
 }  // namespace sasmc::cdr

@@ -68,6 +68,34 @@ class Fields {
   std::size_t pos_ = 0;
 };
 
+// Schema: id u16, name, encoding (strings), data (u32-prefixed bytes).
+void take_schema(Fields& fs, std::map<std::uint16_t, Schema>& schemas) {
+  const auto id = fs.get<std::uint16_t>("schema.id");
+  Schema s;
+  s.name = fs.string("schema.name");
+  s.encoding = fs.string("schema.encoding");
+  s.data = fs.string("schema.data");
+  schemas[id] = std::move(s);
+}
+
+// Channel: id u16, schema_id u16, topic, message_encoding, metadata (not read). A channel whose schema
+// is not known yet is not taken (a message on it is an error when it comes).
+void take_channel(Fields& fs, const std::map<std::uint16_t, Schema>& schemas, std::map<std::uint16_t, Channel>& channels) {
+  Channel c;
+  c.id = fs.get<std::uint16_t>("channel.id");
+  const auto sid = fs.get<std::uint16_t>("channel.schema_id");
+  c.topic = fs.string("channel.topic");
+  c.message_encoding = fs.string("channel.message_encoding");
+  if (sid != 0) {
+    const auto it = schemas.find(sid);
+    if (it == schemas.end()) return;
+    c.schema_name = it->second.name;
+    c.schema_encoding = it->second.encoding;
+    c.schema_data = it->second.data;
+  }
+  channels[c.id] = std::move(c);
+}
+
 }  // namespace
 
 struct Reader::Impl {
@@ -128,22 +156,8 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()), path_
           buf.resize(static_cast<std::size_t>(n));
           d.read_exact(path, p + 9, buf.data(), buf.size());
           Fields fs(std::string_view(buf.data(), buf.size()), Where{&path_, p});
-          if (h[0] == kSchema) {
-            const auto id = fs.get<std::uint16_t>("schema.id");
-            auto name = fs.string("schema.name");
-            schemas_[id] = {std::move(name), fs.string("schema.encoding")};
-          } else {
-            Channel c;
-            c.id = fs.get<std::uint16_t>("channel.id");
-            const auto sid = fs.get<std::uint16_t>("channel.schema_id");
-            c.topic = fs.string("channel.topic");
-            c.message_encoding = fs.string("channel.message_encoding");
-            if (const auto it = schemas_.find(sid); it != schemas_.end()) {
-              c.schema_name = it->second.first;
-              c.schema_encoding = it->second.second;
-            }
-            channels_[c.id] = std::move(c);
-          }
+          if (h[0] == kSchema) take_schema(fs, schemas_);
+          else take_channel(fs, schemas_, channels_);
         }
         p += 9 + n;
       }
@@ -156,25 +170,6 @@ Reader::~Reader() = default;
 
 bool Reader::next(Message& m) {
   auto& d = *impl_;
-  auto take_channel = [&](Fields& fs) {
-    Channel c;
-    c.id = fs.get<std::uint16_t>("channel.id");
-    const auto sid = fs.get<std::uint16_t>("channel.schema_id");
-    c.topic = fs.string("channel.topic");
-    c.message_encoding = fs.string("channel.message_encoding");
-    if (sid != 0) {
-      const auto it = schemas_.find(sid);
-      if (it == schemas_.end()) return;  // checked when a message needs it
-      c.schema_name = it->second.first;
-      c.schema_encoding = it->second.second;
-    }
-    channels_[c.id] = std::move(c);
-  };
-  auto take_schema = [&](Fields& fs) {
-    const auto id = fs.get<std::uint16_t>("schema.id");
-    auto name = fs.string("schema.name");
-    schemas_[id] = {std::move(name), fs.string("schema.encoding")};
-  };
   auto message = [&](Fields& fs, const Where& where) {
     m.channel = fs.get<std::uint16_t>("message.channel_id");
     m.sequence = fs.get<std::uint32_t>("message.sequence");
@@ -199,8 +194,8 @@ bool Reader::next(Message& m) {
                         std::to_string(d.chunk_end - d.chunk_pos - 9) + " left)");
       Fields fs(std::string_view(d.chunk.data() + d.chunk_pos + 9, static_cast<std::size_t>(n)), where);
       d.chunk_pos += 9 + static_cast<std::size_t>(n);
-      if (op == kSchema) take_schema(fs);
-      else if (op == kChannel) take_channel(fs);
+      if (op == kSchema) take_schema(fs, schemas_);
+      else if (op == kChannel) take_channel(fs, schemas_, channels_);
       else if (op == kMessage) {
         message(fs, where);
         return true;
@@ -232,8 +227,8 @@ bool Reader::next(Message& m) {
     d.record.resize(static_cast<std::size_t>(n));
     d.read_exact(path_, off + 9, d.record.data(), d.record.size());
     Fields fs(std::string_view(d.record.data(), d.record.size()), where_at);
-    if (op == kSchema) take_schema(fs);
-    else if (op == kChannel) take_channel(fs);
+    if (op == kSchema) take_schema(fs, schemas_);
+    else if (op == kChannel) take_channel(fs, schemas_, channels_);
     else if (op == kMessage) {
       message(fs, where_at);
       return true;

@@ -4,6 +4,9 @@
 # as the DFKI CSV it was generated from, cut to the bag's 3.5 s and with its times at the bag's
 # nanosecond resolution: the modes' text reports agree line for line and their series files byte
 # for byte. `sasmc convert` of each bag gives that CSV's values exactly.
+# The split bags (two MCAP files; two .db3 files of schema 3, whose controller-state definition comes
+# from the mapping's file) add q_d from the trajectory controller's state every 5th row: they replay
+# as the CSV with q_d columns held the same way (the replay then tracks that q_d: --reference auto).
 set -euo pipefail
 sasmc="$1"; dir="$2"; data="$3"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -21,6 +24,33 @@ with open(src) as f, open(out, "w") as g:
         cells[0] = repr(round(t * 1e9) / 1e9)  # header.stamp = T0 + round(time * 1e9) ns; seconds from the first
         g.write(",".join(cells) + "\n")
 PY
+# The same rows with q_d, q_d_dot: the controller state of every 5th row (pos_filt, vel_filt), held.
+python3 - "$work/ref.csv" "$work/ref_qd.csv" <<'PY'
+import sys
+rows = [l.strip().split(",") for l in open(sys.argv[1])]
+h = rows[0]
+with open(sys.argv[2], "w") as g:
+    g.write(",".join(h + ["q_d1", "q_d2", "q_d_dot1", "q_d_dot2"]) + "\n")
+    for k, r in enumerate(rows[1:]):
+        held = rows[1 + 5 * (k // 5)]
+        g.write(",".join(r + [held[h.index(c)] for c in ("pos_filt1", "pos_filt2", "vel_filt1", "vel_filt2")]) + "\n")
+PY
+cat > "$work/ref_qd.toml" <<'TOML'
+[columns]
+q1 = "pos_meas1"
+q2 = "pos_meas2"
+q_dot1 = "vel_meas1"
+q_dot2 = "vel_meas2"
+tau1 = "tau_con1"
+tau2 = "tau_con2"
+tau_meas1 = "tau_meas1"
+tau_meas2 = "tau_meas2"
+q_d1 = "q_d1"
+q_d2 = "q_d2"
+q_d_dot1 = "q_d_dot1"
+q_d_dot2 = "q_d_dot2"
+ignored = ["pos_filt1", "pos_filt2", "vel_filt1", "vel_filt2", "tau_fric1", "tau_fric2"]
+TOML
 replay() {  # replay LOG MAP NAME
   "$sasmc" replay "$1" --model dfki --params "$params" --map "$2" --mode controller,indices,residual,resim \
     --out "$work/$3.controller.csv" --residual-out "$work/$3.residual.csv" > "$work/$3.txt"
@@ -51,6 +81,37 @@ for r, g in zip(ref[1:], got[1:]):
 PY
   n=$((n + 1))
 done
+replay "$work/ref_qd.csv" "$work/ref_qd.toml" ref_qd
+grep -q "q_d from the log's q_d columns, q_d_dot logged" "$work/ref_qd.txt" || { cat "$work/ref_qd.txt"; exit 1; }
+if diff -q "$work/ref.controller.csv" "$work/ref_qd.controller.csv" > /dev/null; then
+  echo "the held q_d did not change the controller replay: the reference is not used"; exit 1
+fi
+for bag in "dfki_00_split dfki_ref.toml" "dfki_00_split_db3 dfki_ref_def.toml"; do
+  set -- $bag
+  replay "$dir/$1" "$dir/$2" "$1"
+  grep -q "^  bag: .*q_d, q_d_dot = reference.positions.*, reference.velocities of the latest /joint_trajectory_controller/controller_state" "$work/$1.txt" \
+    || { cat "$work/$1.txt"; exit 1; }
+  diff "$work/ref_qd.body" "$work/$1.body" > "$work/diff.txt" || { echo "$1: the report differs from the CSV's"; cat "$work/diff.txt"; exit 1; }
+  for s in controller residual; do
+    cmp -s "$work/ref_qd.$s.csv" "$work/$1.$s.csv" || { echo "$1: the $s series differs from the CSV's"; exit 1; }
+  done
+  "$sasmc" convert "$dir/$1" --map "$dir/$2" --out "$work/$1.converted.csv" > /dev/null
+  python3 - "$work/ref_qd.csv" "$work/$1.converted.csv" <<'PY'
+import sys
+ref = [l.strip().split(",") for l in open(sys.argv[1])]
+got = [l.strip().split(",") for l in open(sys.argv[2])]
+h = ref[0]
+cols = {"time": "time", "q1": "pos_meas1", "q2": "pos_meas2", "q_dot1": "vel_meas1", "q_dot2": "vel_meas2",
+        "tau_meas1": "tau_meas1", "tau_meas2": "tau_meas2", "tau1": "tau_con1", "tau2": "tau_con2",
+        "q_d1": "q_d1", "q_d2": "q_d2", "q_d_dot1": "q_d_dot1", "q_d_dot2": "q_d_dot2"}
+assert got[0] == list(cols), got[0]
+assert len(got) == len(ref), (len(got), len(ref))
+for r, g in zip(ref[1:], got[1:]):
+    for name, v in zip(got[0], g):
+        assert float(v) == float(r[h.index(cols[name])]), (name, v, r[h.index(cols[name])])
+PY
+  n=$((n + 1))
+done
 # A conversion that fails (a joint the bag does not name) exits 2 and leaves no file, half-written or not.
 printf '[bag]\njoints = ["shoulder", "knee"]\n' > "$work/knee.toml"
 set +e
@@ -65,4 +126,4 @@ set +e
 set -e
 [ "$rc" -eq 2 ] || { echo "convert over an existing file exited $rc, expected 2"; exit 1; }
 rows=$(grep -m1 -o "\[controller\] rows [0-9]*" "$work/ref.txt")
-echo "bags: $n bags replay to the CSV's numbers in all four modes ($rows), and convert to its values"
+echo "bags: $n bags replay to the CSV's numbers in all four modes ($rows), and convert to its values; the two split bags with q_d from the controller state"

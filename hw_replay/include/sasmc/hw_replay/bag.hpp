@@ -14,9 +14,22 @@
 //   effort = true                      # tau_meas from effort[] (false: no tau_meas columns)
 //   [command]                          # optional: std_msgs/msg/Float64MultiArray, data in joint order
 //   topic = "/effort_controller/commands"
-// The columns: q1..qn, q_dot1..qn, tau_meas1..qn and, with [command], tau1..taun: the latest command
-// received at or before each state message (sample-and-hold, in the bag's receive order); state
-// messages before the first command are skipped and counted.
+//   [reference]                        # optional: q_d from a controller's state, any message type
+//   topic = "/joint_trajectory_controller/controller_state"
+//   names = "joint_names"              # its string[] of joint names (matched by name)
+//   positions = "reference.positions"  # q_d: a float64[] per name (default: reference.positions, or
+//                                      # desired.positions for control_msgs before Iron)
+//   velocities = "reference.velocities"        # optional: q_d_dot
+//   accelerations = "reference.accelerations"  # optional: q_d_ddot
+//   definition = "State.msg"           # optional: the type's ros2msg text, for a bag that has none
+//                                      # (.db3 before schema 4); relative to the mapping file
+// The fields are read by the type's own definition (the bag's MCAP schema or message_definitions
+// row), so any layout of control_msgs' JointTrajectoryControllerState, or another type, works.
+// The columns: q1..qn, q_dot1..qn, tau_meas1..qn; with [command] tau1..taun; with [reference]
+// q_d1..n (q_d_dot1.., q_d_ddot1..): the latest command / reference received at or before each state
+// message (sample-and-hold, in the bag's receive order); state messages before the first of each are
+// skipped and counted.
+// A bag folder's metadata.yaml may list several files (a split bag): they are read in its order.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +46,11 @@ struct BagMapping {
   std::string state_topic = "/joint_states";
   bool velocity = true, effort = true;
   std::string command_topic;         // empty: no [command]
+  std::string reference_topic;       // empty: no [reference]
+  std::string reference_names = "joint_names";
+  std::string reference_positions;   // empty: reference.positions, or desired.positions if the type has no reference
+  std::string reference_velocities, reference_accelerations;  // empty: not read
+  std::string reference_definition;  // a ros2msg file; empty: the bag's
   std::vector<std::string> columns() const;  // the logical columns it gives, in order
 };
 

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -42,5 +43,68 @@ void decode(std::string_view bytes, JointState& out);
 // std_msgs/msg/Float64MultiArray: MultiArrayLayout layout (MultiArrayDimension[] dim: string label,
 // uint32 size, uint32 stride; uint32 data_offset), float64[] data; `data` receives the data.
 void decode_float64_multi_array(std::string_view bytes, std::vector<double>& data);
+
+// -- any message, from its ros2msg definition ------------------------------------------------------
+// The definition is the text MCAP's Schema records (encoding "ros2msg") and rosbag2's
+// message_definitions table carry: the type's .msg, then per dependency a line of '=' characters,
+// "MSG: pkg/Type" and its .msg. Fields are "TYPE NAME [DEFAULT]"; TYPE a primitive (bool, byte,
+// char, int8 ... uint64, float32, float64, string, string<=N) or a message type (pkg/Type, or Type of
+// the same package; Header is std_msgs/Header), with [] (a sequence), [<=N] (a bounded sequence) or
+// [N] (an array of N). Constants (TYPE NAME=VALUE) and comments are skipped. builtin_interfaces/Time
+// and Duration are known without a definition. wstring is refused (its encoding is rmw's choice).
+enum class Prim : std::uint8_t {
+  none, bool_, byte_, char_, int8, uint8, int16, uint16, int32, uint32, int64, uint64, float32, float64, string, wstring
+};
+enum class Array : std::uint8_t { none, sequence, bounded, fixed };
+
+struct FieldDef {
+  std::string name;
+  Prim prim = Prim::none;  // none: a message type, `type`
+  std::string type;        // "pkg/Type" for a message type; the primitive's name otherwise
+  Array array = Array::none;
+  std::uint32_t size = 0;  // fixed: the length; bounded: the bound
+  int def = -1;            // the message type's index in MessageType
+};
+
+struct MsgDef {
+  std::string name;  // "pkg/Type"
+  std::vector<FieldDef> fields;
+};
+
+class MessageType {
+ public:
+  // `root` as a bag names it ("control_msgs/msg/JointTrajectoryControllerState" or without "/msg/");
+  // `source` names where the text came from, for the errors: CdrError "SOURCE: line L: ...".
+  MessageType(const std::string& root, std::string_view text, const std::string& source);
+  const std::string& name() const noexcept { return defs_.front().name; }
+  // Whether the dotted path (through message fields that are not arrays) names a field.
+  bool has(const std::string& path) const;
+  const std::vector<MsgDef>& defs() const noexcept { return defs_; }
+
+ private:
+  std::vector<MsgDef> defs_;  // [0]: the root
+};
+
+// Reads the fields at some paths of a message type, walking (and checking) all of its bytes. Each
+// path runs through message fields that are not arrays ("reference.positions") and ends at a float64
+// sequence or array (doubles) or a string sequence or array (strings); anything else is a CdrError
+// naming the path. decode() reuses the outputs' storage: no allocation once they have grown.
+class FieldReader {
+ public:
+  FieldReader(MessageType type, const std::vector<std::string>& double_paths, const std::vector<std::string>& string_paths);
+  ~FieldReader();
+  FieldReader(FieldReader&&) noexcept;
+  FieldReader& operator=(FieldReader&&) noexcept;
+  void decode(std::string_view bytes);
+  const std::vector<double>& doubles(std::size_t i) const { return doubles_[i]; }
+  const std::vector<std::string>& strings(std::size_t i) const { return strings_[i]; }
+
+ private:
+  struct Node;
+  MessageType type_;
+  std::unique_ptr<std::vector<Node>> root_;
+  std::vector<std::vector<double>> doubles_;
+  std::vector<std::vector<std::string>> strings_;
+};
 
 }  // namespace sasmc::cdr

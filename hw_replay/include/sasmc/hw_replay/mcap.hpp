@@ -28,10 +28,14 @@ class McapError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct Schema {
+  std::string name, encoding, data;  // data: the definition ("ros2msg": the .msg text and its dependencies)
+};
+
 struct Channel {
   std::uint16_t id = 0;
   std::string topic, message_encoding;
-  std::string schema_name, schema_encoding;  // of its schema ("" for schema id 0)
+  std::string schema_name, schema_encoding, schema_data;  // of its schema ("" for schema id 0)
 };
 
 struct Message {
@@ -61,7 +65,7 @@ class Reader {
   std::unique_ptr<Impl> impl_;
   std::string path_;
   std::map<std::uint16_t, Channel> channels_;
-  std::map<std::uint16_t, std::pair<std::string, std::string>> schemas_;  // id -> name, encoding
+  std::map<std::uint16_t, Schema> schemas_;
   bool summary_ = false;
   friend struct Impl;
 };
