@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "source_dir.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/bag.hpp"
@@ -291,4 +293,156 @@ TEST(Bags, BadBagsAndMappingsAreLocatedErrors) {
   EXPECT_NE(error_of([&] { load_bag_mapping(unknown); }).find("unknown.toml:4: state.topik = \"/x\": expected one of the keys of [state]"),
             std::string::npos)
       << error_of([&] { load_bag_mapping(unknown); });
+}
+
+// -- the definition-driven decoder (any message type, by its ros2msg text) ----------------------------
+
+namespace {
+
+// base64 (RFC 4648) of cdr/cases.json, decoded here.
+std::string unbase64(const std::string& in) {
+  const std::string a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  unsigned v = 0;
+  int bits = 0;
+  for (char c : in) {
+    if (c == '=') break;
+    v = (v << 6) | static_cast<unsigned>(a.find(c));
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((v >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// Messages written by @foxglove/rosmsg2-serialization from their definitions (generate.mjs): the
+// pre-Iron controller state (desired/actual/error) and a type with every primitive, fixed and bounded
+// arrays, constants, defaults and nested message arrays. The fields at the paths are the values written.
+TEST(Cdr, DefinitionDrivenDecoderReadsMessagesOfOtherWriters) {
+  const auto cases = nlohmann::json::parse(slurp(bags + "/cdr/cases.json"));
+  ASSERT_EQ(cases.size(), 2u);
+  for (const auto& c : cases) {
+    const std::string type = c["type"];
+    std::vector<std::string> dp, sp;
+    for (const auto& [k, v] : c["doubles"].items()) dp.push_back(k);
+    for (const auto& [k, v] : c["strings"].items()) sp.push_back(k);
+    cdr::FieldReader r(cdr::MessageType(type, c["definition"].get<std::string>(), "cases.json"), dp, sp);
+    const std::string bytes = unbase64(c["cdr"]);
+    r.decode(bytes);
+    for (std::size_t i = 0; i < dp.size(); ++i) EXPECT_EQ(r.doubles(i), c["doubles"][dp[i]].get<std::vector<double>>()) << type << " " << dp[i];
+    for (std::size_t i = 0; i < sp.size(); ++i) EXPECT_EQ(r.strings(i), c["strings"][sp[i]].get<std::vector<std::string>>()) << type << " " << sp[i];
+    // Truncated anywhere: a located error, never a read past the end.
+    for (std::size_t n = 4; n < bytes.size() - 3; n += 7)
+      EXPECT_THROW(r.decode(std::string_view(bytes).substr(0, n)), cdr::CdrError) << type << " cut at " << n;
+  }
+  // The walker reads every field by its type: one field of a different width in the definition and
+  // the message no longer fits (the bytes run out or are left over).
+  const auto& every = cases[1];
+  std::string def = every["definition"];
+  def.replace(def.find("float64[3] fixed"), 16, "float64[2] fixed");
+  cdr::FieldReader wrong(cdr::MessageType("pkg/msg/Every", def, "cases.json"), {"tail"}, {});
+  EXPECT_THROW(wrong.decode(unbase64(every["cdr"])), cdr::CdrError);
+}
+
+TEST(Cdr, BadDefinitionsAndPathsAreLocatedErrors) {
+  auto err = [](const std::string& def, const std::vector<std::string>& doubles = {}, const std::vector<std::string>& strings = {}) {
+    return error_of([&] { cdr::FieldReader r(cdr::MessageType("pkg/msg/T", def, "T.msg"), doubles, strings); });
+  };
+  EXPECT_NE(err("float64 x\nMissing y\n").find("T.msg: line 1 of the definition of pkg/T: field y of pkg/T: type pkg/Missing has no definition"),
+            std::string::npos)
+      << err("float64 x\nMissing y\n");
+  EXPECT_NE(err("wstring w\n").find("line 1 of the definition of pkg/T: field w: wstring is not supported"), std::string::npos);
+  EXPECT_NE(err("float64[x] a\n").find("line 1 of the definition of pkg/T: array size \"x\""), std::string::npos);
+  EXPECT_NE(err("U u\n===\nMSG: pkg/U\nT t\n").find("contains itself"), std::string::npos) << err("U u\n===\nMSG: pkg/U\nT t\n");
+  const std::string point = "P reference\n===\nMSG: pkg/P\nfloat64[] positions\nint32[] counts\nP2[] more\n===\nMSG: pkg/P2\nfloat64 x\n";
+  EXPECT_NE(err(point, {"reference.velocities"}).find("field \"reference.velocities\": pkg/T has no field \"velocities\" at reference "
+                                                      "(its fields: positions, counts, more)"),
+            std::string::npos)
+      << err(point, {"reference.velocities"});
+  EXPECT_NE(err(point, {"reference.counts"}).find("field \"reference.counts\": a int32[], expected a float64[]"), std::string::npos)
+      << err(point, {"reference.counts"});
+  EXPECT_NE(err(point, {"reference.more.x"}).find("reference.more is an array, not a message to look into"), std::string::npos)
+      << err(point, {"reference.more.x"});
+  EXPECT_NE(err(point, {}, {"reference.positions"}).find("expected a string[] (the joint names)"), std::string::npos);
+  // A bounded sequence longer than its bound, in the bytes.
+  cdr::FieldReader b(cdr::MessageType("pkg/msg/B", "float64[<=1] v\n", "B.msg"), {"v"}, {});
+  std::string two(4, '\0');
+  two[1] = 1;  // 00 01 00 00: little-endian CDR
+  const std::uint32_t n = 2;
+  two.append(reinterpret_cast<const char*>(&n), 4);
+  const double x[2] = {1.0, 2.0};
+  two.append(reinterpret_cast<const char*>(x), 16);
+  EXPECT_NE(error_of([&] { b.decode(two); }).find("v: 2 elements in a sequence bounded by 1"), std::string::npos) << error_of([&] { b.decode(two); });
+}
+
+// q_d from a controller state and split bags: their mistakes, each located.
+TEST(Bags, ReferenceAndSplitBagErrorsAreLocated) {
+  const fs::path d = temp("reference");
+  auto mapping = [&](const std::string& name, const std::string& text) {
+    const std::string p = (d / name).string();
+    spit(p, text);
+    return p;
+  };
+  // Both split bags give the same 1743 rows; schema 3 only with the definition from a file.
+  EXPECT_EQ(read_all(bags + "/dfki_00_split", bags + "/dfki_ref.toml"), 1743);
+  EXPECT_EQ(read_all(bags + "/dfki_00_split_db3", bags + "/dfki_ref_def.toml"), 1743);
+  const std::string no_def = error_of([&] { read_all(bags + "/dfki_00_split_db3", bags + "/dfki_ref.toml"); });
+  EXPECT_NE(no_def.find("dfki_00_split_db3_0.db3: topic /joint_trajectory_controller/controller_state = type "
+                        "control_msgs/msg/JointTrajectoryControllerState without a ros2msg definition: expected"),
+            std::string::npos)
+      << no_def;
+  const std::string head = "[bag]\njoints = [\"shoulder\", \"elbow\"]\n[reference]\ntopic = \"/joint_trajectory_controller/controller_state\"\n";
+  // A path the type has not, naming the mapping, the topic and the type's fields.
+  const std::string bad_path = mapping("bad_path.toml", head + "velocities = \"reference.speeds\"\n");
+  const std::string e_path = error_of([&] { read_all(bags + "/dfki_00_split", bad_path); });
+  EXPECT_NE(e_path.find("bad_path.toml: [reference] of topic /joint_trajectory_controller/controller_state "
+                        "(control_msgs/msg/JointTrajectoryControllerState)"),
+            std::string::npos)
+      << e_path;
+  EXPECT_NE(e_path.find("has no field \"speeds\" at reference (its fields: positions, velocities, accelerations, effort, time_from_start)"),
+            std::string::npos)
+      << e_path;
+  // accelerations are empty in these messages: fewer values than names, at the message.
+  const std::string acc = mapping("acc.toml", head + "accelerations = \"reference.accelerations\"\n");
+  const std::string e_acc = error_of([&] { read_all(bags + "/dfki_00_split", acc); });
+  EXPECT_NE(e_acc.find("dfki_00_split_0.mcap: topic /joint_trajectory_controller/controller_state, message 1 (received "
+                       "1663156800000100000 ns): reference.accelerations = 0 values: expected 2 (one per name)"),
+            std::string::npos)
+      << e_acc;
+  // A joint the controller state does not name.
+  const std::string knee = mapping("knee.toml", "[bag]\njoints = [\"shoulder\", \"knee\"]\n[reference]\n"
+                                                "topic = \"/joint_trajectory_controller/controller_state\"\nnames = \"multi_dof_joint_names\"\n");
+  const std::string e_knee = error_of([&] { read_all(bags + "/dfki_00_split", knee); });
+  EXPECT_NE(e_knee.find("multi_dof_joint_names = [base]: expected names that include joint \"shoulder\""), std::string::npos) << e_knee;
+  // Mapping keys.
+  const std::string same = mapping("same.toml", "[bag]\njoints = [\"a\"]\n[reference]\ntopic = \"/joint_states\"\n");
+  EXPECT_NE(error_of([&] { load_bag_mapping(same); }).find("same.toml:4: reference.topic = \"/joint_states\": expected a topic other than"),
+            std::string::npos);
+  const std::string missing_def = mapping("missing_def.toml", head + "definition = \"nowhere.msg\"\n");
+  EXPECT_NE(error_of([&] { load_bag_mapping(missing_def); }).find("missing_def.toml:5: reference.definition = \"nowhere.msg\": expected an existing ros2msg file"),
+            std::string::npos)
+      << error_of([&] { load_bag_mapping(missing_def); });
+  const std::string bad_field = mapping("bad_field.toml", head + "positions = \"reference positions\"\n");
+  EXPECT_NE(error_of([&] { load_bag_mapping(bad_field); }).find("bad_field.toml:5: reference.positions = \"reference positions\": expected a field path"),
+            std::string::npos);
+  // A split bag whose metadata.yaml names a file that is not there, or none.
+  const fs::path split = d / "split";
+  fs::create_directories(split);
+  fs::copy_file(bags + "/dfki_00_split/dfki_00_split_0.mcap", split / "a_0.mcap");
+  spit((split / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - a_0.mcap\n    - a_1.mcap\n");
+  const std::string e_split = error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); });
+  EXPECT_NE(e_split.find("metadata.yaml: relative_file_paths[1] = \"a_1.mcap\": expected a file of the bag folder"), std::string::npos) << e_split;
+  spit((split / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths: []\n");
+  EXPECT_NE(error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); }).find("relative_file_paths = []: expected the bag's files"),
+            std::string::npos);
+  // Two files in the wrong order: time goes back at the first message of the second file.
+  fs::copy_file(bags + "/dfki_00_split/dfki_00_split_1.mcap", split / "a_1.mcap");
+  spit((split / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - a_1.mcap\n    - a_0.mcap\n");
+  const std::string e_order = error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); });
+  EXPECT_NE(e_order.find("a_0.mcap: topic /joint_states"), std::string::npos) << e_order;
+  EXPECT_NE(e_order.find("timestamps must increase"), std::string::npos) << e_order;
 }

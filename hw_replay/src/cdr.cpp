@@ -451,15 +451,18 @@ void FieldReader::decode(std::string_view bytes) {
         walk(n.children);
       } else if (n.doubles >= 0) {
         auto& out = doubles_[static_cast<std::size_t>(n.doubles)];
-        if (f.array == Array::fixed) c.doubles(out, f.size, n.path.c_str());
-        else {
-          c.doubles(out, n.path.c_str());
-          if (f.array == Array::bounded && out.size() > f.size)
-            Cursor::fail(0, n.path + ": " + std::to_string(out.size()) + " elements in a sequence bounded by " + std::to_string(f.size));
+        std::uint32_t k = f.size;  // fixed: no count in the bytes
+        if (f.array != Array::fixed) {
+          k = c.count(sizeof(double), n.path.c_str());
+          if (f.array == Array::bounded && k > f.size)
+            Cursor::fail(0, n.path + ": " + std::to_string(k) + " elements in a sequence bounded by " + std::to_string(f.size));
         }
+        c.doubles(out, k, n.path.c_str());
       } else if (n.strings >= 0) {
         auto& out = strings_[static_cast<std::size_t>(n.strings)];
         const std::uint32_t k = f.array == Array::fixed ? f.size : c.count(5, n.path.c_str());
+        if (f.array == Array::bounded && k > f.size)
+          Cursor::fail(0, n.path + ": " + std::to_string(k) + " elements in a sequence bounded by " + std::to_string(f.size));
         out.resize(k);
         for (auto& s : out) c.string(s, n.path.c_str());
       } else if (f.prim == Prim::none && f.array == Array::none) {

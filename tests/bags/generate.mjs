@@ -301,6 +301,7 @@ string note
       doubles: { fixed: [1, 2, 3], bounded: [4, 5], tail: [6.5, -7.5, 8.5] }, strings: { labels: ["first", "second"] } },
   ], null, 1) + "\n");
   console.log("cdr/cases.json: 2 messages");
+  writeFileSync(new URL("../fuzz/cdr_corpus/every.cdr", import.meta.url), new MessageWriter(parse(everyDef, { ros2: true })).writeMessage(every));
 }
 
 // Seeds of the fuzz targets (tests/fuzz/fuzz_mcap.cpp, fuzz_cdr.cpp): six messages per MCAP, and
