@@ -11,6 +11,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "the CDR reader assumes a little-endian host");
 
+// The reads are always inlined: they are the decoder's hot path, and a call each (which g++ chose
+// once the definition-driven decoder below shared them) cost the MCAP bag replay about 8 %.
 class Cursor {
  public:
   explicit Cursor(std::string_view b) : b_(b) {
@@ -24,7 +26,7 @@ class Cursor {
   }
 
   template <typename T>
-  T read(const char* what) {
+  [[gnu::always_inline]] T read(const char* what) {
     align(sizeof(T));
     need(sizeof(T), what);
     T v;
@@ -33,7 +35,7 @@ class Cursor {
     return v;
   }
 
-  void string(std::string& out, const char* what) {
+  [[gnu::always_inline]] void string(std::string& out, const char* what) {
     const std::uint32_t n = read<std::uint32_t>(what);
     if (n == 0) fail(pos_ - 4, std::string(what) + ": string length 0 (a CDR string counts its NUL, so at least 1)");
     need(n, what);
@@ -42,7 +44,7 @@ class Cursor {
     pos_ += n;
   }
 
-  std::uint32_t count(std::size_t element_size, const char* what) {
+  [[gnu::always_inline]] std::uint32_t count(std::size_t element_size, const char* what) {
     const std::uint32_t n = read<std::uint32_t>(what);
     // Each element takes at least element_size bytes: a count beyond what is left is a corrupt message
     // (checked before anything is allocated for it).
@@ -52,10 +54,10 @@ class Cursor {
     return n;
   }
 
-  void doubles(std::vector<double>& out, const char* what) { doubles(out, count(sizeof(double), what), what); }
+  [[gnu::always_inline]] void doubles(std::vector<double>& out, const char* what) { doubles(out, count(sizeof(double), what), what); }
 
   // n doubles (a fixed array has no count before it).
-  void doubles(std::vector<double>& out, std::uint32_t n, const char* what) {
+  [[gnu::always_inline]] void doubles(std::vector<double>& out, std::uint32_t n, const char* what) {
     if (n == 0) {
       out.clear();
       return;
@@ -99,12 +101,12 @@ class Cursor {
   }
 
  private:
-  void align(std::size_t n) {
+  [[gnu::always_inline]] void align(std::size_t n) {
     const std::size_t off = pos_ - 4;  // alignment counts from the byte after the encapsulation header
     pos_ += (n - off % n) % n;
   }
-  void need(std::size_t n, const char* what) const {
-    if (pos_ > b_.size() || n > b_.size() - pos_)
+  [[gnu::always_inline]] void need(std::size_t n, const char* what) const {
+    if (pos_ > b_.size() || n > b_.size() - pos_) [[unlikely]]
       fail(pos_, std::string(what) + ": needs " + std::to_string(n) + " bytes, the message has " +
                      std::to_string(pos_ > b_.size() ? 0 : b_.size() - pos_) + " left (truncated)");
   }
