@@ -223,21 +223,17 @@ MessageType::MessageType(const std::string& root, std::string_view text, const s
       cur = defs_.size() - 1;
       continue;
     }
-    if (const auto h = line.find('#'); h != std::string_view::npos) {
-      // A '#' inside a quoted default or constant value is not a comment; those lines are rare and
-      // their value is not read, so a comment starts at the first '#' outside quotes.
+    // A comment starts at the first '#' outside quotes (a quoted default or constant may hold one).
+    if (line.find('#') != std::string_view::npos) {
       bool q1 = false, q2 = false;
-      std::size_t cut = std::string_view::npos;
       for (std::size_t i = 0; i < line.size(); ++i) {
         if (line[i] == '\'' && !q2) q1 = !q1;
         else if (line[i] == '"' && !q1) q2 = !q2;
         else if (line[i] == '#' && !q1 && !q2) {
-          cut = i;
+          line = trim(line.substr(0, i));
           break;
         }
       }
-      (void)h;
-      if (cut != std::string_view::npos) line = trim(line.substr(0, cut));
     }
     if (line.empty()) continue;
     const auto sp = line.find_first_of(" \t");
