@@ -347,16 +347,21 @@ namespace {
 
 void skip_message(const std::vector<MsgDef>& defs, int d, Cursor& c);
 
+// How many elements field f has here: 1 (not an array), its length (fixed: no count in the bytes),
+// or the sequence's count (read, and checked against a bound).
+std::uint32_t element_count(const FieldDef& f, Cursor& c, const char* what) {
+  if (f.array == Array::none) return 1;
+  if (f.array == Array::fixed) return f.size;
+  const std::size_t min = f.prim == Prim::string ? 5 : f.prim == Prim::none ? 1 : prim_size(f.prim);
+  const std::uint32_t n = c.count(min, what);
+  if (f.array == Array::bounded && n > f.size)
+    Cursor::fail(0, std::string(what) + ": " + std::to_string(n) + " elements in a sequence bounded by " + std::to_string(f.size));
+  return n;
+}
+
 void skip_field(const std::vector<MsgDef>& defs, const FieldDef& f, Cursor& c) {
   const char* what = f.name.c_str();
-  std::uint32_t n = 1;
-  if (f.array == Array::fixed) n = f.size;
-  else if (f.array != Array::none) {
-    const std::size_t min = f.prim == Prim::string ? 5 : f.prim == Prim::none ? 1 : prim_size(f.prim);
-    n = c.count(min, what);
-    if (f.array == Array::bounded && n > f.size)
-      Cursor::fail(0, std::string(what) + ": " + std::to_string(n) + " elements in a sequence bounded by " + std::to_string(f.size));
-  }
+  const std::uint32_t n = element_count(f, c, what);
   if (f.prim == Prim::string) {
     for (std::uint32_t i = 0; i < n; ++i) c.skip_string(what);
   } else if (f.prim == Prim::none) {
@@ -417,22 +422,16 @@ FieldReader::FieldReader(MessageType type, const std::vector<std::string>& doubl
       start = dot + 1;
     }
   };
-  for (const auto& p : double_paths) {
+  // Each path's node gets its output slot, after a check of the field's type.
+  auto mark = [&](const std::string& p, Prim prim, const char* expected, auto& outputs, int Node::*slot) {
     Node* n = find(p);
-    if (n->field->prim != Prim::float64 || n->field->array == Array::none)
-      throw CdrError("field \"" + p + "\": a " + n->field->type + (n->field->array != Array::none ? "[]" : "") +
-                     ", expected a float64[] (one value per joint)");
-    n->doubles = static_cast<int>(doubles_.size());
-    doubles_.emplace_back();
-  }
-  for (const auto& p : string_paths) {
-    Node* n = find(p);
-    if (n->field->prim != Prim::string || n->field->array == Array::none)
-      throw CdrError("field \"" + p + "\": a " + n->field->type + (n->field->array != Array::none ? "[]" : "") +
-                     ", expected a string[] (the joint names)");
-    n->strings = static_cast<int>(strings_.size());
-    strings_.emplace_back();
-  }
+    if (n->field->prim != prim || n->field->array == Array::none)
+      throw CdrError("field \"" + p + "\": a " + n->field->type + (n->field->array != Array::none ? "[]" : "") + ", expected " + expected);
+    n->*slot = static_cast<int>(outputs.size());
+    outputs.emplace_back();
+  };
+  for (const auto& p : double_paths) mark(p, Prim::float64, "a float64[] (one value per joint)", doubles_, &Node::doubles);
+  for (const auto& p : string_paths) mark(p, Prim::string, "a string[] (the joint names)", strings_, &Node::strings);
 }
 
 FieldReader::~FieldReader() = default;
@@ -448,20 +447,10 @@ void FieldReader::decode(std::string_view bytes) {
       if (!n.children.empty()) {
         walk(n.children);
       } else if (n.doubles >= 0) {
-        auto& out = doubles_[static_cast<std::size_t>(n.doubles)];
-        std::uint32_t k = f.size;  // fixed: no count in the bytes
-        if (f.array != Array::fixed) {
-          k = c.count(sizeof(double), n.path.c_str());
-          if (f.array == Array::bounded && k > f.size)
-            Cursor::fail(0, n.path + ": " + std::to_string(k) + " elements in a sequence bounded by " + std::to_string(f.size));
-        }
-        c.doubles(out, k, n.path.c_str());
+        c.doubles(doubles_[static_cast<std::size_t>(n.doubles)], element_count(f, c, n.path.c_str()), n.path.c_str());
       } else if (n.strings >= 0) {
         auto& out = strings_[static_cast<std::size_t>(n.strings)];
-        const std::uint32_t k = f.array == Array::fixed ? f.size : c.count(5, n.path.c_str());
-        if (f.array == Array::bounded && k > f.size)
-          Cursor::fail(0, n.path + ": " + std::to_string(k) + " elements in a sequence bounded by " + std::to_string(f.size));
-        out.resize(k);
+        out.resize(element_count(f, c, n.path.c_str()));
         for (auto& s : out) c.string(s, n.path.c_str());
       } else if (f.prim == Prim::none && f.array == Array::none) {
         skip_message(defs, f.def, c);  // an empty message (no children)

@@ -51,6 +51,25 @@ q_d_dot1 = "q_d_dot1"
 q_d_dot2 = "q_d_dot2"
 ignored = ["pos_filt1", "pos_filt2", "vel_filt1", "vel_filt2", "tau_fric1", "tau_fric2"]
 TOML
+converted_equals() {  # REF_CSV CONVERTED_CSV [all]: every value of `sasmc convert` equals the CSV's, by
+                      # name; with "all", the converted header is every name below (q_d included)
+  python3 - "$1" "$2" "${3:-}" <<'PY'
+import sys
+ref = [l.strip().split(",") for l in open(sys.argv[1])]
+got = [l.strip().split(",") for l in open(sys.argv[2])]
+h = ref[0]
+source = {"time": "time", "q1": "pos_meas1", "q2": "pos_meas2", "q_dot1": "vel_meas1", "q_dot2": "vel_meas2",
+          "tau_meas1": "tau_meas1", "tau_meas2": "tau_meas2", "tau1": "tau_con1", "tau2": "tau_con2",
+          "q_d1": "q_d1", "q_d2": "q_d2", "q_d_dot1": "q_d_dot1", "q_d_dot2": "q_d_dot2"}
+assert all(name in source and source[name] in h for name in got[0]), (got[0], h)
+if sys.argv[3] == "all":
+    assert got[0] == list(source), got[0]
+assert len(got) == len(ref), (len(got), len(ref))
+for r, g in zip(ref[1:], got[1:]):
+    for name, v in zip(got[0], g):
+        assert float(v) == float(r[h.index(source[name])]), (name, v, r[h.index(source[name])])
+PY
+}
 replay() {  # replay LOG MAP NAME
   "$sasmc" replay "$1" --model dfki --params "$params" --map "$2" --mode controller,indices,residual,resim \
     --out "$work/$3.controller.csv" --residual-out "$work/$3.residual.csv" > "$work/$3.txt"
@@ -67,18 +86,7 @@ for bag in dfki_00.mcap dfki_00_zstd.mcap dfki_00_lz4.mcap dfki_00_v2.db3 dfki_0
     cmp -s "$work/ref.$s.csv" "$work/$bag.$s.csv" || { echo "$bag: the $s series differs from the CSV's"; exit 1; }
   done
   "$sasmc" convert "$dir/$bag" --map "$dir/dfki.toml" --out "$work/$bag.converted.csv" > /dev/null
-  python3 - "$work/ref.csv" "$work/$bag.converted.csv" <<'PY'
-import sys
-ref = [l.strip().split(",") for l in open(sys.argv[1])]
-got = [l.strip().split(",") for l in open(sys.argv[2])]
-h = ref[0]
-cols = {"time": "time", "q1": "pos_meas1", "q2": "pos_meas2", "q_dot1": "vel_meas1", "q_dot2": "vel_meas2",
-        "tau_meas1": "tau_meas1", "tau_meas2": "tau_meas2", "tau1": "tau_con1", "tau2": "tau_con2"}
-assert len(got) == len(ref), (len(got), len(ref))
-for r, g in zip(ref[1:], got[1:]):
-    for name, v in zip(got[0], g):
-        assert float(v) == float(r[h.index(cols[name])]), (name, v, r[h.index(cols[name])])
-PY
+  converted_equals "$work/ref.csv" "$work/$bag.converted.csv"
   n=$((n + 1))
 done
 replay "$work/ref_qd.csv" "$work/ref_qd.toml" ref_qd
@@ -96,20 +104,7 @@ for bag in "dfki_00_split dfki_ref.toml" "dfki_00_split_db3 dfki_ref_def.toml"; 
     cmp -s "$work/ref_qd.$s.csv" "$work/$1.$s.csv" || { echo "$1: the $s series differs from the CSV's"; exit 1; }
   done
   "$sasmc" convert "$dir/$1" --map "$dir/$2" --out "$work/$1.converted.csv" > /dev/null
-  python3 - "$work/ref_qd.csv" "$work/$1.converted.csv" <<'PY'
-import sys
-ref = [l.strip().split(",") for l in open(sys.argv[1])]
-got = [l.strip().split(",") for l in open(sys.argv[2])]
-h = ref[0]
-cols = {"time": "time", "q1": "pos_meas1", "q2": "pos_meas2", "q_dot1": "vel_meas1", "q_dot2": "vel_meas2",
-        "tau_meas1": "tau_meas1", "tau_meas2": "tau_meas2", "tau1": "tau_con1", "tau2": "tau_con2",
-        "q_d1": "q_d1", "q_d2": "q_d2", "q_d_dot1": "q_d_dot1", "q_d_dot2": "q_d_dot2"}
-assert got[0] == list(cols), got[0]
-assert len(got) == len(ref), (len(got), len(ref))
-for r, g in zip(ref[1:], got[1:]):
-    for name, v in zip(got[0], g):
-        assert float(v) == float(r[h.index(cols[name])]), (name, v, r[h.index(cols[name])])
-PY
+  converted_equals "$work/ref_qd.csv" "$work/$1.converted.csv" all
   n=$((n + 1))
 done
 # A conversion that fails (a joint the bag does not name) exits 2 and leaves no file, half-written or not.

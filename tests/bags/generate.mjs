@@ -66,6 +66,23 @@ float64[] velocities
 float64[] accelerations
 float64[] effort
 builtin_interfaces/Duration time_from_start`;
+// The dependencies both controller-state layouts share: Header, Time, JointTrajectoryPoint, Duration.
+const pointDeps = `================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: trajectory_msgs/JointTrajectoryPoint
+${pointDef}
+================================================================================
+MSG: builtin_interfaces/Duration
+int32 sec
+uint32 nanosec
+`;
 const controllerStateDef = `# This message presents current controller state of JTC
 
 # Header timestamp should be update time of controller state
@@ -86,22 +103,7 @@ trajectory_msgs/MultiDOFJointTrajectoryPoint multi_dof_reference
 trajectory_msgs/MultiDOFJointTrajectoryPoint multi_dof_feedback
 trajectory_msgs/MultiDOFJointTrajectoryPoint multi_dof_error
 trajectory_msgs/MultiDOFJointTrajectoryPoint multi_dof_output
-================================================================================
-MSG: std_msgs/Header
-builtin_interfaces/Time stamp
-string frame_id
-================================================================================
-MSG: builtin_interfaces/Time
-int32 sec
-uint32 nanosec
-================================================================================
-MSG: trajectory_msgs/JointTrajectoryPoint
-${pointDef}
-================================================================================
-MSG: builtin_interfaces/Duration
-int32 sec
-uint32 nanosec
-================================================================================
+${pointDeps}================================================================================
 MSG: trajectory_msgs/MultiDOFJointTrajectoryPoint
 geometry_msgs/Transform[] transforms
 geometry_msgs/Twist[] velocities
@@ -237,22 +239,7 @@ string[] joint_names
 trajectory_msgs/JointTrajectoryPoint desired
 trajectory_msgs/JointTrajectoryPoint actual
 trajectory_msgs/JointTrajectoryPoint error  # Redundant, but useful
-================================================================================
-MSG: std_msgs/Header
-builtin_interfaces/Time stamp
-string frame_id
-================================================================================
-MSG: builtin_interfaces/Time
-int32 sec
-uint32 nanosec
-================================================================================
-MSG: trajectory_msgs/JointTrajectoryPoint
-${pointDef}
-================================================================================
-MSG: builtin_interfaces/Duration
-int32 sec
-uint32 nanosec
-`;
+${pointDeps}`;
   const p = (pos, vel) => ({ positions: new Float64Array(pos), velocities: new Float64Array(vel), accelerations: new Float64Array(),
                              effort: new Float64Array(), time_from_start: { sec: 1, nanosec: 500 } });
   const oldState = { header: { stamp: { sec: 12, nanosec: 345 }, frame_id: "base_link" }, joint_names: ["a", "b", "c"],
