@@ -1,5 +1,7 @@
 add_library(sasmc_core
   src/errors.cpp
+  src/atomic_file.cpp
+  src/names.cpp
   src/presets.cpp
   src/closed_loop.cpp
   src/closed_loop_scara2.cpp
