@@ -34,10 +34,10 @@ grep -q 'Sweep &quot;ci-small-worse&quot;\|Sweep "ci-small-worse"' "$work/trend/
 grep -q "base scenario .*paper-sim.toml" "$work/trend/index.html" || { echo "no base scenario in the header"; exit 1; }
 grep -q "The sweep's parameters" "$work/trend/index.html" || { echo "no parameter table"; exit 1; }
 grep -q "\[0, 6\]" "$work/trend/index.html" || { echo "no payload range in the parameter table"; exit 1; }
-grep -q 'set ylabel "L2_e \[rad\]"' "$work/trend/data/box_L2_e.gp" || { echo "no unit on the box plot axis"; exit 1; }
+grep -q "set ylabel 'L2_e \[rad\]'" "$work/trend/data/box_L2_e.gp" || { echo "no unit on the box plot axis"; exit 1; }
 # Every numeric axis of every figure names its unit in brackets (categorical axes have no label).
 for gp in "$work"/trend/data/*.gp "$work"/repro/data/*.gp; do
-  if grep -E '^set [xy]label "[^"]' "$gp" | grep -vq '\['; then
+  if grep -E "^set [xy]label '[^']" "$gp" | grep -vq '\['; then
     echo "an axis without a unit in $gp:"; grep -E '^set [xy]label' "$gp"; exit 1
   fi
 done
@@ -46,7 +46,7 @@ grep -q '#0072B2' "$work/trend/data/box_L2_e.gp" || { echo "not the colour-blind
 # linked as scenario files that run.
 "$sasmc" report --db "$work/a.db" --out "$work/by" --by rho --metrics L2_e > /dev/null
 for f in by_rho_L2_e by_rho_diverged; do [ -f "$work/by/$f.png" ] || { echo "no $f figure"; exit 1; }; done
-grep -q 'set xlabel "rho \[1\]"' "$work/by/data/by_rho_L2_e.gp" || { echo "no unit on the --by axis"; exit 1; }
+grep -q "set xlabel 'rho \[1\]'" "$work/by/data/by_rho_L2_e.gp" || { echo "no unit on the --by axis"; exit 1; }
 first="$(grep -o 'samples/sample_[0-9]*\.toml' "$work/by/index.html" | head -1)"
 [ -n "$first" ] && "$sasmc" run "$work/by/$first" > /dev/null || { echo "no runnable worst-sample file linked"; exit 1; }
 "$sasmc" sweep "$dir/gate_delay2_ac.toml" --db "$work/d2.db" --quiet >/dev/null
@@ -57,7 +57,7 @@ for f in series_e1 series_e2 series_u1 series_u2; do
   [ -f "$work/repro/$f.png" ] || { echo "no $f figure in the reproduction report"; exit 1; }
   [ -f "$work/trend/nominal_$f.png" ] || { echo "no nominal_$f figure in the sweep report"; exit 1; }
 done
-grep -q '"SSMC I(ii)"' "$work/repro/data/series_u1.gp" || { echo "the time series lack a controller"; exit 1; }
+grep -q "'SSMC I(ii)'" "$work/repro/data/series_u1.gp" || { echo "the time series lack a controller"; exit 1; }
 # The page renders in headless Chromium (Debian's chromium, flags from the machine notes): a
 # screenshot that is not blank.
 if command -v chromium >/dev/null; then
@@ -78,6 +78,32 @@ set -e
 [ "$rc" -eq 1 ] || { echo "report_check accepted a broken report"; cat "$work/broken.txt"; exit 1; }
 grep -q "rates.png is blank" "$work/broken.txt"
 grep -q "link data/box_L2_e.dat does not resolve" "$work/broken.txt"
+# Names are data (untrusted inputs): a controller named with backquotes, $( ), quotes and a single
+# quote runs no command when its report is drawn (gnuplot expands `...` in double-quoted strings),
+# the page shows the name as written (escaped), and `run --csv` keeps its files inside its folder.
+# A name with a newline ("!cmd" on a line of its own is a gnuplot shell command) is refused by the
+# parser, located, exit 2, and leaves no output behind.
+hostile="$dir/../scenarios_hostile"
+mkdir -p "$work/hostile/cwd"
+(cd "$work/hostile/cwd" && "$sasmc" run "$hostile/names.toml" --report "$work/hostile/rep" --csv "$work/hostile/csv" \
+   > "$work/hostile/out.txt") || { echo "run --report of the hostile names failed"; cat "$work/hostile/out.txt"; exit 1; }
+for f in F G; do
+  if [ -n "$(find "$work" "$hostile" -name "$f")" ]; then echo "a controller name ran a command: file $f was created"; exit 1; fi
+done
+grep -qF "x\`touch F\`\$(touch G)&quot;y'/../z" "$work/hostile/rep/index.html" || { echo "the page does not show the name as written"; exit 1; }
+grep -qF "title 'x\`touch F\`\$(touch G)\"y''/../z' noenhanced" "$work/hostile/rep/data/series_e1.gp" \
+  || { echo "the name is not single-quoted in the script"; grep title "$work/hostile/rep/data/series_e1.gp"; exit 1; }
+[ "$(find "$work/hostile/csv" -name '*.csv' | wc -l)" -eq 2 ] && [ -z "$(find "$work/hostile" -maxdepth 1 -name '*.csv')" ] \
+  || { echo "run --csv wrote outside its folder"; find "$work/hostile"; exit 1; }
+"$check" "$work/hostile/rep" --min-figures 4
+set +e
+(cd "$work/hostile/cwd" && "$sasmc" run "$hostile/newline.toml" --report "$work/hostile/rep2" --csv "$work/hostile/csv2" 2> "$work/hostile/err.txt"); rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "a name with a newline exited $rc, expected 2"; exit 1; }
+grep -q 'newline.toml:[0-9]*: controller\[0\]\.name = "a\\n!touch H": expected a name without control characters' "$work/hostile/err.txt" \
+  || { echo "the refusal is not located:"; cat "$work/hostile/err.txt"; exit 1; }
+[ ! -e "$work/hostile/rep2" ] && [ ! -e "$work/hostile/csv2" ] && [ -z "$(find "$work" -name H)" ] \
+  || { echo "a refused scenario left output behind"; exit 1; }
 # Bad input.
 set +e
 "$sasmc" report --db "$work/missing.db" --out "$work/x" 2> "$work/err.txt"; rc=$?

@@ -300,9 +300,8 @@ std::vector<std::string> log_header(const std::string& path) {
   return h;
 }
 
-LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& columns) : path_(path), n_(columns.size()) {
-  f_ = open_file(path.c_str(), "wb");
-  if (!f_) throw LogError(path, "cannot be opened for writing (" + std::string(std::strerror(errno)) + ")");
+LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& columns)
+    : path_(path), f_(path, "output log"), n_(columns.size()) {
   std::string h = "time";
   for (const auto& c : columns) {
     if (c.empty() || c.find_first_of(",\n\r") != std::string::npos || c == "time")
@@ -310,7 +309,7 @@ LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& co
     h += "," + c;
   }
   h += "\n";
-  std::fwrite(h.data(), 1, h.size(), f_.get());
+  f_.write(h);
 }
 
 void LogWriter::row(double time, const std::vector<double>& values) {
@@ -331,15 +330,11 @@ void LogWriter::row(double time, const std::vector<double>& values) {
     put(v);
   }
   line_ += '\n';
-  if (std::fwrite(line_.data(), 1, line_.size(), f_.get()) != line_.size()) throw LogError(path_, "write failed");
+  if (std::fwrite(line_.data(), 1, line_.size(), f_.stream()) != line_.size()) throw LogError(path_, "write failed");
 }
 
 void LogWriter::close() {
-  if (!f_) return;
-  const bool ok = std::fflush(f_.get()) == 0 && !std::ferror(f_.get());
-  const bool closed = std::fclose(f_.release()) == 0;
-  if (!closed) throw LogError(path_, "write failed (close)");
-  if (!ok) throw LogError(path_, "write failed");
+  if (!f_.committed()) f_.commit();
 }
 
 }  // namespace sasmc

@@ -20,6 +20,7 @@ void Parser::parse_controllers(const toml::table& root, Scenario& s) {
          "at least one [[controller]] table with a preset (one of " + presets + ")");
   }
   std::map<std::string, std::string> names;  // name -> key of the controller that has it
+  std::map<std::string, std::string> stems;  // file_stem -> name
   for (const Table& t : tables) {
     ControllerSpec c = parse_controller(t, s, presets);
     const int name_line = t.has("name") ? line_of(*t.get("name")) : t.line;
@@ -28,6 +29,12 @@ void Parser::parse_controllers(const toml::table& root, Scenario& s) {
            "a name unique among the controllers (" + it->second + " has it" +
                (t.has("name") ? std::string(")") : std::string("; the default name is the preset)")));
     names.emplace(c.name, t.key);
+    // Two names that become one file name (run --csv, the report's data files) would overwrite
+    // each other's files.
+    if (const auto [it, fresh] = stems.emplace(file_stem(c.name), c.name); !fresh)
+      fail(name_line, t.sub("name"), quote(c.name),
+           "a name whose file name differs from the other controllers' (" + quote(it->second) + " also becomes \"" +
+               it->first + "\")");
     s.controllers.push_back(std::move(c));
   }
 }
@@ -47,7 +54,7 @@ ControllerSpec Parser::parse_controller(const Table& t, const Scenario& s, const
     c.preset = str->get();
     record(t.sub("preset"), *n);
   }
-  if (!string(t, "name", c.name, true)) c.name = c.preset;
+  if (!name(t, "name", c.name)) c.name = c.preset;
   if (choice(t, "gains", {"simulation", "experiment"}) == 1) c.gains = GainSet::experiment;
 
   if (s.model == "dfki") {

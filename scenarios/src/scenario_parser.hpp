@@ -30,6 +30,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "sasmc/core/names.hpp"
 #include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 #include "scenario_tree.hpp"
@@ -477,6 +478,16 @@ class Parser {
       fail(line_of(*n), t.sub(k), fmt(*n), non_empty ? "a non-empty string" : "a string");
     record(t.sub(k), *n);
     out = s->get();
+    return true;
+  }
+
+  // A name (of the scenario, a controller): a non-empty string without control characters, because
+  // names are shown in reports, figure scripts and file names (core/names.hpp).
+  bool name(const Table& t, std::string_view k, std::string& out) {
+    if (!string(t, k, out, true)) return false;
+    if (const auto at = control_char_at(out); at != std::string_view::npos)
+      fail(line_of(*t.get(k)), t.sub(k), "\"" + show_escaped(out) + "\"",
+           "a name without control characters (character " + std::to_string(at + 1) + " is one)");
     return true;
   }
 

@@ -16,7 +16,7 @@ namespace sasmc::scenario_parser {
 void Parser::parse_scenario_table(const toml::table& root, Scenario& s) {
   const Table t = table(root, "scenario");
   check_keys(t, {"name", "description"});
-  if (!string(t, "name", s.name, true)) missing(t, "name", "a non-empty string naming the scenario");
+  if (!name(t, "name", s.name)) missing(t, "name", "a non-empty string naming the scenario");
   string(t, "description", s.description);
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sasmc/analysis/json_file.hpp"
+#include "sasmc/core/atomic_file.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {
@@ -52,10 +53,9 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
   else if (o.search.mode == LoopMode::sampled) o.search.require_applicable = false;  // nothing dynamic applies there
   const Scenario base = load_scenario(scenario_path);
   if (o.out_path.empty()) o.out_path = "falsify-" + o.search.check + ".toml";
-  {
-    std::ofstream probe(o.out_path, std::ios::app);
-    if (!probe) throw InputError("--out", "\"" + o.out_path + "\"", "a writable file");
-  }
+  // Opened before the search, so that an unwritable --out fails at once; the file appears only
+  // when it is complete (an error or Ctrl-C during the search leaves nothing behind).
+  AtomicFile worst_file(o.out_path, "--out");
   const auto r = checks::falsify(base, o.search);
   out << "sasmc falsify --check " << r.check << " " << scenario_path << " (controller " << r.controller << ", "
       << o.mode << " loop)\n";
@@ -103,11 +103,8 @@ int falsify_command(const std::string& scenario_path, FalsifyCommandOptions o, s
                            " loop; min margin " + num(worst.margin) + " at t = " + num(worst.t_min) + " s (" +
                            (opt_better ? "optimizer " + o.search.algorithm : std::string("random sampling")) +
                            ", seed " + std::to_string(o.search.seed) + ")";
-  {
-    std::ofstream f(o.out_path);
-    f << checks::worst_case_toml(scenario_path, worst.point, r.controller, o.search.mode, note);
-    if (!f) throw InputError("--out", "\"" + o.out_path + "\"", "a writable file");
-  }
+  worst_file.write(checks::worst_case_toml(scenario_path, worst.point, r.controller, o.search.mode, note));
+  worst_file.commit();
   // Reproduce from the file.
   const Scenario again = load_scenario(o.out_path);
   const RunSetup setup = make_setup(again);

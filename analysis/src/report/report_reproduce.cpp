@@ -86,7 +86,7 @@ void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const st
     f.plot = "plot ";
     for (std::size_t j = 0; j < with.size(); ++j)
       f.plot += (j ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(j + 2) + " with lines lt " +
-                std::to_string(j + 1) + " title " + text_cell(with[j]->first);
+                std::to_string(j + 1) + " title " + gp_title(with[j]->first);
     page.figure(f);
   }
 }
@@ -147,7 +147,7 @@ std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
       f.plot = "plot ";
       for (std::size_t j = 0; j < ad.size(); ++j)
         f.plot += (j ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(j + 2) + " with lines lw 1.5 title " +
-                  "\"" + ad[j]->first + "\"";
+                  gp_title(ad[j]->first);
       f.plot += ", " + fmt("%.17g", r.setup->true_payload) + " with lines dt 2 lc rgb \"black\" title \"true m_p\"";
       page.heading("Payload estimate (Fig. 4 / Fig. 10)");
       page.figure(f);

@@ -88,13 +88,13 @@ void sweep_header(Page& page, const SweepTable& t, const std::string& store) {
                    std::string c;
                    for (const auto& x : t.info.controllers) c += (c.empty() ? "" : ", ") + x;
                    return c;
-                 }()) + ", sweep hash " + t.info.sweep_hash + ".");
+                 }()) + ", sweep hash " + html_escape(t.info.sweep_hash) + ".");
   if (!rows.empty()) page.table({"parameter", "distribution", "range"}, rows, "The sweep's parameters");
 }
 
 std::string xtics_of(const std::vector<std::string>& names) {
   std::string s = "set xtics (";
-  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + text_cell(names[i]) + " " + std::to_string(i + 1);
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + gp_quote(names[i]) + " " + std::to_string(i + 1);
   return s + ")\nset xrange [0.3:" + std::to_string(names.size()) + ".7]\n";
 }
 
@@ -115,7 +115,7 @@ std::string pair_plot(const std::vector<std::string>& names, const std::string& 
   std::string p = "plot ";
   for (std::size_t i = 0; i < names.size(); ++i)
     p += (i ? ", " : "") + std::string("@DATA@ using ") + std::to_string(2 * i + 1) + ":" + std::to_string(2 * i + 2) + " " +
-         style + " title " + text_cell(names[i]);
+         style + " title " + gp_title(names[i]);
   return p;
 }
 
@@ -356,7 +356,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.plot = "plot ";
       for (std::size_t i = 0; i < cs.size(); ++i)
         f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(3 * i + 2) + ":" +
-                  std::to_string(3 * i + 3) + ":" + std::to_string(3 * i + 4) + (i ? "" : ":xtic(1)") + " title " + text_cell(cs[i]);
+                  std::to_string(3 * i + 3) + ":" + std::to_string(3 * i + 4) + (i ? "" : ":xtic(1)") + " title " + gp_title(cs[i]);
       page.figure(f);
     }
     page.heading("Theorem checks: tightness (observed / bound)");
@@ -381,7 +381,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       const double top = std::max(hi, 1.0) * 1.0000001;
       Figure f;
       f.enhanced = false;  // metric and check names carry _
-      f.name = std::string("tightness_") + ci.name;
+      f.name = std::string("tightness_") + stem(ci.name);
       f.title = std::string("Tightness of ") + ci.name;
       f.xlabel = "observed / bound [1]";
       f.ylabel = "runs [count]";
@@ -404,7 +404,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       for (std::size_t i = 0; i < names.size(); ++i)
         f.plot += (i ? ", " : "") + std::string("@DATA@ using ($1 + ") + cell((static_cast<double>(i) - 0.5 * static_cast<double>(names.size() - 1)) * top / bins /
                                                             static_cast<double>(names.size())) +
-                  "):" + std::to_string(i + 2) + " with boxes title " + text_cell(names[i]);
+                  "):" + std::to_string(i + 2) + " with boxes title " + gp_title(names[i]);
       f.setup += "set arrow from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb \"black\"\n";
       page.figure(f);
     }
@@ -458,7 +458,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.plot = "plot ";
       for (std::size_t i = 0; i < cs.size(); ++i)
         f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(i + 2) +
-                  (i ? "" : ":xtic(1)") + " title " + text_cell(cs[i]);
+                  (i ? "" : ":xtic(1)") + " title " + gp_title(cs[i]);
       page.figure(f);
       // Scatter of the metric against the most influential parameter.
       Figure s;
@@ -534,7 +534,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.plot = "plot ";
       for (std::size_t i = 0; i < cs.size(); ++i)
         f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
-                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
+                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + gp_title(cs[i]);
       page.figure(f);
     }
   }
@@ -570,7 +570,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.plot = "plot ";
       for (std::size_t i = 0; i < cs.size(); ++i)
         f.plot += (i ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(3 * i + 2) + ":" + std::to_string(3 * i + 3) +
-                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + text_cell(cs[i]);
+                  ":" + std::to_string(3 * i + 4) + " with yerrorlines lw 1.5 title " + gp_title(cs[i]);
       page.figure(f);
     };
     const double nan = std::nan("");
@@ -594,7 +594,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
 
   // The worst samples as files `sasmc run` reproduces (sasmc sample).
   if (o.worst_samples > 0 && !t.info.base_text.empty()) {
-    std::vector<std::vector<std::string>> rows;
+    std::vector<std::vector<Cell>> rows;
     std::set<long> written;
     std::filesystem::create_directories(std::filesystem::path(dir) / "samples");
     for (const auto& c : cs) {
@@ -620,7 +620,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
             continue;
           }
         }
-        rows.push_back({html_escape(c), std::to_string(i), g4(by_value[k].first), "<a href=\"" + file + "\">" + file + "</a>"});
+        rows.push_back({c, std::to_string(i), g4(by_value[k].first), Cell::link(file, file)});
       }
     }
     if (!rows.empty()) {

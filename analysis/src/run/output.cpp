@@ -9,6 +9,7 @@
 
 #include "sasmc/analysis/json_file.hpp"
 
+#include "sasmc/core/atomic_file.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {
@@ -44,45 +45,27 @@ void write_json(const std::string& path, const std::vector<NamedRun>& runs) {
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j, const std::string& option) {
-  const std::string part = path + ".partial";
-  std::ofstream f(part);
-  if (f) f << j.dump(2) << "\n";
-  f.close();
-  std::error_code ec;
-  if (f) std::filesystem::rename(part, path, ec);
-  if (!f || ec) {
-    std::filesystem::remove(part, ec);
-    throw InputError(option, "\"" + path + "\"", "a file that can be written");
-  }
-}
-
-std::string file_stem(const std::string& case_name) {
-  std::string s;
-  for (char c : case_name) {
-    if (c == ' ' || c == '(') { if (!s.empty() && s.back() != '_') s += '_'; }
-    else if (c == ')') continue;
-    else s += c;
-  }
-  return s;
+  write_file_atomic(path, j.dump(2) + "\n", option);
 }
 
 void write_csv_dir(const std::string& dir, const std::vector<NamedRun>& runs) {
+  std::vector<std::string> names;
+  for (const auto& r : runs) names.push_back(r.first);
+  const std::vector<std::string> stems = file_stems(names, "--csv: controller names");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError("--csv", "\"" + dir + "\"", "a directory that can be created (" + ec.message() + ")");
-  for (const auto& [name, r] : runs) {
-    const std::string path = (std::filesystem::path(dir) / (file_stem(name) + ".csv")).string();
-    std::ofstream f(path);
-    if (!f) throw InputError("--csv", "\"" + path + "\"", "a writable file");
-    f << "t,q1,q2,q_d1,q_d2,e1,e2,xi1,xi2,tau1,tau2,tau_cmd1,tau_cmd2,mp_hat\n";
-    char line[512];
-    for (const auto& s : r.series) {
-      std::snprintf(line, sizeof line, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                    s.t, s.q[0], s.q[1], s.q_d[0], s.q_d[1], s.e[0], s.e[1], s.xi[0], s.xi[1], s.u[0], s.u[1],
-                    s.tau_cmd[0], s.tau_cmd[1], s.beta_hat_E[0]);
-      f << line;
-    }
-    if (!f) throw InputError("--csv", "\"" + path + "\"", "a file that can be written completely");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i].second;
+    const std::string path = (std::filesystem::path(dir) / (stems[i] + ".csv")).string();
+    AtomicFile f(path, "--csv");
+    std::FILE* out = f.stream();
+    std::fputs("t,q1,q2,q_d1,q_d2,e1,e2,xi1,xi2,tau1,tau2,tau_cmd1,tau_cmd2,mp_hat\n", out);
+    for (const auto& s : r.series)
+      std::fprintf(out, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                   s.t, s.q[0], s.q[1], s.q_d[0], s.q_d[1], s.e[0], s.e[1], s.xi[0], s.xi[1], s.u[0], s.u[1],
+                   s.tau_cmd[0], s.tau_cmd[1], s.beta_hat_E[0]);
+    f.commit();
   }
 }
 

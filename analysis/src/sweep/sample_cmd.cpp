@@ -1,6 +1,7 @@
 // sasmc sample (sample_cmd.hpp): the store's copy of the sweep file and of its base scenario, the
 // sample's stored parameter values, and sample_scenario_text() (sweep.hpp).
 #include "sasmc/analysis/sample_cmd.hpp"
+#include "sasmc/core/atomic_file.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -32,23 +33,7 @@ int sample_command(const SampleCommandOptions& o, std::ostream& out) {
   std::error_code ec;
   if (!o.force && std::filesystem::exists(o.out, ec))
     throw InputError("--out", "\"" + o.out + "\"", "a file that does not exist yet (or --force to replace it)");
-  // Whole or not at all: a temporary file next to it, renamed over it.
-  const std::string tmp = o.out + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError("--out", "\"" + o.out + "\"", "a writable path (cannot create " + tmp + ")");
-    f << text;
-    f.close();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw InputError("--out", "\"" + o.out + "\"", "a writable path (write failed)");
-    }
-  }
-  std::filesystem::rename(tmp, o.out, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError("--out", "\"" + o.out + "\"", "a writable path (" + ec.message() + ")");
-  }
+  write_file_atomic(o.out, text, "--out");
   out << "sample " << o.index << " of " << o.db << " -> " << o.out << " (sasmc run " << o.out
       << " reproduces its rows)\n";
   return 0;

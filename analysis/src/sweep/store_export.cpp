@@ -1,6 +1,8 @@
 // The results store's exports (store.hpp): CSV (RFC 4180) and JSON, and the sweep digest.
 #include "store_impl.hpp"
 
+#include "sasmc/core/atomic_file.hpp"
+
 namespace sasmc {
 
 namespace {
@@ -31,11 +33,7 @@ void write_file(const std::string& path, const std::string& what, const std::str
     if (!std::cout) throw InputError(what, "\"-\" (standard output)", "a standard output that can be written");
     return;
   }
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw InputError(what, in_quotes(path), "a writable file path (" + std::string(std::strerror(errno)) + ")");
-  f << text;
-  f.close();
-  if (!f) throw InputError(what, in_quotes(path), "a file that can be written completely");
+  write_file_atomic(path, text, what);
 }
 
 }  // namespace

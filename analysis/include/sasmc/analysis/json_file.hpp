@@ -1,4 +1,4 @@
-// The --json files of the commands: written whole or not at all (FILE.partial, renamed when complete).
+// The --json files of the commands: written whole or not at all (AtomicFile, core/atomic_file.hpp).
 #pragma once
 
 #include <string>

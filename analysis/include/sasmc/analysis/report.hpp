@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sasmc/analysis/output.hpp"
+#include "sasmc/core/names.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 
 namespace sasmc::report {
@@ -30,7 +31,32 @@ struct Figure {
 };
 
 std::string cell(double v);                 // a number as a data cell (NaN as "NaN")
-std::string text_cell(const std::string& s);  // a quoted label
+// A text cell of a data file: double-quoted, control characters removed, '"' shown as '
+// (data files are read by gnuplot as data, never as commands).
+std::string text_cell(const std::string& s);
+// A name as the title of a plot element or a tic label in a gnuplot command: single-quoted, shown
+// as written (gp_quote, core/names.hpp) and not read as enhanced text.
+std::string gp_title(const std::string& name);
+
+// `s` as HTML text: & < > " escaped (attributes are always double-quoted), control characters other
+// than newline and tab removed.
+std::string html_escape(const std::string& s);
+
+// A cell of a page's table: text (HTML-escaped when the page is written), or a link the page
+// builds itself (its target a path inside the report folder, its label text). Text and markup
+// never mix: a name from a store can only ever be text.
+class Cell {
+ public:
+  Cell(const std::string& text) : html_(html_escape(text)) {}  // NOLINT: implicit, a plain cell is text
+  Cell(const char* text) : Cell(std::string(text)) {}        // NOLINT
+  static Cell link(const std::string& href, const std::string& label);
+  const std::string& html() const noexcept { return html_; }
+
+ private:
+  struct Markup {};
+  Cell(Markup, std::string html) : html_(std::move(html)) {}
+  std::string html_;
+};
 
 class Page {
  public:
@@ -40,20 +66,25 @@ class Page {
   void paragraph(const std::string& html);
   void preformatted(const std::string& text);  // HTML-escaped
   void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+             const std::string& caption = "");  // every cell text
+  void table(const std::vector<std::string>& header, const std::vector<std::vector<Cell>>& rows,
              const std::string& caption = "");
-  // Writes the data and the script, runs gnuplot, and adds the figure with its caption, links to
-  // its SVG and data file. An error names the script and gnuplot's message.
+  // Writes the data and the script, runs gnuplot (no shell between: its argv and folder are set
+  // directly), and adds the figure with its caption, links to its SVG and data file. Every file is
+  // written whole or not at all (AtomicFile; gnuplot renders into temporary names that are renamed
+  // when it succeeds). An error names the script and gnuplot's message. Two figures of one name are
+  // an error (the second would overwrite the first).
   void figure(const Figure& f);
-  // Writes DIR/index.html; returns its path.
+  // Writes DIR/index.html (atomically); returns its path.
   std::string write() const;
   int figures() const noexcept { return figures_; }
 
  private:
   std::string dir_, title_, body_;
   int figures_ = 0;
+  std::vector<std::string> names_;
 };
 
-std::string html_escape(const std::string& s);
 
 // The sweep report: `stores` newest first (the first is tonight's; the others make the trend).
 struct SweepReportOptions {

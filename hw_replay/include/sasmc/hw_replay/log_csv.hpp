@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "sasmc/core/atomic_file.hpp"
 #include "sasmc/core/file.hpp"
 
 namespace sasmc {
@@ -102,17 +103,20 @@ class LogReader {
   double max_step_ = 0.0, min_step_ = 0.0, max_step_time_ = 0.0;
 };
 
+// Writes whole or not at all (AtomicFile): the rows go to a temporary file beside `path`, and close()
+// makes it the file. A writer destroyed without close() (a replay that failed at row 5000) leaves
+// no file, not a shorter log that reads as a whole one.
 class LogWriter {
  public:
   LogWriter(const std::string& path, const std::vector<std::string>& columns);  // columns after "time"
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
   void row(double time, const std::vector<double>& values);
-  void close();  // flushes; errors name the file
+  void close();  // flushes, syncs and renames; errors name the file
 
  private:
   std::string path_;
-  File f_;
+  AtomicFile f_;
   std::size_t n_ = 0;
   std::string line_;
 };
