@@ -230,11 +230,11 @@ TEST(ScenarioBad, NonAsciiOutsideStringsIsASyntaxError) {
                            "description = \"\"\"\\\n  x\xC2\xA7 \\\"\"\" '\xCE\xB2'\n\"\"\"\n"
                            "[[controller]]\n"
                            "preset = 'SASMC I'\n"
-                           "name = '''\xCE\xA9\n'''\n";
+                           "name = '''\n\xCE\xA9'''\n";  // the newline after ''' is not part of it
   const Scenario s = parse_scenario(text, "u.toml");
   EXPECT_EQ(s.name, "\xCE\xB2-case \" #");
   EXPECT_EQ(s.description, "x\xC2\xA7 \"\"\" '\xCE\xB2'\n");
-  EXPECT_EQ(s.controllers[0].name, "\xCE\xA9\n");
+  EXPECT_EQ(s.controllers[0].name, "\xCE\xA9");  // a name may not hold a newline (Names tests)
 }
 
 TEST(ScenarioBad, FieldCarriesTheLocation) {
