@@ -221,7 +221,7 @@ TEST_F(StoreTest, RunInfoRoundTrip) {
     EXPECT_TRUE(iso_utc(got.started_at)) << got.started_at;
     EXPECT_EQ(got.finished_at, "");
   }
-  auto s = ResultStore::open(path);
+  auto s = ResultStore::open_for_writing(path);
   expect_same_run(s.run_info(), info_);
   s.set_status("interrupted");
   EXPECT_EQ(s.run_info().status, "interrupted");
@@ -582,7 +582,7 @@ TEST_F(StoreTest, KillDuringWritesLeavesWholeBatches) {
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "writer status " << status;
 
     // (a) it opens
-    auto s = ResultStore::open(path);
+    auto s = ResultStore::open_for_writing(path);
     expect_same_run(s.run_info(), info);
     // (b) a prefix 0..m-1 of whole batches
     const auto done = s.completed_samples();
@@ -608,4 +608,322 @@ TEST_F(StoreTest, KillDuringWritesLeavesWholeBatches) {
     EXPECT_TRUE(same_results(s.results(), ref_results));
   }
   EXPECT_TRUE(interrupted_mid_sweep);
+}
+
+// -- Untrusted stores: read-only opens, one writer at a time, hostile contents -----------------------
+
+namespace {
+
+struct FileState {
+  std::string bytes;
+  fs::file_time_type mtime;
+  std::vector<std::string> folder;  // the names in the store's folder
+};
+
+FileState state_of(const std::string& path) {
+  FileState s{read_text(path), fs::last_write_time(path), {}};
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path())) s.folder.push_back(e.path().filename().string());
+  std::sort(s.folder.begin(), s.folder.end());
+  return s;
+}
+
+// The journal mode the file's header records: bytes 18 and 19 are 2 in WAL mode, 1 in rollback mode.
+std::string header_journal(const std::string& path) {
+  const std::string h = read_text(path).substr(0, 20);
+  return h.size() == 20 && h[18] == 2 && h[19] == 2 ? "wal" : h.size() == 20 && h[18] == 1 ? "rollback" : "?";
+}
+
+// Every reading member, as summary, report, export and merge use them.
+void read_everything(const std::string& path, const fs::path& out_dir) {
+  const auto s = ResultStore::open(path);
+  (void)s.run_info();
+  (void)s.completed_samples();
+  (void)s.samples();
+  (void)s.results();
+  (void)s.estimate_points();
+  (void)s.meta("format");
+  s.export_csv((out_dir / "e.csv").string());
+  s.export_json((out_dir / "e.json").string());
+}
+
+// Runs f in a child process (as user nobody when this one is root: root writes into any folder) and
+// returns its exit status and what it wrote to the pipe it is given.
+template <typename F>
+std::pair<int, std::string> in_child_without_root(F&& f) {
+  int p[2];
+  if (::pipe(p) != 0) return {-1, "pipe"};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(p[0]);
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(90);
+    int code = 0;
+    std::string msg;
+    try {
+      msg = f();
+    } catch (const InputError& e) {
+      msg = e.what();
+      code = 2;
+    } catch (const std::exception& e) {
+      msg = e.what();
+      code = 3;
+    }
+    if (::write(p[1], msg.data(), msg.size()) < 0) code = 91;
+    ::_exit(code);
+  }
+  ::close(p[1]);
+  std::string msg;
+  char buf[512];
+  for (ssize_t n; (n = ::read(p[0], buf, sizeof buf)) > 0;) msg.append(buf, static_cast<std::size_t>(n));
+  ::close(p[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 100 + WTERMSIG(status), msg};
+}
+
+}  // namespace
+
+// summary, report, export, merge and Python's Store read a store through ResultStore::open: the
+// file's bytes, its mtime and the folder's names stay as they were, whichever journal mode the file
+// has (rollback, as a writer now leaves it; WAL, as older sasmc versions left it).
+TEST_F(StoreTest, ReadOnlyOpenLeavesTheFileUnchanged) {
+  for (const std::string mode : {"DELETE", "WAL"}) {
+    SCOPED_TRACE(mode);
+    const fs::path folder = dir_ / mode, out = dir_ / (mode + "-out");
+    fs::create_directories(folder);
+    fs::create_directories(out);
+    const std::string path = (folder / "s.db").string();
+    {
+      auto s = ResultStore::create(path, info_);
+      const Batch x = make_batch(info_, 0, 20);
+      s.write_batch(x.samples, x.results);
+      s.set_status("complete");
+    }
+    raw_sql(path, "PRAGMA journal_mode = " + mode);
+    const std::string journal = mode == "WAL" ? "wal" : "rollback";
+    ASSERT_EQ(header_journal(path), journal);
+    const FileState before = state_of(path);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a write would show in the mtime
+    read_everything(path, out);
+    read_everything(path, out);
+    const FileState after = state_of(path);
+    EXPECT_TRUE(after.bytes == before.bytes) << "the store's bytes changed";
+    EXPECT_TRUE(after.mtime == before.mtime) << "the store's mtime changed";
+    EXPECT_EQ(after.folder, before.folder);
+    EXPECT_EQ(header_journal(path), journal) << "a read switched the journal mode";
+  }
+}
+
+// A writer leaves the store in rollback journal mode, so that readers need nothing beside it.
+TEST_F(StoreTest, WriterLeavesTheStoreInRollbackJournalMode) {
+  const auto path = file("s.db");
+  ResultStore::create(path, info_);
+  EXPECT_EQ(header_journal(path), "rollback");
+  {
+    auto s = ResultStore::open_for_writing(path);
+    EXPECT_EQ(header_journal(path), "wal");
+    const Batch x = make_batch(info_, 0, 3);
+    s.write_batch(x.samples, x.results);
+  }
+  EXPECT_EQ(header_journal(path), "rollback");
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+  EXPECT_FALSE(fs::exists(path + "-shm"));
+  EXPECT_FALSE(fs::exists(path + ".lock"));
+  EXPECT_EQ(ResultStore::open(path).completed_samples().size(), 3u);
+}
+
+// A store another process is writing is read through its WAL: the reader sees every committed batch,
+// also those not yet checkpointed into the file.
+TEST_F(StoreTest, ReaderSeesTheCommittedBatchesOfARunningWriter) {
+  const auto path = file("s.db");
+  auto w = ResultStore::create(path, info_);
+  const Batch x = make_batch(info_, 0, 7);
+  w.write_batch(x.samples, x.results);
+  ASSERT_GT(fs::file_size(path + "-wal"), 0u);
+  EXPECT_TRUE(same_samples(ResultStore::open(path).samples(), x.samples));
+  EXPECT_TRUE(same_results(ResultStore::open(path).results(), x.results));
+}
+
+// The writing members of a read-only store are refused before anything is written.
+TEST_F(StoreTest, WritesToAReadOnlyOpenAreRefused) {
+  const auto path = file("s.db");
+  ResultStore::create(path, info_);
+  const FileState before = state_of(path);
+  auto s = ResultStore::open(path);
+  const Batch x = make_batch(info_, 0, 1);
+  for (const auto& msg : {input_error([&] { s.write_batch(x.samples, x.results); }),
+                          input_error([&] { s.set_status("complete"); }),
+                          input_error([&] { s.set_meta("k", "v"); }),
+                          input_error([&] { s.append_store(path); })}) {
+    EXPECT_TRUE(contains(msg, path));
+    EXPECT_TRUE(contains(msg, "opened read-only"));
+  }
+  EXPECT_TRUE(s.completed_samples().empty());
+  EXPECT_TRUE(state_of(path).bytes == before.bytes);
+}
+
+// Read-only media: a folder this process cannot write. A closed store opens (immutable: nothing is
+// created beside it); a WAL-mode store whose -shm cannot be made is read from the file alone when
+// its -wal is empty (fallback of store.hpp, step 3), and refused, naming the -wal, when the -wal
+// holds transactions the file lacks.
+TEST_F(StoreTest, ReadOnlyFolderIsReadWithImmutableFallback) {
+  const auto path = file("s.db");
+  {
+    auto s = ResultStore::create(path, info_);
+    const Batch x = make_batch(info_, 0, 5);
+    s.write_batch(x.samples, x.results);
+  }
+  auto read_in_child = [&] {
+    return in_child_without_root([&] {
+      const auto s = ResultStore::open(path);
+      return std::to_string(s.completed_samples().size()) + " samples, " + std::to_string(s.results().size()) + " results";
+    });
+  };
+  auto lock_folder = [&](bool locked) { fs::permissions(dir_, locked ? fs::perms(0555) : fs::perms(0755)); };
+  // Rollback journal mode (as the writer leaves it), and WAL mode without -wal or -shm (older sasmc).
+  for (const std::string mode : {"DELETE", "WAL"}) {
+    raw_sql(path, "PRAGMA journal_mode = " + mode);
+    lock_folder(true);
+    const auto [code, msg] = read_in_child();
+    lock_folder(false);
+    EXPECT_EQ(code, 0) << mode << ": " << msg;
+    EXPECT_EQ(msg, "5 samples, 15 results") << mode;
+  }
+  // WAL mode with an empty -wal (a writer killed after a checkpoint): the -shm cannot be made.
+  write_text(path + "-wal", "");
+  lock_folder(true);
+  {
+    const auto [code, msg] = read_in_child();
+    EXPECT_EQ(code, 0) << msg;
+    EXPECT_EQ(msg, "5 samples, 15 results");
+  }
+  lock_folder(false);
+  fs::remove(path + "-wal");
+  // A -wal with a committed transaction the file lacks (its writer's checkpoint never ran), no -shm.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_db_config(db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE run SET status = 'complete'", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  ASSERT_GT(fs::file_size(path + "-wal"), 0u);
+  fs::remove(path + "-shm");
+  lock_folder(true);
+  {
+    const auto [code, msg] = read_in_child();
+    EXPECT_EQ(code, 2) << msg;
+    EXPECT_TRUE(contains(msg, path + "-wal")) << msg;
+  }
+  lock_folder(false);
+}
+
+// Paths with the characters a file: URI gives a meaning to.
+TEST_F(StoreTest, PathsWithUriCharactersOpen) {
+  for (const std::string name : {"a?mode=rw.db", "b#c.db", "c%41 d.db", "file:e.db"}) {
+    const auto path = file(name);
+    {
+      auto s = ResultStore::create(path, info_);
+      const Batch x = make_batch(info_, 0, 2);
+      s.write_batch(x.samples, x.results);
+    }
+    EXPECT_EQ(ResultStore::open(path).completed_samples().size(), 2u) << name;
+    EXPECT_EQ(ResultStore::open_for_writing(path).completed_samples().size(), 2u) << name;
+  }
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a?mode=rw.db", "b#c.db", "c%41 d.db", "file:e.db"}));
+}
+
+// One writer at a time: a second create/open_for_writing, in this process or another, is refused at
+// once naming the holder; readers are not; the lock goes with its holder, also with kill -9.
+TEST_F(StoreTest, SecondWriterIsRefusedNamingTheHolder) {
+  const auto path = file("s.db");
+  const std::string me = "held by process pid " + std::to_string(::getpid()) + " on host ";
+  {
+    auto a = ResultStore::create(path, info_);
+    const auto msg = input_error([&] { ResultStore::open_for_writing(path); });
+    EXPECT_TRUE(contains(msg, path));
+    EXPECT_TRUE(contains(msg, me));
+    EXPECT_TRUE(contains(msg, "a results store no other process is writing"));
+    EXPECT_TRUE(contains(ResultStore::writer(path), "pid " + std::to_string(::getpid())));
+    EXPECT_EQ(ResultStore::open(path).run_info().status, "running");  // readers take no lock
+    const Batch x = make_batch(info_, 0, 2);
+    a.write_batch(x.samples, x.results);
+  }
+  EXPECT_EQ(ResultStore::writer(path), "");
+  EXPECT_FALSE(fs::exists(path + ".lock"));
+
+  // Another process holds it: refused, naming that process; free again once it is killed.
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::close(ready[0]);
+    try {
+      auto s = ResultStore::open_for_writing(path);
+      if (::write(ready[1], "o", 1) != 1) ::_exit(3);
+      for (;;) ::pause();
+    } catch (...) {
+      ::_exit(2);
+    }
+  }
+  ::close(ready[1]);
+  char c = 0;
+  pollfd p{ready[0], POLLIN, 0};
+  const bool opened = ::poll(&p, 1, 60000) == 1 && ::read(ready[0], &c, 1) == 1 && c == 'o';
+  std::string msg;
+  if (opened) msg = input_error([&] { ResultStore::open_for_writing(path); });
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(ready[0]);
+  ASSERT_TRUE(opened) << "the child did not open the store for writing";
+  EXPECT_TRUE(contains(msg, "held by process pid " + std::to_string(pid) + " on host ")) << msg;
+  auto again = ResultStore::open_for_writing(path);  // the kernel released the killed holder's lock
+  EXPECT_EQ(again.completed_samples().size(), 2u);
+  EXPECT_TRUE(contains(input_error([&] { ResultStore::open_for_writing(path); }), me));
+}
+
+// A tampered or hostile store is refused with a located message, not read into wrong shapes.
+TEST_F(StoreTest, HostileStoreContentsAreRefused) {
+  const auto make = [&](const std::string& name) {
+    const auto path = file(name);
+    auto s = ResultStore::create(path, info_);
+    const Batch x = make_batch(info_, 0, 4);
+    s.write_batch(x.samples, x.results);
+    return path;
+  };
+  struct Case {
+    const char* sql;
+    const char* expect;
+    bool at_open;
+  };
+  const Case cases[] = {
+      {"DELETE FROM sample_params WHERE sample = 2 AND param = 1", "sample 2 value of parameter 2", false},
+      {"DELETE FROM sample_params WHERE sample = 3 AND param = 2", "sample 3 with 2 parameter values", false},
+      {"PRAGMA ignore_check_constraints = ON; UPDATE run SET n_samples = -5", "run.n_samples = -5", true},
+      {"UPDATE run SET n_samples = 3", "sample 3: expected samples in [0, 3)", false},
+      {"UPDATE parameters SET pos = 7 WHERE pos = 2", "parameters.pos = 7", true},
+      {"PRAGMA ignore_check_constraints = ON; UPDATE results SET status = 'fine' WHERE sample = 1", "result status \"fine\"", false},
+      {"DELETE FROM controllers", "no controllers", true},
+      {"DROP TABLE meta; CREATE VIEW meta AS SELECT 'format' AS key, 'sasmc results store' AS value", "not a sasmc results store", true},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.sql);
+    const auto path = make("h" + std::to_string(k++) + ".db");
+    raw_sql(path, c.sql);
+    const auto msg = input_error([&] {
+      const auto s = ResultStore::open(path);
+      (void)s.samples();
+      (void)s.results();
+    });
+    EXPECT_TRUE(contains(msg, path));
+    EXPECT_TRUE(contains(msg, c.expect));
+    if (c.at_open) {
+      EXPECT_TRUE(contains(input_error([&] { ResultStore::open(path); }), c.expect));
+    }
+  }
 }

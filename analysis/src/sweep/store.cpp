@@ -20,7 +20,7 @@
 // IEEE value is stored as bound, so every double except NaN reads back with the same bits; NaN
 // is stored as NULL and reads back as a quiet NaN.
 //
-// Crash safety. WAL journal, synchronous = NORMAL: a committed transaction survives the writer's
+// Crash safety. WAL journal while written, synchronous = NORMAL: a committed transaction survives the writer's
 // death (kill -9); a power loss may lose the last transactions but never leaves part of one.
 // write_batch is one BEGIN IMMEDIATE … COMMIT, so the file holds whole batches only.
 #include "store_impl.hpp"
@@ -60,6 +60,8 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
   };
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) throw exists_error(EEXIST);
+  WriterLock lock = WriterLock::acquire(path);
+  if (std::filesystem::exists(path, ec)) throw exists_error(EEXIST);
   const std::string tmp = path + ".creating-" + std::to_string(::getpid());
   auto remove_tmp = [&] {
     for (const char* ext : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(tmp + ext, ec);
@@ -67,10 +69,13 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
   remove_tmp();
   auto impl = std::make_unique<Impl>();
   impl->path = path;  // for messages
+  impl->writable = true;
   try {
-    if (sqlite3_open_v2(tmp.c_str(), &impl->db.p, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+    std::map<std::string, std::string> no_meta;
+    const int rc = impl->connect(file_uri(tmp, ""), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, no_meta);
+    if (rc != SQLITE_OK && rc != SQLITE_ERROR)  // SQLITE_ERROR: no meta table yet, as it should be
       impl->fail_sqlite("creating " + in_quotes(tmp));
-    impl->configure();
+    impl->configure_writer();
     {
       Impl::Txn t(*impl, "BEGIN IMMEDIATE");
       impl->exec(kSchema, "creating the schema");
@@ -117,7 +122,7 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
       }
       t.commit();
     }
-    impl.reset();  // closed: the WAL is checkpointed into the file and removed
+    impl.reset();  // closed: the WAL is checkpointed into the file and removed, rollback journal mode
   } catch (...) {
     impl.reset();  // closes the connection before the files go
     remove_tmp();
@@ -132,10 +137,44 @@ ResultStore ResultStore::create(const std::string& path, const RunInfo& info) {
   // A WAL or shm file without its database is stale: it must not be replayed.
   std::filesystem::remove(path + "-wal", ec);
   std::filesystem::remove(path + "-shm", ec);
-  return open(path);
+  return open_store(path, std::move(lock));
 }
 
-ResultStore ResultStore::open(const std::string& path) {
+namespace {
+
+// The WAL-index cannot be opened or made (a folder without write permission and no usable -shm).
+bool cannot_open_wal_index(int rc) {
+  return (rc & 0xff) == SQLITE_CANTOPEN || rc == SQLITE_READONLY_CANTINIT || rc == SQLITE_READONLY_CANTLOCK;
+}
+
+bool exists_beside(const std::string& p) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::symlink_status(p, ec));
+}
+
+// How a reader opens the store at `path`, steps 1, 2 and 4 of store.hpp: the URI query.
+std::string read_query(const std::string& path) {
+  const bool immutable = header_says_wal(path) && WriterLock::holder(path).empty() && !exists_beside(path + "-wal") &&
+                         !exists_beside(path + "-shm");
+  return immutable ? "mode=ro&immutable=1" : "mode=ro";
+}
+
+// Step 3 of store.hpp: whether a read that could not open the WAL-index may read the file alone;
+// InputError when a non-empty -wal holds transactions that would be missed.
+void check_immutable_fallback(const std::string& path) {
+  std::error_code ec;
+  const auto wal = std::filesystem::file_size(path + "-wal", ec);
+  if (!ec && wal > 0)
+    throw InputError(store_field(path),
+                     "a write-ahead log " + in_quotes(path + "-wal") + " of " + std::to_string(wal) +
+                         " bytes that cannot be read (the folder is not writable and " + in_quotes(path + "-shm") +
+                         " is missing or unusable)",
+                     "a store closed by its writer, or its folder writable (copy the store with its -wal somewhere writable)");
+}
+
+}  // namespace
+
+ResultStore ResultStore::open_store(const std::string& path, WriterLock lock) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(st))
@@ -145,23 +184,27 @@ ResultStore ResultStore::open(const std::string& path) {
 
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  if (sqlite3_open_v2(path.c_str(), &impl->db.p, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK)
-    impl->fail_sqlite("opening");
-  sqlite3_busy_timeout(impl->db.p, 10000);
-
-  // Identify the file before changing anything in it (the pragmas below would convert any SQLite
-  // database to WAL mode).
+  impl->writable = lock.held();
+  impl->lock = std::move(lock);
+  // Identify the file before changing anything in it (a writer's WAL switch below would convert any
+  // SQLite database).
   std::map<std::string, std::string> meta;
-  {
-    sqlite3_stmt* s = nullptr;
-    const bool ok = sqlite3_prepare_v2(impl->db.p, "SELECT key, value FROM meta", -1, &s, nullptr) == SQLITE_OK;
-    const Stmt guard(s);
-    int rc = SQLITE_ERROR;
-    if (ok)
-      while ((rc = sqlite3_step(s)) == SQLITE_ROW) meta[column_text(s, 0)] = column_text(s, 1);
-    if (!ok || rc != SQLITE_DONE)
-      impl->fail("not a sasmc results store (SQLite: " + std::string(sqlite3_errmsg(impl->db.p)) + ")",
-                 "a results store written by sasmc");
+  int rc;
+  if (impl->writable) {
+    rc = impl->connect(file_uri(path, ""), SQLITE_OPEN_READWRITE, meta);
+  } else {
+    const std::string query = read_query(path);
+    rc = impl->connect(file_uri(path, query), SQLITE_OPEN_READONLY, meta);
+    if (query == "mode=ro" && cannot_open_wal_index(rc)) {
+      check_immutable_fallback(path);
+      meta.clear();
+      rc = impl->connect(file_uri(path, "mode=ro&immutable=1"), SQLITE_OPEN_READONLY, meta);
+    }
+  }
+  if (rc != SQLITE_OK) {
+    if (!impl->db.p) impl->fail_sqlite("opening");
+    impl->fail("not a sasmc results store (SQLite: " + std::string(sqlite3_errmsg(impl->db.p)) + ")",
+               "a results store written by sasmc");
   }
   if (meta["format"] != kFormat)
     impl->fail("not a sasmc results store (meta.format = " + in_quotes(meta["format"]) + ")",
@@ -172,10 +215,21 @@ ResultStore ResultStore::open(const std::string& path) {
   impl->base_path = meta["base_path"];
   impl->base_text = meta["base_text"];
   impl->math_path = meta["math_path"];
-  impl->configure();
+  if (impl->writable) impl->configure_writer();
   impl->load_run();
   return ResultStore(std::move(impl));
 }
+
+ResultStore ResultStore::open(const std::string& path) { return open_store(path, WriterLock()); }
+
+ResultStore ResultStore::open_for_writing(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))  // before the lock, which would leave its file beside nothing
+    throw InputError(store_field(path), "missing (no such file)", "an existing sasmc results store");
+  return open_store(path, WriterLock::acquire(path));
+}
+
+std::string ResultStore::writer(const std::string& path) { return WriterLock::holder(path); }
 
 RunInfo ResultStore::run_info() const { return live(impl_).read_run_info(); }
 
@@ -211,6 +265,7 @@ std::string result_name(const ResultRow& r) {
 void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::vector<ResultRow>& results,
                               const std::vector<EstimatePoint>& points) {
   Impl& s = live(impl_);
+  s.require_writable();
   if (samples.empty() && results.empty()) return;
   auto in_store = [&] { return "results store " + in_quotes(s.path); };
 
@@ -301,6 +356,7 @@ void ResultStore::write_batch(const std::vector<SampleRow>& samples, const std::
 
 void ResultStore::set_status(const std::string& status) {
   Impl& s = live(impl_);
+  s.require_writable();
   if (!one_of(status, {"running", "complete", "interrupted"}))
     throw InputError("run status", in_quotes(status), "running, complete or interrupted (results store " +
                                                        in_quotes(s.path) + ")");
@@ -337,6 +393,7 @@ std::vector<ResultStore::EstimatePoint> ResultStore::estimate_points() const {
 
 void ResultStore::set_meta(const std::string& key, const std::string& value) {
   Impl& s = live(impl_);
+  s.require_writable();
   const std::string what = "writing meta." + key;
   const Stmt st = s.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES (?1, ?2)", what);
   s.bind(st.get(), 1, key, what);
@@ -356,12 +413,22 @@ std::string ResultStore::meta(const std::string& key) const {
 
 void ResultStore::append_store(const std::string& path) {
   Impl& s = live(impl_);
+  s.require_writable();
   const std::string what = "copying the samples of " + in_quotes(path);
-  {
+  // Read-only, as open() reads a store (store.hpp).
+  auto attach = [&](const std::string& query) {
     const Stmt a = s.prepare("ATTACH DATABASE ?1 AS src", what);
-    s.bind(a.get(), 1, path, what);
-    s.run(a.get(), what);
+    const std::string uri = file_uri(path, query);  // bound SQLITE_STATIC: it lives until the step
+    s.bind(a.get(), 1, uri, what);
+    return sqlite3_step(a.get()) == SQLITE_DONE ? SQLITE_OK : sqlite3_extended_errcode(s.db.p);
+  };
+  const std::string query = read_query(path);
+  int rc = attach(query);
+  if (query == "mode=ro" && cannot_open_wal_index(rc)) {
+    check_immutable_fallback(path);
+    rc = attach("mode=ro&immutable=1");
   }
+  if (rc != SQLITE_OK) s.fail_sqlite(what);
   struct Detach {
     Impl& s;
     ~Detach() { sqlite3_exec(s.db.p, "DETACH DATABASE src", nullptr, nullptr, nullptr); }

@@ -7,6 +7,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -23,6 +24,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -177,6 +180,136 @@ inline std::string column_text(sqlite3_stmt* s, int i) {
   return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
 }
 
+// file: URI of a path (https://www.sqlite.org/uri.html): absolute, every byte but the unreserved
+// ones and '/' percent-encoded, so that '?', '#', '%' or spaces in a name stay part of the name.
+inline std::string file_uri(const std::string& path, const std::string& query) {
+  std::error_code ec;
+  std::string abs = std::filesystem::absolute(path, ec).string();
+  if (ec) abs = path;
+  std::string u = "file://";
+  for (const unsigned char c : abs) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      u += static_cast<char>(c);
+    } else {
+      char b[4];
+      std::snprintf(b, sizeof b, "%%%02X", c);
+      u += b;
+    }
+  }
+  return query.empty() ? u : u + "?" + query;
+}
+
+// The writer lock of a store (store.hpp): an OFD write lock on PATH.lock, whose text names the
+// holder. OFD locks belong to the open file description, so they are not dropped when some other
+// descriptor of the file is closed (as POSIX locks are, which SQLite uses on the database file),
+// a second description in the same process conflicts as another process's does, and the kernel
+// releases them when the holder dies. The holder removes PATH.lock when it closes; a taker checks
+// that the file it locked is still the one at PATH.lock, so it never holds a removed file.
+class WriterLock {
+ public:
+  WriterLock() = default;
+  WriterLock(WriterLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)), path_(std::move(o.path_)) {}
+  WriterLock& operator=(WriterLock&& o) noexcept {
+    if (this != &o) {
+      release();
+      fd_ = std::exchange(o.fd_, -1);
+      path_ = std::move(o.path_);
+    }
+    return *this;
+  }
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+  ~WriterLock() { release(); }
+
+  static std::string lock_path(const std::string& db) { return db + ".lock"; }
+  bool held() const noexcept { return fd_ >= 0; }
+
+  static WriterLock acquire(const std::string& db) {
+    const std::string lp = lock_path(db);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const int fd = ::open(lp.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+      if (fd < 0) {
+        const int e = errno;
+        throw InputError(store_field(db), "cannot create its lock file " + in_quotes(lp) + ": " + std::strerror(e),
+                         "a results store in a folder this process can write (a writer holds " + lp + ")");
+      }
+      struct flock fl {};
+      fl.l_type = F_WRLCK;
+      fl.l_whence = SEEK_SET;
+      if (::fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+        const int e = errno;
+        const std::string who = holder_text(fd);
+        ::close(fd);
+        if (e == EAGAIN || e == EACCES)
+          throw InputError("results store", in_quotes(db),
+                           "a results store no other process is writing (held by " + who +
+                               "; the lock is released when that process ends)");
+        throw InputError(store_field(db), "locking " + in_quotes(lp) + " failed: " + std::strerror(e),
+                         "a file system with fcntl (OFD) locks");
+      }
+      struct stat a {}, b {};
+      if (::fstat(fd, &a) == 0 && ::stat(lp.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+        char host[256] = "?";
+        ::gethostname(host, sizeof host - 1);
+        const std::string text = "pid " + std::to_string(::getpid()) + " on host " + host + " since " + now_utc() + "\n";
+        if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
+          const int e = errno;
+          ::close(fd);
+          throw InputError(store_field(db), "writing its lock file " + in_quotes(lp) + " failed: " + std::strerror(e),
+                           "a folder this process can write");
+        }
+        WriterLock l;
+        l.fd_ = fd;
+        l.path_ = lp;
+        return l;
+      }
+      ::close(fd);  // the holder removed it between our open and our lock: take the new one
+    }
+    throw InputError(store_field(db), "its lock file " + in_quotes(lp) + " replaced again and again",
+                     "one writer at a time");
+  }
+
+  // The holder's text when a writer holds the lock of `db`, else "". Takes no lock (F_OFD_GETLK).
+  static std::string holder(const std::string& db) {
+    const int fd = ::open(lock_path(db).c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    if (fd < 0) return {};
+    struct flock fl {};
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    std::string who;
+    if (::fcntl(fd, F_OFD_GETLK, &fl) != 0 || fl.l_type != F_UNLCK) who = holder_text(fd);
+    ::close(fd);
+    return who;
+  }
+
+ private:
+  static std::string holder_text(int fd) {
+    char buf[256];
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    std::string t;
+    for (ssize_t i = 0; i < n; ++i)
+      if (buf[i] == '\n') break;
+      else t += std::isprint(static_cast<unsigned char>(buf[i])) ? buf[i] : '?';
+    return t.empty() ? std::string("another process (that has not yet written its id)") : "process " + t;
+  }
+  void release() noexcept {
+    if (fd_ < 0) return;
+    ::unlink(path_.c_str());  // while still holding it: a taker of the old file sees it replaced
+    ::close(fd_);
+    fd_ = -1;
+  }
+  int fd_ = -1;
+  std::string path_;
+};
+
+// Whether SQLite reads the file through a WAL: its header's read version (byte 19) is 2. Without
+// SQLite; false for a file too short to be a database (SQLite names that problem when it reads it).
+inline bool header_says_wal(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char h[20] = {};
+  return f.read(h, sizeof h) && h[19] == 2;
+}
+
 }  // namespace sasmc::store_detail
 
 namespace sasmc {
@@ -185,6 +318,8 @@ using namespace store_detail;
 
 struct ResultStore::Impl {
   std::string path;
+  WriterLock lock;  // held by a writer (create, open_for_writing); released after the database closes
+  bool writable = false;
   Db db;  // declared before the statements: they are finalised first
   std::vector<std::string> controllers, parameters;
   long n_samples = 0;
@@ -199,7 +334,24 @@ struct ResultStore::Impl {
   }
   [[noreturn]] void fail_sqlite(const std::string& what) const {
     fail(what + " failed: SQLite error " + in_quotes(db.p ? sqlite3_errmsg(db.p) : "out of memory"),
-         "a readable and writable sasmc results store");
+         writable ? "a readable and writable sasmc results store" : "a readable sasmc results store");
+  }
+  void require_writable() const {
+    if (!writable)
+      fail("opened read-only (ResultStore::open)", "a store from ResultStore::create() or open_for_writing() to write to");
+  }
+
+  ~Impl() {
+    if (!writable || !db.p) return;
+    // Rollback journal mode for the closed store, so that reading it needs no -wal or -shm (store.hpp).
+    // Not while a reader has it open: the switch needs the only connection, and waits for none.
+    has_sample = Stmt();
+    ins_sample = Stmt();
+    ins_param = Stmt();
+    ins_result = Stmt();
+    ins_metric = Stmt();
+    sqlite3_busy_timeout(db.p, 0);
+    sqlite3_exec(db.p, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
   }
 
   void exec(const char* sql, const std::string& what) {
@@ -241,11 +393,33 @@ struct ResultStore::Impl {
     if (rc != SQLITE_OK) fail_sqlite(what);
   }
 
-  // Per connection: WAL (persistent in the file), NORMAL sync, foreign keys, a busy timeout so a
-  // reader (summary while a sweep runs) and the writer wait for each other instead of failing.
-  void configure() {
+  // Opens `uri` and applies the settings for database files from elsewhere
+  // (https://www.sqlite.org/security.html), then reads the meta table into `meta`: SQLITE_OK, or
+  // the extended result code of the first step that failed (the caller decides what it means).
+  int connect(const std::string& uri, int flags, std::map<std::string, std::string>& meta) {
+    sqlite3_close_v2(std::exchange(db.p, nullptr));
+    int rc = sqlite3_open_v2(uri.c_str(), &db.p, flags | SQLITE_OPEN_URI, nullptr);
+    if (rc != SQLITE_OK) return db.p ? sqlite3_extended_errcode(db.p) : rc;
     sqlite3_extended_result_codes(db.p, 1);
     sqlite3_busy_timeout(db.p, 10000);
+    for (const auto& [op, value] : {std::pair{SQLITE_DBCONFIG_DEFENSIVE, 1}, std::pair{SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0},
+                                   std::pair{SQLITE_DBCONFIG_ENABLE_TRIGGER, 0}, std::pair{SQLITE_DBCONFIG_ENABLE_VIEW, 0}})
+      if ((rc = sqlite3_db_config(db.p, op, value, nullptr)) != SQLITE_OK) return rc;
+    for (const char* sql : {"PRAGMA trusted_schema = OFF", "PRAGMA cell_size_check = ON", "PRAGMA mmap_size = 0"})
+      if ((rc = sqlite3_exec(db.p, sql, nullptr, nullptr, nullptr)) != SQLITE_OK) return sqlite3_extended_errcode(db.p);
+    // The first read of the file: where the WAL-index is opened, and where a foreign file fails.
+    sqlite3_stmt* s = nullptr;
+    rc = sqlite3_prepare_v2(db.p, "SELECT key, value FROM meta", -1, &s, nullptr);
+    const Stmt guard(s);
+    if (rc != SQLITE_OK) return sqlite3_extended_errcode(db.p);
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) meta[column_text(s, 0)] = column_text(s, 1);
+    return rc == SQLITE_DONE ? SQLITE_OK : sqlite3_extended_errcode(db.p);
+  }
+
+  // A writer's connection: WAL (persistent in the file until the writer closes), NORMAL sync,
+  // foreign keys, and a busy timeout so that a reader (summary while a sweep runs) and the writer
+  // wait for each other instead of failing.
+  void configure_writer() {
     {
       const Stmt s = prepare("PRAGMA journal_mode = WAL", "setting the WAL journal mode");
       if (!step(s.get(), "setting the WAL journal mode") || column_text(s.get(), 0) != "wal")
@@ -260,17 +434,35 @@ struct ResultStore::Impl {
     {
       const Stmt s = prepare("SELECT n_samples FROM run WHERE id = 1", what);
       if (!step(s.get(), what)) fail("no run row", "a sasmc results store with its run recorded");
-      n_samples = static_cast<long>(sqlite3_column_int64(s.get(), 0));
+      const sqlite3_int64 n = sqlite3_column_int64(s.get(), 0);
+      if (sqlite3_column_type(s.get(), 0) != SQLITE_INTEGER || n < 0 || n > std::numeric_limits<long>::max())
+        fail("run.n_samples = " + column_text(s.get(), 0), "an integer >= 0");
+      n_samples = static_cast<long>(n);
     }
-    auto names = [&](const char* sql) {
+    // Names in position order; the positions 0, 1, ... (samples' parameter values refer to them).
+    auto names = [&](const char* table, bool need_one) {
       std::vector<std::string> v;
-      const Stmt s = prepare(sql, what);
-      while (step(s.get(), what)) v.push_back(column_text(s.get(), 0));
+      const Stmt s = prepare((std::string("SELECT pos, name FROM ") + table + " ORDER BY pos").c_str(), what);
+      while (step(s.get(), what)) {
+        const std::string name = column_text(s.get(), 1);
+        if (sqlite3_column_type(s.get(), 0) != SQLITE_INTEGER ||
+            sqlite3_column_int64(s.get(), 0) != static_cast<sqlite3_int64>(v.size()))
+          fail(std::string(table) + ".pos = " + column_text(s.get(), 0) + " of " + in_quotes(name),
+               "positions 0, 1, 2, ... in order");
+        if (name.empty() || std::find(v.begin(), v.end(), name) != v.end())
+          fail(std::string(table) + ".name = " + in_quotes(name), "names that are non-empty and unique");
+        v.push_back(name);
+      }
+      if (need_one && v.empty()) fail(std::string("no ") + table, "a sasmc results store with at least one controller");
       return v;
     };
-    controllers = names("SELECT name FROM controllers ORDER BY pos");
-    parameters = names("SELECT name FROM parameters ORDER BY pos");
-    const auto shard = names("SELECT value FROM meta WHERE key = 'shard'");
+    controllers = names("controllers", true);
+    parameters = names("parameters", false);
+    std::vector<std::string> shard;
+    {
+      const Stmt s = prepare("SELECT value FROM meta WHERE key = 'shard'", what);
+      while (step(s.get(), what)) shard.push_back(column_text(s.get(), 0));
+    }
     shard_index = 0;
     shard_count = 1;
     if (!shard.empty()) {
@@ -325,11 +517,29 @@ struct ResultStore::Impl {
         "ORDER BY s.idx, p.param",
         what);
     std::vector<SampleRow> rows;
+    auto check_whole = [&] {
+      if (!rows.empty() && rows.back().params.size() != parameters.size())
+        fail("sample " + std::to_string(rows.back().index) + " with " + std::to_string(rows.back().params.size()) +
+                 " parameter values",
+             std::to_string(parameters.size()) + ", one per parameter (a consistent sasmc results store)");
+    };
     while (step(s.get(), what)) {
-      const long idx = static_cast<long>(sqlite3_column_int64(s.get(), 0));
-      if (rows.empty() || rows.back().index != idx) rows.push_back(SampleRow{idx, {}});
-      if (sqlite3_column_type(s.get(), 1) != SQLITE_NULL) rows.back().params.push_back(column_double(s.get(), 2));
+      const sqlite3_int64 idx = sqlite3_column_int64(s.get(), 0);
+      if (idx < 0 || idx >= n_samples)
+        fail("sample " + column_text(s.get(), 0), "samples in [0, " + std::to_string(n_samples) + ") (run.n_samples)");
+      if (rows.empty() || rows.back().index != idx) {
+        check_whole();
+        rows.push_back(SampleRow{static_cast<long>(idx), {}});
+      }
+      if (sqlite3_column_type(s.get(), 1) == SQLITE_NULL) continue;
+      auto& params = rows.back().params;
+      if (sqlite3_column_int64(s.get(), 1) != static_cast<sqlite3_int64>(params.size()) || params.size() >= parameters.size())
+        fail("sample " + std::to_string(idx) + " value of parameter " + column_text(s.get(), 1),
+             "one value for each of the " + std::to_string(parameters.size()) + " parameters (positions 0 to " +
+                 std::to_string(static_cast<long>(parameters.size()) - 1) + ")");
+      params.push_back(column_double(s.get(), 2));
     }
+    check_whole();
     return rows;
   }
 
@@ -343,9 +553,14 @@ struct ResultStore::Impl {
           what);
       while (step(s.get(), what)) {
         ResultRow r;
-        r.sample = static_cast<long>(sqlite3_column_int64(s.get(), 0));
+        const sqlite3_int64 sample = sqlite3_column_int64(s.get(), 0);
+        if (sample < 0 || sample >= n_samples)
+          fail("result of sample " + column_text(s.get(), 0), "samples in [0, " + std::to_string(n_samples) + ") (run.n_samples)");
+        r.sample = static_cast<long>(sample);
         r.controller = column_text(s.get(), 1);
         r.status = column_text(s.get(), 2);
+        if (!one_of(r.status, {"ok", "diverged", "failed", "failed_limit"}))
+          fail("result status " + in_quotes(r.status), "ok, diverged, failed or failed_limit");
         r.t_end = column_double(s.get(), 3);
         r.reason = column_text(s.get(), 4);
         rows.push_back(std::move(r));
@@ -387,7 +602,7 @@ struct ResultStore::Impl {
     if (seed.empty() || *end != '\0' || errno == ERANGE)
       fail("run seed " + in_quotes(seed), "a 64-bit unsigned integer");
     info.sasmc_version = column_text(s.get(), 3);
-    info.n_samples = static_cast<long>(sqlite3_column_int64(s.get(), 4));
+    info.n_samples = n_samples;  // checked when the store was opened
     info.started_at = column_text(s.get(), 5);
     info.finished_at = column_text(s.get(), 6);
     info.status = column_text(s.get(), 7);

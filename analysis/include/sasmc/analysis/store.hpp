@@ -1,4 +1,4 @@
-// The results store of a sweep: one SQLite file (libsqlite3), WAL mode, batched transactions.
+// The results store of a sweep: one SQLite file (libsqlite3), batched transactions.
 // Tables (see the schema in store.cpp):
 //   run      the one run: sweep file text and hash, seed, sasmc version, start/end, status,
 //            total samples, controllers and parameter names
@@ -8,6 +8,33 @@
 // A batch (samples with all their results and metrics) is committed in one transaction, so after
 // a crash or kill -9 at any moment the file holds whole samples only; completed_samples() tells a
 // resumed run what to skip.
+//
+// Writers and readers. A store is written by one process at a time: create() and
+// open_for_writing() take the writer lock, an OFD lock (fcntl F_OFD_SETLK) on the side file
+// PATH.lock that holds the writer's "pid P on host H since T", kept for the life of the ResultStore
+// and released by the kernel when the process ends, also by kill -9. A second writer (another
+// process, or another ResultStore in this one) is refused at once with an InputError naming the
+// holder. While a writer has it open the store is in WAL mode (journal PATH-wal, WAL-index
+// PATH-shm), so readers and the writer do not block each other; the writer leaves it in rollback
+// (DELETE) journal mode when it closes, so that reading a finished store needs no file beside it.
+//
+// Reading. open() is read-only: SQLITE_OPEN_READONLY, no journal-mode switch, no write ever, and
+// SQLite's settings for files from elsewhere (https://www.sqlite.org/security.html: defensive
+// mode, trusted_schema off, cell_size_check on, mmap_size 0, no views or triggers). The file's
+// header says which way it is read, in this order:
+//   1. rollback journal mode (what a writer leaves): URI mode=ro; nothing is created beside it.
+//   2. WAL mode with a writer holding PATH.lock, or with PATH-wal or PATH-shm present (a sweep
+//      writing it, or one that was killed): mode=ro through the WAL, as SQLite reads it, seeing
+//      every committed transaction; in a writable folder the reader may create the -shm (SQLite
+//      needs it).
+//   3. If (2) cannot open the WAL-index (SQLITE_CANTOPEN, SQLITE_READONLY_CANTINIT/CANTLOCK: a
+//      folder without write permission and no usable -shm, e.g. read-only media): immutable=1,
+//      reading the file alone; refused (InputError) when a non-empty PATH-wal holds transactions
+//      that the file lacks, since they could not be read.
+//   4. WAL mode, no writer, no -wal or -shm (a finished store of an older sasmc): immutable=1, so
+//      that no -wal/-shm is left beside it. A writer starting during such a read is not seen
+//      (its transactions stay in its WAL until it closes).
+// Counts read from a store (n_samples, ...) are checked before anything is sized by them.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +44,10 @@
 #include <vector>
 
 namespace sasmc {
+
+namespace store_detail {
+class WriterLock;
+}
 
 struct RunInfo {
   std::string sweep_text;        // the sweep file, verbatim
@@ -59,11 +90,19 @@ struct ResultRow {
 
 class ResultStore {
  public:
-  // A new store; throws InputError naming the path if it exists or cannot be created.
+  // A new store, open for writing (it holds the writer lock); throws InputError naming the path if
+  // it exists, cannot be created or another writer holds its lock.
   static ResultStore create(const std::string& path, const RunInfo& info);
-  // An existing store (resume, summary, compare, export); throws InputError naming the path if it
-  // is missing or not a sasmc store.
+  // An existing store, read-only (summary, report, compare, export, merge's inputs, sasmc sample,
+  // Python's Store): never changed (see above); the writing members throw InputError. Throws
+  // InputError naming the path if it is missing or not a sasmc store.
   static ResultStore open(const std::string& path);
+  // An existing store to add to (sweep --resume, estimate --resume): takes the writer lock (an
+  // InputError naming the holder when another writer has it) and puts the store in WAL mode.
+  static ResultStore open_for_writing(const std::string& path);
+  // Who holds the writer lock of the store at `path` ("pid P on host H since T"), or "" when no
+  // writer has it. Takes no lock.
+  static std::string writer(const std::string& path);
 
   ResultStore(ResultStore&&) noexcept;
   ResultStore& operator=(ResultStore&&) noexcept;
@@ -110,6 +149,8 @@ class ResultStore {
  private:
   struct Impl;
   explicit ResultStore(std::unique_ptr<Impl> impl);
+  // Read-only without the lock, for writing with it.
+  static ResultStore open_store(const std::string& path, store_detail::WriterLock lock);
   std::unique_ptr<Impl> impl_;
 };
 
