@@ -3,6 +3,8 @@
 // samples with their shard files.
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -144,14 +146,16 @@ TEST(Shard, StoreAndResumeKeepToTheirShard) {
   const fs::path d = temp_dir("keep");
   const std::string db = (d / "s1of4.db").string();
   run(s, db, 1, 4);
-  auto st = ResultStore::open(db);
-  // A sample of another shard is refused by the store.
-  try {
-    st.write_batch({SampleRow{2, std::vector<double>(s.parameters.size(), 0.0)}}, {});
-    ADD_FAILURE() << "sample 2 accepted by shard 1/4";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sample = 2: expected a sample of shard 1/4"), std::string::npos) << e.what();
-  }
+  {
+    auto st = ResultStore::open_for_writing(db);
+    // A sample of another shard is refused by the store.
+    try {
+      st.write_batch({SampleRow{2, std::vector<double>(s.parameters.size(), 0.0)}}, {});
+      ADD_FAILURE() << "sample 2 accepted by shard 1/4";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("sample = 2: expected a sample of shard 1/4"), std::string::npos) << e.what();
+    }
+  }  // closed: the resumes below take the writer lock
   // A resume with another --shard is refused.
   SweepOptions o;
   o.db_path = db;
@@ -265,5 +269,26 @@ TEST(Shard, MergeNamesMissingAndDoubledSamples) {
   const std::string whole = (d / "whole.db").string();
   run(s, whole, 0, 1, 2);
   expect_same_rows(whole, out);
+  fs::remove_all(d);
+}
+
+// A store's sample count sizes merge's bookkeeping: a shard store claiming 1e12 samples (tampered,
+// or from elsewhere) is refused, naming it, before anything is allocated for them.
+TEST(Shard, MergeRefusesAStoreWhoseSampleCountIsTooLarge) {
+  const fs::path d = temp_dir("huge_count");
+  const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  const std::string a = (d / "a0.db").string(), b = (d / "b1.db").string();
+  run(s, a, 0, 2);
+  run(s, b, 1, 2);
+  for (const auto& p : {a, b}) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db, "UPDATE run SET n_samples = 1000000000000", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const std::string e = merge_error((d / "out.db").string(), {a, b});
+  EXPECT_NE(e.find("shard store \"" + a + "\" = 1000000000000 samples (run.n_samples): expected at most 1e8"),
+            std::string::npos)
+      << e;
   fs::remove_all(d);
 }

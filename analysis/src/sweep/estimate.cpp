@@ -465,7 +465,7 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
   if (!o.resume && std::filesystem::exists(o.db_path))
     throw InputError("--db " + o.db_path, "a file that already exists",
                      "a path where no file exists yet; to continue the estimate in it: --resume");
-  ResultStore store = o.resume ? ResultStore::open(o.db_path) : ResultStore::create(o.db_path, info);
+  ResultStore store = o.resume ? ResultStore::open_for_writing(o.db_path) : ResultStore::create(o.db_path, info);
   if (o.resume) {
     const RunInfo old = store.run_info();
     if (old.sweep_hash != info.sweep_hash || store.meta("estimate_options") != opts)

@@ -350,7 +350,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
     throw InputError("--db " + o.db_path, "a file that already exists",
                      "a path where no file exists yet; to continue the sweep in it: sasmc sweep " + s.path + " --db " +
                          o.db_path + " --resume");
-  ResultStore store = o.resume ? ResultStore::open(o.db_path) : ResultStore::create(o.db_path, info);
+  ResultStore store = o.resume ? ResultStore::open_for_writing(o.db_path) : ResultStore::create(o.db_path, info);
   if (o.resume) {
     const RunInfo old = store.run_info();
     if (old.sweep_text == info.sweep_text && old.base_text != info.base_text)
@@ -453,6 +453,23 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
       abort.store(true);
     }
   });
+  // Stops and joins the writer on every way out of here: an exception from the workers (one outside
+  // a sample's own try) must not reach the destructor of a joinable std::thread (std::terminate).
+  struct JoinWriter {
+    std::thread& t;
+    std::atomic<bool>& abort;
+    std::mutex& m;
+    std::condition_variable& cv;
+    ~JoinWriter() {
+      if (!t.joinable()) return;
+      {
+        std::lock_guard<std::mutex> lk(m);
+        abort.store(true);
+      }
+      cv.notify_one();
+      t.join();
+    }
+  } join_writer{writer, abort, m, cv};
   // Publication of everything above to the workers through an atomic of our own: oneTBB's hand-off
   // already orders it, but Debian's libtbb is not built with ThreadSanitizer, which would not see
   // that ordering (the CI runs these tests under TSan).
