@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {
@@ -91,6 +92,9 @@ MergeReport merge_stores(const std::string& out, const std::vector<std::string>&
 
   // Every sample exactly once.
   const long n = ref.n_samples;
+  if (n > kMaxSweepSamples)  // before anything is sized by it
+    throw InputError("merge: shard store " + q(in[0].path), std::to_string(n) + " samples (run.n_samples)",
+                     "at most 1e8 samples, the limit of a sweep file");
   std::vector<int> owner(static_cast<std::size_t>(n), -1);
   std::map<std::pair<int, int>, std::vector<long>> doubled;
   for (std::size_t k = 0; k < in.size(); ++k)
