@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "source_dir.hpp"
 #include "sasmc/analysis/reproduce.hpp"
@@ -250,6 +252,36 @@ TEST(SweepEngine, OneWorkerAndTheWriterThread) {
       EXPECT_TRUE(same_bits(rows[0][i].metrics[m].second, rows[1][i].metrics[m].second) ||
                   (std::isnan(rows[0][i].metrics[m].second) && std::isnan(rows[1][i].metrics[m].second)));
   }
+  fs::remove_all(d);
+}
+
+// An exception a worker throws outside a sample's own try (here from the design: a normal
+// distribution with sd < 0, which the parser never lets through, makes Boost throw) comes out of
+// run_sweep as that exception, with the writer thread stopped and joined; it never reaches
+// std::terminate through the joinable writer. Run in a child process, which terminate would abort.
+TEST(SweepEngine, ExceptionOutsideASamplesTryIsAnErrorNotTerminate) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
+  s.parameters[0].distribution = Distribution::normal;
+  s.parameters[0].mean = 1.0;
+  s.parameters[0].sd = -1.0;
+  const fs::path d = temp_dir("throwing_worker");
+  SweepOptions o;
+  o.db_path = (d / "s.db").string();
+  o.threads = 2;
+  o.batch = 2;
+  o.quiet = true;
+  EXPECT_EXIT(
+      {
+        std::ostringstream progress;
+        try {
+          run_sweep(s, o, progress);
+        } catch (const std::domain_error&) {
+          std::_Exit(7);
+        }
+        std::_Exit(1);
+      },
+      ::testing::ExitedWithCode(7), "");
   fs::remove_all(d);
 }
 

@@ -79,7 +79,16 @@ std::optional<double> opt_number(const Located& L, const toml::table& t, const s
   return std::nullopt;
 }
 
+// Sweep files and their base scenarios are text of a few kB.
+constexpr std::uintmax_t kMaxScenarioBytes = 16u << 20;
+
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(path, "(not a regular file)", "a sweep file");
+  if (std::filesystem::exists(st) && std::filesystem::file_size(path, ec) > kMaxScenarioBytes)
+    throw InputError(path, std::to_string(std::filesystem::file_size(path, ec)) + " bytes", "a sweep file of at most 16 MiB");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "(file)", "a readable sweep file (cannot open)");
   std::ostringstream os;
@@ -257,6 +266,15 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
       s.base_text = stored.text;
       s.base = parse_scenario(s.base_text, s.base_path);
     } else {
+      // A regular file of a scenario's size: not a device, FIFO or folder a sweep file from elsewhere
+      // may name (base = "/dev/zero" would be read until memory runs out, a FIFO would block).
+      std::error_code ec;
+      const auto st = std::filesystem::status(s.base_path, ec);
+      if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+        throw InputError(s.base_path, "(not a regular file)", "a scenario file");
+      if (std::filesystem::exists(st) && std::filesystem::file_size(s.base_path, ec) > kMaxScenarioBytes)
+        throw InputError(s.base_path, std::to_string(std::filesystem::file_size(s.base_path, ec)) + " bytes",
+                         "a scenario file of at most 16 MiB");
       s.base = load_scenario(s.base_path);
       std::ifstream bf(s.base_path, std::ios::binary);
       s.base_text.assign(std::istreambuf_iterator<char>(bf), std::istreambuf_iterator<char>());
@@ -411,14 +429,25 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
   const auto* n = t.get("samples");
   if (s.design == Design::grid) {
     long size = 1;
-    for (const auto& p : s.parameters)
-      if (p.distribution == Distribution::grid) size *= static_cast<long>(p.values.size());
+    for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+      const auto& p = s.parameters[j];
+      if (p.distribution != Distribution::grid) continue;
+      const long m = static_cast<long>(p.values.size());
+      long next = 0;
+      const bool overflow = __builtin_mul_overflow(size, m, &next);
+      if (overflow || next > kMaxSweepSamples)
+        throw L.error(p.line, "parameter[" + std::to_string(j) + "].values", std::to_string(m) + " values",
+                      "a grid of at most 1e8 points (the limit of sweep.samples), the product of the grid "
+                      "parameters' value counts: here " +
+                          (overflow ? std::string("more than 2^63") : std::to_string(next)) + " points so far");
+      size = next;
+    }
     if (n) throw L.error(line_of(*n), "sweep.samples", show(*n), "no samples with design = \"grid\" (it has " + std::to_string(size) + " points)");
     s.samples = size;
   } else {
     if (!n) throw L.error(tl, "sweep.samples", "(missing)", "an integer >= 1");
     auto i = n->as_integer();
-    if (!i || i->get() < 1 || i->get() > 100000000) throw L.error(line_of(*n), "sweep.samples", show(*n), "an integer in [1, 1e8]");
+    if (!i || i->get() < 1 || i->get() > kMaxSweepSamples) throw L.error(line_of(*n), "sweep.samples", show(*n), "an integer in [1, 1e8]");
     s.samples = static_cast<long>(i->get());
   }
   // Failure definitions (sasmc estimate).

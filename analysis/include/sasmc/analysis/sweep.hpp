@@ -24,6 +24,9 @@
 
 namespace sasmc {
 
+// The most samples a sweep has: sweep.samples, and the number of points of a grid design.
+constexpr long kMaxSweepSamples = 100000000;
+
 enum class Distribution { fixed, uniform, normal, truncated_normal, log_uniform, choice, grid, integer_uniform };
 enum class Design { random, lhs, sobol, grid };
 
