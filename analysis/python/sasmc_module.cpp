@@ -11,8 +11,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -298,13 +300,28 @@ py::dict sweep(const py::object& spec, const py::object& db, int threads, const 
                bool resume) {
   const Sweep s = sweep_of(spec);
   if (threads < 0) throw InputError("--threads", std::to_string(threads), "an integer >= 0 (0: all cores)");
-  std::filesystem::path tmp;
+  // The temporary folder of a sweep without `db` (in $TMPDIR, else /tmp), removed on every way out:
+  // the return, an error, KeyboardInterrupt, a progress callback that raises.
+  struct TempDir {
+    std::filesystem::path path;
+    TempDir() = default;
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    ~TempDir() {
+      std::error_code ec;
+      if (!path.empty()) std::filesystem::remove_all(path, ec);
+    }
+  } tmp;
   SweepOptions o;
   if (db.is_none()) {
-    char tmpl[] = "/tmp/sasmc_sweep_XXXXXX";
-    if (!mkdtemp(tmpl)) throw std::runtime_error("sweep: cannot create a temporary directory for the store");
-    tmp = tmpl;
-    o.db_path = (tmp / "sweep.db").string();
+    std::error_code ec;
+    const auto base = std::filesystem::temp_directory_path(ec);
+    std::string tmpl = ((ec ? std::filesystem::path("/tmp") : base) / "sasmc_sweep_XXXXXX").string();
+    if (!mkdtemp(tmpl.data()))
+      throw std::runtime_error("sweep: cannot create a temporary directory for the store in " + tmpl + ": " +
+                               std::strerror(errno));
+    tmp.path = tmpl;
+    o.db_path = (tmp.path / "sweep.db").string();
   } else {
     o.db_path = py::str(db);
   }
@@ -360,10 +377,7 @@ py::dict sweep(const py::object& spec, const py::object& db, int threads, const 
     }
   }
   join();
-  if (err) {
-    if (!tmp.empty()) std::filesystem::remove_all(tmp);
-    std::rethrow_exception(err);
-  }
+  if (err) std::rethrow_exception(err);
   if (!progress.is_none()) progress(committed.load(), total);
   py::dict out;
   {
@@ -381,7 +395,6 @@ py::dict sweep(const py::object& spec, const py::object& db, int threads, const 
   r["math_path"] = rep.math_path;
   out["report"] = r;
   out["db"] = db.is_none() ? py::object(py::none()) : py::object(py::str(o.db_path));
-  if (!tmp.empty()) std::filesystem::remove_all(tmp);
   return out;
 }
 

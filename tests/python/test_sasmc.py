@@ -215,6 +215,33 @@ def test_keyboard_interrupt_stops_the_sweep_and_resume_completes_it(tmp_path):
         assert (a == b) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
 
 
+def sweep_folders(*dirs):
+    return {os.path.join(d, n) for d in dirs for n in os.listdir(d) if n.startswith("sasmc_sweep_")}
+
+
+@pytest.mark.parametrize("how", ["callback", "keyboard_interrupt"])
+def test_sweep_without_a_store_removes_its_temporary_folder_on_an_exception(tmp_path, monkeypatch, how):
+    # The temporary store goes to $TMPDIR; /tmp is watched too (where older versions put it), for a
+    # folder left behind by this call.
+    tmp = tmp_path / "tmpdir"
+    tmp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(tmp))
+    before = sweep_folders("/tmp", tmp)
+    sweep = os.path.join(SRC, "tests", "sweeps", "python_interrupt.toml")
+    seen = []
+
+    def progress(done, total):
+        seen.append(sweep_folders("/tmp", tmp) - before)
+        if how == "callback":
+            raise RuntimeError("callback failed")
+        os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(RuntimeError if how == "callback" else KeyboardInterrupt):
+        sasmc.sweep(sweep, threads=1, progress=progress)
+    assert seen and seen[0], "the sweep's temporary folder was not seen while it ran"
+    assert not (sweep_folders("/tmp", tmp) - before) & seen[0], "the temporary folder was left behind"
+
+
 def cli_error(*args):
     p = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
     assert p.returncode == 2, p
