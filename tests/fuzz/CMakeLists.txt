@@ -27,3 +27,17 @@ foreach(t mcap cdr)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# fuzz_sweep: sweep files through parse_sweep and the sample mapping (tests/fuzz/fuzz_sweep.cpp),
+# seeds in tests/fuzz/sweep_corpus/, dictionary tests/fuzz/sweep.dict. fuzz_store: results stores
+# (SQLite files) through the summary's read-only reader (tests/fuzz/fuzz_store.cpp), seeds in
+# tests/fuzz/store_corpus/.
+add_executable(fuzz_sweep fuzz_sweep.cpp)
+target_link_libraries(fuzz_sweep PRIVATE sasmc::analysis sasmc::warnings)
+target_compile_definitions(fuzz_sweep PRIVATE SASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(fuzz_store fuzz_store.cpp)
+target_link_libraries(fuzz_store PRIVATE sasmc::analysis sasmc::warnings)
+foreach(t sweep store)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
