@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "short_number.hpp"
+#include "sasmc/core/names.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -258,6 +259,9 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     return n->as_string()->get();
   };
   s.name = str("name", true);
+  if (const auto at = control_char_at(s.name); at != std::string_view::npos)
+    throw L.error(line_of(*t.get("name")), "sweep.name", "\"" + show_escaped(s.name) + "\"",
+                  "a name without control characters (character " + std::to_string(at + 1) + " is one)");
   const std::string base = str("base", true);
   s.base_path = (std::filesystem::path(path).parent_path() / base).lexically_normal().string();
   try {
