@@ -1,10 +1,12 @@
 // CDR decoding (cdr.hpp): a bounds-checked little-endian cursor over one message.
 #include "sasmc/hw_replay/cdr.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cstring>
 #include <functional>
+#include <map>
 
 namespace sasmc::cdr {
 namespace {
@@ -44,14 +46,21 @@ class Cursor {
     pos_ += n;
   }
 
-  [[gnu::always_inline]] std::uint32_t count(std::size_t element_size, const char* what) {
+  [[gnu::always_inline]] std::uint32_t count(std::uint64_t element_size, const char* what) {
     const std::uint32_t n = read<std::uint32_t>(what);
     // Each element takes at least element_size bytes: a count beyond what is left is a corrupt message
     // (checked before anything is allocated for it).
-    if (static_cast<std::uint64_t>(n) * element_size > b_.size() - pos_)
+    if (too_many(n, element_size))
       fail(pos_ - 4, std::string(what) + ": sequence of " + std::to_string(n) + " elements in the " +
-                         std::to_string(b_.size() - pos_) + " bytes left");
+                         std::to_string(left()) + " bytes left");
     return n;
+  }
+
+  // A fixed array of n elements of at least element_size bytes each: does it fit in what is left?
+  void fits(std::uint32_t n, std::uint64_t element_size, const char* what) const {
+    if (too_many(n, element_size))
+      fail(pos_, std::string(what) + ": fixed array of " + std::to_string(n) + " elements of at least " +
+                     std::to_string(element_size) + " bytes each in the " + std::to_string(left()) + " bytes left");
   }
 
   [[gnu::always_inline]] void doubles(std::vector<double>& out, const char* what) { doubles(out, count(sizeof(double), what), what); }
@@ -101,6 +110,10 @@ class Cursor {
   }
 
  private:
+  bool too_many(std::uint32_t n, std::uint64_t element_size) const noexcept {
+    std::uint64_t total = 0;
+    return __builtin_mul_overflow(static_cast<std::uint64_t>(n), element_size, &total) || total > left();
+  }
   [[gnu::always_inline]] void align(std::size_t n) {
     const std::size_t off = pos_ - 4;  // alignment counts from the byte after the encapsulation header
     pos_ += (n - off % n) % n;
@@ -129,6 +142,7 @@ void decode(std::string_view bytes, JointState& out) {
   c.doubles(out.position, "position");
   c.doubles(out.velocity, "velocity");
   c.doubles(out.effort, "effort");
+  c.at_end("sensor_msgs/msg/JointState");
 }
 
 void decode_float64_multi_array(std::string_view bytes, std::vector<double>& data) {
@@ -142,6 +156,7 @@ void decode_float64_multi_array(std::string_view bytes, std::vector<double>& dat
   }
   (void)c.read<std::uint32_t>("layout.data_offset");
   c.doubles(data, "data");
+  c.at_end("std_msgs/msg/Float64MultiArray");
 }
 
 // -- ros2msg definitions ---------------------------------------------------------------------------
@@ -192,16 +207,29 @@ std::uint32_t parse_count(std::string_view s, const std::function<void(const std
     if (c < '0' || c > '9') fail("array size \"" + std::string(s) + "\": expected a positive integer");
     n = n * 10 + static_cast<std::uint32_t>(c - '0');
   }
+  // [0] would make an element type of no bytes, whose arrays could loop without consuming any.
+  if (n == 0) fail("array size \"" + std::string(s) + "\": expected a positive integer (an array of 0 elements is not a ROS 2 type)");
   return n;
+}
+
+// a * b and a + b, saturating: a minimum size only needs to be known up to "more than any message".
+std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  return __builtin_mul_overflow(a, b, &r) ? UINT64_MAX : r;
+}
+std::uint64_t sat_add(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  return __builtin_add_overflow(a, b, &r) ? UINT64_MAX : r;
 }
 
 }  // namespace
 
 MessageType::MessageType(const std::string& root, std::string_view text, const std::string& source) {
-  defs_.push_back({normal_name(root), {}});
+  defs_.push_back({normal_name(root), {}, 1, 0});
   std::size_t cur = 0;
   std::size_t line_no = 0;
-  std::vector<std::size_t> def_line = {1};
+  std::size_t declared = 0;  // fields in the text, against kMaxFields
+  std::map<std::string, std::size_t> index = {{defs_.front().name, 0}};  // type name -> its MsgDef
   auto fail_at = [&](std::size_t line, const std::string& what) {
     throw CdrError(source + ": line " + std::to_string(line) + " of the definition of " + defs_.front().name + ": " + what);
   };
@@ -216,10 +244,10 @@ MessageType::MessageType(const std::string& root, std::string_view text, const s
     if (line.rfind("MSG:", 0) == 0) {
       const std::string name = normal_name(std::string(trim(line.substr(4))));
       if (name.find('/') == std::string::npos) fail("\"MSG: " + name + "\": expected MSG: pkg/Type");
-      for (const auto& d : defs_)
-        if (d.name == name) fail("MSG: " + name + " defined twice");
-      defs_.push_back({name, {}});
-      def_line.push_back(line_no);
+      if (!index.emplace(name, defs_.size()).second) fail("MSG: " + name + " defined twice");
+      if (defs_.size() >= kMaxTypes)
+        fail("MSG: " + name + ": more than " + std::to_string(kMaxTypes) + " message types in one definition (the limit, kMaxTypes)");
+      defs_.push_back({name, {}, line_no, 0});
       cur = defs_.size() - 1;
       continue;
     }
@@ -250,8 +278,13 @@ MessageType::MessageType(const std::string& root, std::string_view text, const s
     const auto sp2 = rest.find_first_of(" \t");
     const std::string_view name = rest.substr(0, sp2);
     if (!is_ident(name)) fail("field name \"" + std::string(name) + "\": expected a name of letters, digits and _");
+    if (name.size() > kMaxName)
+      fail("field name of " + std::to_string(name.size()) + " characters: longer than " + std::to_string(kMaxName) + " (the limit, kMaxName)");
+    if (++declared > kMaxFields)
+      fail("field " + std::string(name) + ": more than " + std::to_string(kMaxFields) + " fields in one definition (the limit, kMaxFields)");
     FieldDef f;
     f.name = std::string(name);
+    f.line = line_no;
     if (const auto lb = type.find('['); lb != std::string_view::npos) {
       if (type.back() != ']') fail("type \"" + std::string(type) + "\": expected TYPE[], TYPE[N] or TYPE[<=N]");
       const auto inner = type.substr(lb + 1, type.size() - lb - 2);
@@ -289,33 +322,74 @@ MessageType::MessageType(const std::string& root, std::string_view text, const s
     defs_[cur].fields.push_back(std::move(f));
   }
   for (const char* b : {"builtin_interfaces/Time", "builtin_interfaces/Duration"}) {
-    bool have = false;
-    for (const auto& d : defs_) have = have || d.name == b;
-    if (!have)
-      defs_.push_back({b, {{"sec", Prim::int32, "int32", Array::none, 0, -1}, {"nanosec", Prim::uint32, "uint32", Array::none, 0, -1}}});
+    if (index.count(b)) continue;
+    MsgDef t{b, {}, 0, 0};
+    for (const auto& [n, p] : {std::pair{"sec", Prim::int32}, std::pair{"nanosec", Prim::uint32}}) {
+      FieldDef f;
+      f.name = n;
+      f.prim = p;
+      f.type = p == Prim::int32 ? "int32" : "uint32";
+      t.fields.push_back(f);
+    }
+    index.emplace(b, defs_.size());
+    defs_.push_back(std::move(t));
   }
   for (std::size_t k = 0; k < defs_.size(); ++k)
     for (auto& f : defs_[k].fields) {
       if (f.prim != Prim::none) continue;
-      for (std::size_t j = 0; j < defs_.size(); ++j)
-        if (defs_[j].name == f.type) f.def = static_cast<int>(j);
-      if (f.def < 0)
-        fail_at(k < def_line.size() ? def_line[k] : 1,
+      const auto it = index.find(f.type);
+      if (it == index.end())
+        fail_at(defs_[k].line ? defs_[k].line : 1,
                 "field " + f.name + " of " + defs_[k].name + ": type " + f.type + " has no definition in the text (no MSG: " + f.type + ")");
+      f.def = static_cast<int>(it->second);
     }
-  // A type may not contain itself (a message of infinite size).
-  std::vector<int> state(defs_.size(), 0);
-  const std::function<void(int)> visit = [&](int d) {
-    state[static_cast<std::size_t>(d)] = 1;
-    for (const auto& f : defs_[static_cast<std::size_t>(d)].fields) {
-      if (f.def < 0) continue;
-      if (state[static_cast<std::size_t>(f.def)] == 1)
-        fail_at(1, "type " + defs_[static_cast<std::size_t>(f.def)].name + " contains itself (through " + defs_[static_cast<std::size_t>(d)].name + "." + f.name + ")");
-      if (state[static_cast<std::size_t>(f.def)] == 0) visit(f.def);
+  // From the root, depth first: a type may not contain itself (a message of infinite size), nests
+  // at most kMaxDepth deep (so the recursion here, in the walker and in the skipper stays within
+  // it), and gets its minimum encoded size and the size of its expanded tree (FieldReader's nodes).
+  // A type is visited once; the recursion depth is the nesting depth, checked before descending.
+  enum : std::uint8_t { unseen, open, done };
+  std::vector<std::uint8_t> state(defs_.size(), unseen);
+  std::vector<std::size_t> height(defs_.size(), 0);    // levels of nesting below and including it
+  std::vector<std::uint64_t> nodes(defs_.size(), 0);  // its fields once plain message fields are expanded
+  const std::function<void(std::size_t, std::size_t)> visit = [&](std::size_t d, std::size_t depth) {
+    state[d] = open;
+    std::uint64_t min = 0, tree = 0;
+    std::size_t h = 1;
+    for (auto& f : defs_[d].fields) {
+      if (f.def >= 0) {
+        const auto e = static_cast<std::size_t>(f.def);
+        if (state[e] == open)
+          fail_at(f.line ? f.line : 1, "type " + defs_[e].name + " contains itself (through " + defs_[d].name + "." + f.name + ")");
+        if (state[e] == unseen) {
+          if (depth + 1 > kMaxDepth)
+            fail_at(f.line ? f.line : 1, "field " + f.name + " of " + defs_[d].name + ": message types nested deeper than " +
+                                             std::to_string(kMaxDepth) + " levels (the limit, kMaxDepth)");
+          visit(e, depth + 1);
+        }
+        if (depth + height[e] > kMaxDepth)
+          fail_at(f.line ? f.line : 1, "field " + f.name + " of " + defs_[d].name + ": message types nested deeper than " +
+                                           std::to_string(kMaxDepth) + " levels (the limit, kMaxDepth)");
+        h = std::max(h, 1 + height[e]);
+        f.element_min = defs_[e].min_size;
+      } else {
+        f.element_min = f.prim == Prim::string ? 5 : prim_size(f.prim);  // a string: its uint32 length and its NUL
+      }
+      const std::uint64_t field_min = f.array == Array::none    ? f.element_min
+                                      : f.array == Array::fixed ? sat_mul(f.size, f.element_min)
+                                                                : 4;  // a sequence: its count, perhaps no element
+      min = sat_add(min, field_min);
+      tree = sat_add(tree, 1);
+      if (f.def >= 0 && f.array == Array::none) tree = sat_add(tree, nodes[static_cast<std::size_t>(f.def)]);
     }
-    state[static_cast<std::size_t>(d)] = 2;
+    defs_[d].min_size = defs_[d].fields.empty() ? 1 : min;  // ROS 2 gives an empty message one uint8 member
+    height[d] = h;
+    nodes[d] = tree;
+    state[d] = done;
   };
-  visit(0);
+  visit(0, 1);
+  if (nodes[0] > kMaxFields)
+    fail_at(1, "type " + defs_.front().name + " expands to " + (nodes[0] == UINT64_MAX ? std::string("more than 2^64") : std::to_string(nodes[0])) +
+                   " fields through its nested message fields: more than " + std::to_string(kMaxFields) + " (the limit, kMaxFields)");
 }
 
 bool MessageType::has(const std::string& path) const {
@@ -349,11 +423,16 @@ void skip_message(const std::vector<MsgDef>& defs, int d, Cursor& c);
 
 // How many elements field f has here: 1 (not an array), its length (fixed: no count in the bytes),
 // or the sequence's count (read, and checked against a bound).
+// Every count is checked against the bytes left (count x the element's minimum size) before the
+// caller allocates or loops for it; a fixed array's count comes from the definition, not the bytes,
+// and is checked the same way.
 std::uint32_t element_count(const FieldDef& f, Cursor& c, const char* what) {
   if (f.array == Array::none) return 1;
-  if (f.array == Array::fixed) return f.size;
-  const std::size_t min = f.prim == Prim::string ? 5 : f.prim == Prim::none ? 1 : prim_size(f.prim);
-  const std::uint32_t n = c.count(min, what);
+  if (f.array == Array::fixed) {
+    c.fits(f.size, f.element_min, what);
+    return f.size;
+  }
+  const std::uint32_t n = c.count(f.element_min, what);
   if (f.array == Array::bounded && n > f.size)
     Cursor::fail(0, std::string(what) + ": " + std::to_string(n) + " elements in a sequence bounded by " + std::to_string(f.size));
   return n;
