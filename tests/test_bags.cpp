@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "sasmc/hw_replay/cdr.hpp"
 #include "sasmc/hw_replay/log_csv.hpp"
 #include "sasmc/hw_replay/mcap.hpp"
+#include "sasmc/scenarios/dfki_params.hpp"
 
 using namespace sasmc;
 namespace fs = std::filesystem;
@@ -435,7 +437,7 @@ TEST(Bags, ReferenceAndSplitBagErrorsAreLocated) {
   fs::copy_file(bags + "/dfki_00_split/dfki_00_split_0.mcap", split / "a_0.mcap");
   spit((split / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - a_0.mcap\n    - a_1.mcap\n");
   const std::string e_split = error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); });
-  EXPECT_NE(e_split.find("metadata.yaml: relative_file_paths[1] = \"a_1.mcap\": expected a file of the bag folder"), std::string::npos) << e_split;
+  EXPECT_NE(e_split.find("metadata.yaml:5: relative_file_paths[1] = \"a_1.mcap\": expected a file of the bag folder"), std::string::npos) << e_split;
   spit((split / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths: []\n");
   EXPECT_NE(error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); }).find("relative_file_paths = []: expected the bag's files"),
             std::string::npos);
@@ -445,4 +447,347 @@ TEST(Bags, ReferenceAndSplitBagErrorsAreLocated) {
   const std::string e_order = error_of([&] { read_all(split.string(), bags + "/dfki_ref.toml"); });
   EXPECT_NE(e_order.find("a_0.mcap: topic /joint_states"), std::string::npos) << e_order;
   EXPECT_NE(e_order.find("timestamps must increase"), std::string::npos) << e_order;
+}
+
+// -- hostile or broken bags ---------------------------------------------------------------------------
+
+namespace {
+
+// A CDR message: the little-endian encapsulation header, then `body`.
+std::string cdr_message(const std::string& body) { return std::string("\0\1\0\0", 4) + body; }
+
+std::string u32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+// The kind of error f throws: "InputError: what", "other: what" or "(no error)".
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return std::string("InputError: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("other: ") + e.what();
+  }
+  return "(no error)";
+}
+
+// dfki_00.mcap without its summary (cut after the DataEnd record: no footer, so the channels are
+// known only as they come) and with every chunk's CRC zeroed (not checked), so that records inside
+// the chunks can be edited in place.
+std::string mcap_without_summary() {
+  std::string b = slurp(bags + "/dfki_00.mcap");
+  std::size_t p = 8;
+  while (p + 9 <= b.size()) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, b.data() + p + 1, 8);
+    if (static_cast<unsigned char>(b[p]) == 0x06) std::memset(b.data() + p + 9 + 24, 0, 4);
+    if (static_cast<unsigned char>(b[p]) == 0x0F) return b.substr(0, p + 9 + n);
+    p += 9 + n;
+  }
+  ADD_FAILURE() << "no DataEnd record";
+  return b;
+}
+
+void replace_first(std::string& b, const std::string& from, const std::string& to, std::size_t after = 0) {
+  const auto at = b.find(from, after);
+  ASSERT_NE(at, std::string::npos) << from;
+  ASSERT_EQ(from.size(), to.size());
+  b.replace(at, from.size(), to);
+}
+
+// A chain of n message types, each holding the next: T0 { T1 next } ... T(n-1) { float64 x }.
+std::string type_chain(std::size_t n) {
+  std::string d = "T1 next\n";
+  for (std::size_t i = 1; i < n; ++i) {
+    d += "===\nMSG: pkg/T" + std::to_string(i) + "\n";
+    d += i + 1 < n ? "T" + std::to_string(i + 1) + " next\n" : "float64 x\n";
+  }
+  return d;
+}
+
+}  // namespace
+
+// string[999999999] was resized before any check: std::bad_alloc ("internal error") from an 8-byte message.
+TEST(Cdr, FixedStringArrayLongerThanMessageIsRefusedBeforeAllocating) {
+  cdr::FieldReader r(cdr::MessageType("pkg/msg/Huge", "string[999999999] joint_names\nfloat64[] positions\n", "Huge.msg"), {"positions"},
+                     {"joint_names"});
+  const std::string e = input_error_of([&] { r.decode(cdr_message(u32(2) + std::string("a\0\0\0", 4))); });
+  EXPECT_NE(e.find("InputError: CDR offset 4: joint_names: fixed array of 999999999 elements of at least 5 bytes each in the 8 bytes left"),
+            std::string::npos)
+      << e;
+  // A fixed array of messages: each takes at least its type's minimum size (here 4 + 8 + 5 = 17).
+  cdr::FieldReader m(cdr::MessageType("pkg/msg/M", "Item[999999999] items\nfloat64[] tail\n===\nMSG: pkg/Item\nuint32 a\nfloat64 b\nstring c\n", "M.msg"),
+                     {"tail"}, {});
+  const std::string em = input_error_of([&] { m.decode(cdr_message(std::string(64, '\0'))); });
+  EXPECT_NE(em.find("items: fixed array of 999999999 elements of at least 17 bytes each in the 64 bytes left"), std::string::npos) << em;
+}
+
+// A .db3 whose [reference] type is such a definition (from the mapping's file): a located InputError.
+TEST(Bags, ReferenceTypeWithHugeFixedArrayIsALocatedInputError) {
+  const fs::path d = temp("huge_ref");
+  spit((d / "Huge.msg").string(), "string[999999999] joint_names\npkg/Huge2 reference\n===\nMSG: pkg/Huge2\nfloat64[] positions\n");
+  spit((d / "huge.toml").string(), "[bag]\njoints = [\"shoulder\", \"elbow\"]\n[reference]\n"
+                                   "topic = \"/joint_trajectory_controller/controller_state\"\ndefinition = \"Huge.msg\"\n");
+  const std::string e = input_error_of([&] { read_all(bags + "/dfki_00_split_db3", (d / "huge.toml").string()); });
+  EXPECT_NE(e.find("InputError: "), std::string::npos) << e;
+  EXPECT_NE(e.find("dfki_00_split_db3_0.db3: topic /joint_trajectory_controller/controller_state, message "), std::string::npos) << e;
+  EXPECT_NE(e.find("joint_names: fixed array of 999999999 elements"), std::string::npos) << e;
+}
+
+// Arrays of [0] made element types of no bytes: Z[999999999] of Z { uint8[0] none }, nested twice, looped
+// ~1e18 times without consuming a byte. [0] is refused, so every type takes at least one byte.
+TEST(Cdr, ZeroLengthArraysAreRefusedSoNoArrayLoopsWithoutConsumingBytes) {
+  const std::string def = "Z[999999999] zs\n===\nMSG: pkg/Z\nY[999999999] ys\n===\nMSG: pkg/Y\nuint8[0] none\n";
+  const std::string e = input_error_of([&] { cdr::MessageType("pkg/msg/T", def, "T.msg"); });
+  EXPECT_NE(e.find("InputError: T.msg: line 7 of the definition of pkg/T: array size \"0\": expected a positive integer"), std::string::npos) << e;
+  const std::string b = input_error_of([&] { cdr::MessageType("pkg/msg/T", "float64[<=0] v\n", "T.msg"); });
+  EXPECT_NE(b.find("array size \"0\""), std::string::npos) << b;
+  // An empty message counts as its one uint8 (ROS 2): an array of them is checked against the bytes.
+  cdr::FieldReader r(cdr::MessageType("pkg/msg/T", "E[999999999] es\nfloat64[] v\n===\nMSG: pkg/E\n", "T.msg"), {"v"}, {});
+  const std::string er = input_error_of([&] { r.decode(cdr_message(std::string(16, '\0'))); });
+  EXPECT_NE(er.find("es: fixed array of 999999999 elements of at least 1 bytes each in the 16 bytes left"), std::string::npos) << er;
+}
+
+// A chain of 100,000 types overflowed the stack (the cycle check recursed once per type); types nested
+// deeper than kMaxDepth, more than kMaxTypes types and a tree of more than kMaxFields nodes are refused.
+TEST(Cdr, DefinitionsBeyondTheDepthTypeAndFieldLimitsAreRefused) {
+  static_assert(cdr::kMaxDepth == 32 && cdr::kMaxTypes == 1000 && cdr::kMaxFields == 100000);
+  EXPECT_NO_THROW(cdr::MessageType("pkg/msg/T0", type_chain(32), "chain.msg"));
+  const std::string deep = input_error_of([&] { cdr::MessageType("pkg/msg/T0", type_chain(33), "chain.msg"); });
+  EXPECT_NE(deep.find("InputError: chain.msg: line 94 of the definition of pkg/T0: field next of pkg/T31: message types nested deeper than 32 levels"),
+            std::string::npos)
+      << deep;
+  const std::string many = input_error_of([&] { cdr::MessageType("pkg/msg/T0", type_chain(100000), "chain.msg"); });
+  EXPECT_NE(many.find("InputError: chain.msg: line 3000 of the definition of pkg/T0: MSG: pkg/T1000: more than 1000 message types"),
+            std::string::npos)
+      << many;
+  // W0 { W1 a; W1 b } ... W16 { W17 a; W17 b }, W17 { float64 x }: 3 x 2^17 - 2 nodes once expanded (the reader's tree).
+  std::string wide;
+  for (int i = 0; i < 17; ++i) {
+    if (i) wide += "===\nMSG: pkg/W" + std::to_string(i) + "\n";
+    wide += "W" + std::to_string(i + 1) + " a\nW" + std::to_string(i + 1) + " b\n";
+  }
+  wide += "===\nMSG: pkg/W17\nfloat64 x\n";
+  const std::string e = input_error_of([&] { cdr::FieldReader r(cdr::MessageType("pkg/msg/W0", wide, "wide.msg"), {}, {}); });
+  EXPECT_NE(e.find("InputError: wide.msg: line 1 of the definition of pkg/W0: type pkg/W0 expands to 393214 fields through its nested "
+                   "message fields: more than 100000"),
+            std::string::npos)
+      << e;
+}
+
+// Trailing bytes after a JointState or a Float64MultiArray were ignored (a message of another type
+// read as one): more than XCDR1's 3 bytes of padding are refused.
+TEST(Cdr, TrailingBytesAfterJointStateAndCommandAreRefused) {
+  cdr::JointState js;
+  const std::string e = input_error_of([&] { cdr::decode(db3_message(2) + std::string(8, '\0'), js); });
+  EXPECT_NE(e.find("bytes after the end of a sensor_msgs/msg/JointState"), std::string::npos) << e;
+  std::vector<double> v;
+  const std::string c = input_error_of([&] { cdr::decode_float64_multi_array(db3_message(1) + std::string(8, '\0'), v); });
+  EXPECT_NE(c.find("bytes after the end of a std_msgs/msg/Float64MultiArray"), std::string::npos) << c;
+}
+
+// A summary whose Schema record is cut (its name's length past the record) threw an McapError that
+// was no InputError ("internal error" at the CLI): now a located InputError.
+TEST(Mcap, MalformedSummaryIsALocatedInputError) {
+  const fs::path d = temp("summary");
+  std::string b = slurp(bags + "/dfki_00.mcap");
+  const std::size_t data_end = first_record(b, 0x0F);
+  ASSERT_NE(data_end, std::string::npos);
+  const std::size_t schema = data_end + 9 + 4;  // the summary's first record: a Schema
+  ASSERT_EQ(static_cast<unsigned char>(b[schema]), 0x03);
+  const std::uint32_t huge = 0xFFFFFF00u;
+  std::memcpy(b.data() + schema + 9 + 2, &huge, 4);  // schema.name's length
+  const std::string p = (d / "summary.mcap").string();
+  spit(p, b);
+  const std::string e = input_error_of([&] { read_all(p, bags + "/dfki.toml"); });
+  EXPECT_NE(e.find("InputError: " + p + ": offset " + std::to_string(schema) + ": field schema.name needs 4294967040 bytes"), std::string::npos) << e;
+}
+
+// A Channel record with an id seen before but another topic kept the old role (its messages still
+// read as the JointStates): a redefined channel, or a summary that disagrees with the data, is refused.
+TEST(Mcap, RedefinedChannelIsRefused) {
+  const fs::path d = temp("redefined");
+  const std::string good = slurp(bags + "/dfki_00.mcap");
+  // The summary's Channel record of /joint_states, renamed and put after the first chunk.
+  const std::size_t summary = first_record(good, 0x0F) + 9 + 4;
+  const std::size_t at = good.find("/joint_states", summary);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t rec = at - 4 - 4 - 9;  // opcode, length, id, schema id, topic length
+  ASSERT_EQ(static_cast<unsigned char>(good[rec]), 0x04);
+  std::uint64_t n = 0;
+  std::memcpy(&n, good.data() + rec + 1, 8);
+  std::string channel = good.substr(rec, 9 + n);
+  replace_first(channel, "/joint_states", "/joint_statez");
+  const std::size_t chunk = first_record(good, 0x06);
+  std::uint64_t chunk_len = 0;
+  std::memcpy(&chunk_len, good.data() + chunk + 1, 8);
+  std::string b = good;
+  b.insert(chunk + 9 + chunk_len, channel);
+  // The footer's summary_start moves with the insert.
+  std::uint64_t summary_start = 0;
+  std::memcpy(&summary_start, b.data() + b.size() - 8 - 4 - 8 - 8, 8);
+  summary_start += channel.size();
+  std::memcpy(b.data() + b.size() - 8 - 4 - 8 - 8, &summary_start, 8);
+  const std::string p = (d / "redefined.mcap").string();
+  spit(p, b);
+  const std::string e = input_error_of([&] { read_all(p, bags + "/dfki.toml"); });
+  EXPECT_NE(e.find("InputError: " + p + ": offset " + std::to_string(chunk + 9 + chunk_len) + ": channel "), std::string::npos) << e;
+  EXPECT_NE(e.find("redefined as topic /joint_statez (sensor_msgs/msg/JointState), it was topic /joint_states"), std::string::npos) << e;
+  // The summary says /effort_controller/commandz for the channel the data section defines as
+  // /effort_controller/commands (read with a mapping of the state alone, which the summary has).
+  std::string s = good;
+  replace_first(s, "/effort_controller/commands", "/effort_controller/commandz", summary);
+  const std::string ps = (d / "summary.mcap").string(), state_only = (d / "state.toml").string();
+  spit(ps, s);
+  spit(state_only, "[bag]\njoints = [\"shoulder\", \"elbow\"]\n");
+  const std::string es = input_error_of([&] { read_all(ps, state_only); });
+  EXPECT_NE(es.find("redefined as topic /effort_controller/commands (std_msgs/msg/Float64MultiArray), it was topic /effort_controller/commandz"),
+            std::string::npos)
+      << es;
+}
+
+// Without a summary the topics' types were never checked: any message on /joint_states was decoded as
+// a JointState. Now each channel's schema is checked when its first message comes.
+TEST(Mcap, WithoutSummaryTheStateTopicsTypeIsChecked) {
+  const fs::path d = temp("nosummary");
+  const std::string plain = mcap_without_summary();
+  const std::string pp = (d / "plain.mcap").string();
+  spit(pp, plain);
+  EXPECT_FALSE(mcap::Reader(pp).has_summary());
+  EXPECT_EQ(read_all(pp, bags + "/dfki.toml"), 1743);
+  std::string b = plain;
+  replace_first(b, "sensor_msgs/msg/JointState", "sensor_msgs/msg/PointCloud");  // the Schema record in the first chunk
+  const std::string p = (d / "other_type.mcap").string();
+  spit(p, b);
+  const std::string e = input_error_of([&] { read_all(p, bags + "/dfki.toml"); });
+  EXPECT_NE(e.find("InputError: " + p + ": topic /joint_states = type sensor_msgs/msg/PointCloud: expected sensor_msgs/msg/JointState"),
+            std::string::npos)
+      << e;
+}
+
+// Topic ids were read with sqlite3_column_int: ids 1 and 2^32 + 1 both became 1 and the two topics merged.
+TEST(Db3, TopicIdsAbove32BitsStayDistinct) {
+  const fs::path d = temp("ids");
+  const std::string p = (d / "ids.db3").string();
+  fs::copy_file(bags + "/dfki_00_v4.db3", p);
+  db3_exec(p, "UPDATE topics SET id = 4294967297 WHERE name = '/effort_controller/commands'");
+  db3_exec(p, "UPDATE messages SET topic_id = 4294967297 WHERE topic_id = 2");
+  EXPECT_EQ(input_error_of([&] { EXPECT_EQ(read_all(p, bags + "/dfki.toml"), 1743); }), "(no error)");
+  ColumnMap m;
+  m.bag = std::make_shared<const BagMapping>(load_bag_mapping(bags + "/dfki.toml"));
+  LogReader a(p, m.bag->columns(), m), b(bags + "/dfki_00_v4.db3", m.bag->columns(), m);
+  double ta = 0, tb = 0;
+  std::vector<double> va, vb;
+  while (b.next(tb, vb)) {
+    ASSERT_TRUE(a.next(ta, va));
+    ASSERT_EQ(ta, tb);
+    ASSERT_EQ(va, vb);
+  }
+}
+
+// A .db3 is opened as SQLite advises for untrusted files (it was opened with mmap_size 1 GiB and
+// the schema trusted).
+TEST(Db3, OpenedWithSqlitesSettingsForUntrustedFiles) {
+  const auto s = db3_open_settings(bags + "/dfki_00_v4.db3");
+  EXPECT_EQ(s.at("defensive"), 1);
+  EXPECT_EQ(s.at("trusted_schema (db_config)"), 0);
+  EXPECT_EQ(s.at("trusted_schema"), 0);
+  EXPECT_EQ(s.at("cell_size_check"), 1);
+  EXPECT_EQ(s.at("mmap_size"), 0);
+  const std::string e = input_error_of([&] { db3_open_settings(bags + "/nowhere.db3"); });
+  EXPECT_NE(e.find("InputError: " + bags + "/nowhere.db3 = (a .db3 file): expected a rosbag2 sqlite3 bag: it cannot be opened"), std::string::npos) << e;
+}
+
+// The file was mapped (mmap_size 1 GiB): truncated while read, the next page was a SIGBUS. Read
+// page by page, it is an error.
+TEST(Db3, FileTruncatedWhileReadIsAnErrorNotASignal) {
+  const fs::path d = temp("truncated");
+  const std::string p = (d / "cut.db3").string();
+  fs::copy_file(bags + "/dfki_00_v4.db3", p);
+  EXPECT_EXIT(
+      {
+        ColumnMap m;
+        m.bag = std::make_shared<const BagMapping>(load_bag_mapping(bags + "/dfki.toml"));
+        LogReader r(p, m.bag->columns(), m);
+        double t = 0;
+        std::vector<double> v;
+        r.next(t, v);
+        fs::resize_file(p, 16384);
+        try {
+          while (r.next(t, v)) {
+          }
+        } catch (const InputError&) {
+          std::exit(7);
+        }
+        std::exit(0);
+      },
+      ::testing::ExitedWithCode(7), "");
+}
+
+// receive time - t0 could overflow (undefined behaviour) with time = "receive": a located error.
+TEST(Bags, ReceiveTimeDifferenceBeyondInt64IsALocatedInputError) {
+  const fs::path d = temp("receive");
+  const std::string p = (d / "far.db3").string();
+  fs::copy_file(bags + "/dfki_00_v4.db3", p);
+  db3_exec(p, "UPDATE messages SET timestamp = -9223372036854775807 WHERE id = 2");  // the first JointState
+  spit((d / "receive.toml").string(), "[bag]\njoints = [\"shoulder\", \"elbow\"]\ntime = \"receive\"\n");
+  const std::string e = input_error_of([&] { read_all(p, (d / "receive.toml").string()); });
+  EXPECT_NE(e.find("InputError: " + p + ": topic /joint_states, message 1 (stamp "), std::string::npos) << e;
+  EXPECT_NE(e.find("receive time = 1663156800003598248 ns: expected a time within 2^63 ns of the first state message's -9223372036854775807 ns"),
+            std::string::npos)
+      << e;
+}
+
+// metadata.yaml named files anywhere: "/abs/path", "../x" and a symbolic link out of the folder were
+// opened. Each is refused, located.
+TEST(Bags, SplitBagFilesOutsideTheFolderAreRefused) {
+  const fs::path d = temp("confined");
+  const fs::path split = d / "bag";
+  fs::create_directories(split);
+  fs::copy_file(bags + "/dfki_00_split/dfki_00_split_0.mcap", d / "outside.mcap");
+  fs::create_symlink(d / "outside.mcap", split / "link.mcap");
+  auto err = [&](const std::string& file) {
+    spit((split / "metadata.yaml").string(),
+         "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - " + file + "\n");
+    return input_error_of([&] { read_all(split.string(), bags + "/dfki.toml"); });
+  };
+  const std::string abs = err((d / "outside.mcap").string());
+  EXPECT_NE(abs.find("InputError: " + (split / "metadata.yaml").string() + ":4: relative_file_paths[0] = \"" + (d / "outside.mcap").string() +
+                     "\": expected a file name relative to the bag folder"),
+            std::string::npos)
+      << abs;
+  EXPECT_NE(err("../outside.mcap").find("relative_file_paths[0] = \"../outside.mcap\": expected a file inside the bag folder (no .. out of it)"),
+            std::string::npos);
+  EXPECT_NE(err("sub/../../outside.mcap").find("expected a file inside the bag folder (no .. out of it)"), std::string::npos);
+  EXPECT_NE(err("link.mcap").find("relative_file_paths[0] = \"link.mcap\": expected a file inside the bag folder (it resolves to "),
+            std::string::npos)
+      << err("link.mcap");
+  fs::copy_file(d / "outside.mcap", split / "inside.mcap");
+  EXPECT_EQ(err("./sub/../inside.mcap"), "(no error)");
+}
+
+// metadata.yaml's values were converted outside the YAML try (a map where a name belongs: a
+// YAML::TypedBadConversion, "internal error"): each is a located InputError.
+TEST(Bags, MetadataYamlOfTheWrongShapeIsALocatedInputError) {
+  const fs::path d = temp("yaml_shape");
+  auto err = [&](const std::string& yaml) {
+    spit((d / "metadata.yaml").string(), yaml);
+    return input_error_of([&] { read_all(d.string(), bags + "/dfki.toml"); });
+  };
+  const std::string meta = (d / "metadata.yaml").string();
+  EXPECT_NE(err("rosbag2_bagfile_information:\n  storage_identifier: {a: 1}\n").find("InputError: " + meta + ":2: storage_identifier = (not a scalar)"),
+            std::string::npos)
+      << err("rosbag2_bagfile_information:\n  storage_identifier: {a: 1}\n");
+  EXPECT_NE(err("rosbag2_bagfile_information: 5\n").find("InputError: " + meta + ":1: rosbag2_bagfile_information = (not a mapping)"),
+            std::string::npos)
+      << err("rosbag2_bagfile_information: 5\n");
+  EXPECT_NE(err("- a\n- b\n").find("InputError: " + meta + " = (not a mapping)"), std::string::npos) << err("- a\n- b\n");
+  EXPECT_NE(err("rosbag2_bagfile_information: [").find("InputError: " + meta + ":"), std::string::npos);
+}
+
+// model_parameters.yml: a key that is a mapping was converted outside the YAML try.
+TEST(Bags, DfkiParameterYamlWithAMappingAsKeyIsALocatedInputError) {
+  const fs::path d = temp("dfki_yaml");
+  spit((d / "p.yml").string(), "? {a: 1}\n: 2\n");
+  const std::string e = input_error_of([&] { load_dfki_parameters((d / "p.yml").string()); });
+  EXPECT_NE(e.find("InputError: " + (d / "p.yml").string() + ":1 = (a key that is not a name)"), std::string::npos) << e;
 }

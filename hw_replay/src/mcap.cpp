@@ -68,19 +68,33 @@ class Fields {
   std::size_t pos_ = 0;
 };
 
-// Schema: id u16, name, encoding (strings), data (u32-prefixed bytes).
-void take_schema(Fields& fs, std::map<std::uint16_t, Schema>& schemas) {
+// Schema: id u16, name, encoding (strings), data (u32-prefixed bytes). The same id again must be the
+// same schema (a writer repeats records in chunks and the summary); a different one is refused, since
+// channels and the messages already read were taken by the first.
+void take_schema(Fields& fs, const Where& where, std::map<std::uint16_t, std::shared_ptr<const Schema>>& schemas) {
   const auto id = fs.get<std::uint16_t>("schema.id");
   Schema s;
   s.name = fs.string("schema.name");
   s.encoding = fs.string("schema.encoding");
   s.data = fs.string("schema.data");
-  schemas[id] = std::move(s);
+  const auto it = schemas.find(id);
+  if (it == schemas.end()) {
+    schemas.emplace(id, std::make_shared<const Schema>(std::move(s)));
+    return;
+  }
+  const Schema& was = *it->second;
+  if (was.name != s.name || was.encoding != s.encoding || was.data != s.data)
+    throw McapError(where.str() + ": schema " + std::to_string(id) + " redefined as \"" + s.name + "\" (" + s.encoding +
+                    "), it was \"" + was.name + "\" (" + was.encoding + ")" + (was.name == s.name ? " with other data" : "") +
+                    ": a schema id names one schema in a file");
 }
 
 // Channel: id u16, schema_id u16, topic, message_encoding, metadata (not read). A channel whose schema
 // is not known yet is not taken (a message on it is an error when it comes).
-void take_channel(Fields& fs, const std::map<std::uint16_t, Schema>& schemas, std::map<std::uint16_t, Channel>& channels) {
+// The same id again must be the same channel (topic, encodings, schema); a different one is refused,
+// since the messages read so far were taken as the first's.
+void take_channel(Fields& fs, const Where& where, const std::map<std::uint16_t, std::shared_ptr<const Schema>>& schemas,
+                  std::map<std::uint16_t, Channel>& channels) {
   Channel c;
   c.id = fs.get<std::uint16_t>("channel.id");
   const auto sid = fs.get<std::uint16_t>("channel.schema_id");
@@ -89,11 +103,15 @@ void take_channel(Fields& fs, const std::map<std::uint16_t, Schema>& schemas, st
   if (sid != 0) {
     const auto it = schemas.find(sid);
     if (it == schemas.end()) return;
-    c.schema_name = it->second.name;
-    c.schema_encoding = it->second.encoding;
-    c.schema_data = it->second.data;
+    c.schema = it->second;  // shared: channels do not copy their schema's text
   }
-  channels[c.id] = std::move(c);
+  const auto [it, added] = channels.try_emplace(c.id, c);
+  const Channel& was = it->second;
+  if (!added && (was.topic != c.topic || was.message_encoding != c.message_encoding || was.schema != c.schema))
+    throw McapError(where.str() + ": channel " + std::to_string(c.id) + " redefined as topic " + c.topic + " (" +
+                    (c.schema ? c.schema->name : std::string("no schema")) + "), it was topic " + was.topic + " (" +
+                    (was.schema ? was.schema->name : std::string("no schema")) + ")" +
+                    (was.topic == c.topic ? " with another encoding or schema" : "") + ": a channel id names one channel in a file");
 }
 
 }  // namespace
@@ -155,9 +173,10 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()), path_
         if (h[0] == kSchema || h[0] == kChannel) {
           buf.resize(static_cast<std::size_t>(n));
           d.read_exact(path, p + 9, buf.data(), buf.size());
-          Fields fs(std::string_view(buf.data(), buf.size()), Where{&path_, p});
-          if (h[0] == kSchema) take_schema(fs, schemas_);
-          else take_channel(fs, schemas_, channels_);
+          const Where where{&path_, p};
+          Fields fs(std::string_view(buf.data(), buf.size()), where);
+          if (h[0] == kSchema) take_schema(fs, where, schemas_);
+          else take_channel(fs, where, schemas_, channels_);
         }
         p += 9 + n;
       }
@@ -194,8 +213,8 @@ bool Reader::next(Message& m) {
                         std::to_string(d.chunk_end - d.chunk_pos - 9) + " left)");
       Fields fs(std::string_view(d.chunk.data() + d.chunk_pos + 9, static_cast<std::size_t>(n)), where);
       d.chunk_pos += 9 + static_cast<std::size_t>(n);
-      if (op == kSchema) take_schema(fs, schemas_);
-      else if (op == kChannel) take_channel(fs, schemas_, channels_);
+      if (op == kSchema) take_schema(fs, where, schemas_);
+      else if (op == kChannel) take_channel(fs, where, schemas_, channels_);
       else if (op == kMessage) {
         message(fs, where);
         return true;
@@ -227,8 +246,8 @@ bool Reader::next(Message& m) {
     d.record.resize(static_cast<std::size_t>(n));
     d.read_exact(path_, off + 9, d.record.data(), d.record.size());
     Fields fs(std::string_view(d.record.data(), d.record.size()), where_at);
-    if (op == kSchema) take_schema(fs, schemas_);
-    else if (op == kChannel) take_channel(fs, schemas_, channels_);
+    if (op == kSchema) take_schema(fs, where_at, schemas_);
+    else if (op == kChannel) take_channel(fs, where_at, schemas_, channels_);
     else if (op == kMessage) {
       message(fs, where_at);
       return true;

@@ -27,7 +27,10 @@ DfkiPhysical load_dfki_parameters(const std::string& path) {
       {"m2", &p.m2}, {"r1", &p.r1}, {"r2", &p.r2}, {"tl1", &p.tl1}, {"tl2", &p.tl2}};
   std::set<std::string> seen;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    // A key that is not a scalar (a sequence or a mapping as a key) has no name to convert.
+    if (!kv.first.IsScalar())
+      throw InputError(path + ":" + std::to_string(kv.first.Mark().line + 1), "(a key that is not a name)", "key: value lines (model_parameters.yml)");
+    const std::string key = kv.first.Scalar();
     const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + key;
     auto it = fields.find(key);
     if (it == fields.end()) {

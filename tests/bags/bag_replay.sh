@@ -120,5 +120,34 @@ set +e
 "$sasmc" convert "$dir/dfki_00.mcap" --map "$dir/dfki.toml" --out "$work/ref.csv" 2> /dev/null; rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "convert over an existing file exited $rc, expected 2"; exit 1; }
+# A bag from elsewhere that is broken is an input error (exit 2, "sasmc: error: FILE: ..."), never an
+# internal one (exit 3): an MCAP summary whose first Schema record's name runs past the record (it
+# was an McapError outside InputError), and a controller state typed by string[999999999] (it was a
+# std::bad_alloc).
+python3 - "$dir/dfki_00.mcap" "$work/bad_summary.mcap" <<'PY'
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+p = 8
+while b[p] != 0x0F:  # the DataEnd record; the summary's first record (a Schema) follows it
+    p += 9 + struct.unpack_from("<Q", b, p + 1)[0]
+schema = p + 9 + 4
+assert b[schema] == 0x03
+struct.pack_into("<I", b, schema + 9 + 2, 0xFFFFFF00)  # schema.name's length
+open(sys.argv[2], "wb").write(b)
+PY
+printf 'string[999999999] joint_names\npkg/P reference\n===\nMSG: pkg/P\nfloat64[] positions\n' > "$work/Huge.msg"
+printf '[bag]\njoints = ["shoulder", "elbow"]\n[reference]\ntopic = "/joint_trajectory_controller/controller_state"\ndefinition = "Huge.msg"\n' > "$work/huge.toml"
+expect_input_error() {  # NAME EXPECTED_TEXT COMMAND...: exit 2 and the located message on stderr
+  local name="$1" text="$2"; shift 2
+  set +e
+  "$@" > /dev/null 2> "$work/$name.err"; local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "$name: exited $rc, expected 2 (an input error)"; cat "$work/$name.err"; exit 1; }
+  grep -qF "$text" "$work/$name.err" || { echo "$name: expected \"$text\" in:"; cat "$work/$name.err"; exit 1; }
+}
+expect_input_error bad_summary "sasmc: error: $work/bad_summary.mcap: offset " \
+  "$sasmc" convert "$work/bad_summary.mcap" --map "$dir/dfki.toml" --out "$work/bad_summary.csv"
+expect_input_error huge_reference "joint_names: fixed array of 999999999 elements" \
+  "$sasmc" convert "$dir/dfki_00_split_db3" --map "$work/huge.toml" --out "$work/huge.csv"
 rows=$(grep -m1 -o "\[controller\] rows [0-9]*" "$work/ref.txt")
 echo "bags: $n bags replay to the CSV's numbers in all four modes ($rows), and convert to its values; the two split bags with q_d from the controller state"

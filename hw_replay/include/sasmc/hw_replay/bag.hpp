@@ -33,6 +33,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,11 @@ std::string bag_alignment(const BagMapping& map);
 // A bag as today's CSV log (sasmc convert): the mapping's columns, every number round-trip exact.
 // Returns the rows written.
 long convert_bag(const std::string& bag, const BagMapping& map, const std::string& out_csv);
+
+// How a .db3 is opened (it comes from elsewhere; SQLite's settings for untrusted files), as the
+// connection reports each setting: "defensive", "trusted_schema (db_config)", "trusted_schema",
+// "cell_size_check", "mmap_size". For the tests.
+std::map<std::string, long long> db3_open_settings(const std::string& db3);
 
 // One row per state message: its time [s] and the mapping's columns (BagMapping::columns()).
 class BagRows {

@@ -8,7 +8,9 @@
 // A chunk may hold up to 256 MiB uncompressed. Every malformation is an McapError naming the file
 // and the byte offset: a bad magic, a record or
 // a chunk that ends past the file or the chunk (truncated), a CRC that fails, an unknown compression,
-// a message on a channel never defined.
+// a message on a channel never defined, a Schema or Channel record whose id was defined before with
+// other content (the summary's and the data section's must agree; the spec identifies each by its id).
+// McapError is an InputError: an MCAP file is user input (exit 2 at the CLI).
 #pragma once
 
 #include <cstdint>
@@ -19,13 +21,19 @@
 #include <string_view>
 #include <vector>
 
+#include "sasmc/core/errors.hpp"
 #include "sasmc/core/file.hpp"
 
 namespace sasmc::mcap {
 
-class McapError : public std::runtime_error {
+// what() is the located message as given ("FILE: offset N: ...").
+class McapError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  explicit McapError(const std::string& what) : InputError(what, "(malformed)", "a valid MCAP file (https://mcap.dev/spec)"), what_(what) {}
+  const char* what() const noexcept override { return what_.c_str(); }
+
+ private:
+  std::string what_;
 };
 
 struct Schema {
@@ -35,7 +43,16 @@ struct Schema {
 struct Channel {
   std::uint16_t id = 0;
   std::string topic, message_encoding;
-  std::string schema_name, schema_encoding, schema_data;  // of its schema ("" for schema id 0)
+  std::shared_ptr<const Schema> schema;  // null for schema id 0 (shared by the channels that name it)
+  const std::string& schema_name() const noexcept { return schema ? schema->name : empty(); }
+  const std::string& schema_encoding() const noexcept { return schema ? schema->encoding : empty(); }
+  const std::string& schema_data() const noexcept { return schema ? schema->data : empty(); }
+
+ private:
+  static const std::string& empty() noexcept {
+    static const std::string e;
+    return e;
+  }
 };
 
 struct Message {
@@ -65,7 +82,7 @@ class Reader {
   std::unique_ptr<Impl> impl_;
   std::string path_;
   std::map<std::uint16_t, Channel> channels_;
-  std::map<std::uint16_t, Schema> schemas_;
+  std::map<std::uint16_t, std::shared_ptr<const Schema>> schemas_;
   bool summary_ = false;
   friend struct Impl;
 };
