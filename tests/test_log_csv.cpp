@@ -7,11 +7,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "source_dir.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/hw_replay/column_map_toml.hpp"
 #include "sasmc/hw_replay/log_csv.hpp"
+#include "sasmc/hw_replay/replay.hpp"
 
 namespace sasmc {
 namespace {
@@ -182,4 +185,69 @@ TEST(LogWriter, RejectsNonFiniteValuesAndBadNames) {
 }
 
 }  // namespace
+}  // namespace sasmc
+
+// -- logs and column maps from elsewhere ---------------------------------------------------------------
+
+namespace sasmc {
+namespace {
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string p = ::testing::TempDir() + name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+std::string error_text(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("(not an InputError) ") + e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+// A row (or a whole file) without a newline was held in memory however long it grew: now a line
+// longer than 1 MiB is an error at its line, in the reader and in log_header().
+TEST(LogReader, LineLongerThanOneMebibyteIsRefusedAtItsLine) {
+  const std::string row(3u << 20, '7');
+  const std::string p = write_temp("long_line.csv", "time,q1\n0,1\n" + row + "\n");
+  const std::string e = error_text([&] {
+    LogReader r(p, {"q1"});
+    double t = 0;
+    std::vector<double> v;
+    while (r.next(t, v)) {
+    }
+  });
+  EXPECT_NE(e.find("long_line.csv:3: line longer than 1 MiB"), std::string::npos) << e.substr(0, 300);
+  const std::string h = write_temp("long_header.csv", "time," + row + "\n0,1\n");
+  const std::string eh = error_text([&] { log_header(h); });
+  EXPECT_NE(eh.find("long_header.csv:1: header line longer than 1 MiB"), std::string::npos) << eh.substr(0, 300);
+  const std::string er = error_text([&] { LogReader r(h, {"q1"}); });
+  EXPECT_NE(er.find("long_header.csv:1: line longer than 1 MiB"), std::string::npos) << er.substr(0, 300);
+}
+
+// q1 = "time" left q1 at 0 in every row (the time column is read as the timestamps first), and one
+// header bound to two logical columns filled only the first: both are errors now.
+TEST(LogReader, ColumnMapBindingTimeOrOneHeaderTwiceIsRefused) {
+  const std::string log = write_temp("bind.csv", "time,a,b\n0,1,2\n0.1,3,4\n");
+  ColumnMap time_map;
+  time_map.source = {{"q1", "time"}, {"q2", "a"}};
+  time_map.ignored = {"b"};
+  const std::string e1 = error_text([&] { LogReader r(log, {"q1", "q2"}, time_map); });
+  EXPECT_NE(e1.find("bind.csv:1: column time: mapped to q1"), std::string::npos) << e1;
+  ColumnMap twice;
+  twice.source = {{"q1", "a"}, {"q2", "a"}};
+  twice.ignored = {"b"};
+  const std::string e2 = error_text([&] { LogReader r(log, {"q1", "q2"}, twice); });
+  EXPECT_NE(e2.find("bind.csv:1: column a: mapped to both q1 and q2"), std::string::npos) << e2;
+  const std::string toml = write_temp("bind_time.toml", "[columns]\nq1 = \"time\"\nq2 = \"a\"\n");
+  const std::string e3 = error_text([&] { load_column_map(toml); });
+  EXPECT_NE(e3.find("bind_time.toml:2: columns.q1 = \"time\": expected a header other than time"), std::string::npos) << e3;
+}
+
 }  // namespace sasmc

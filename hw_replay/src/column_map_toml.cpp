@@ -56,6 +56,7 @@ ColumnMap load_column_map(const std::string& path) {
       for (const auto& e : *a) {
         const auto s = e.value<std::string>();
         if (!s || s->empty()) throw InputError(at(path, e, "columns.ignored"), "(not a name)", "non-empty strings");
+        if (*s == "time") throw InputError(at(path, e, "columns.ignored"), "\"time\"", "a header other than time (the timestamps are always read)");
         if (!headers.insert(*s).second)
           throw InputError(at(path, e, "columns.ignored"), "\"" + *s + "\"", "each header once in the map");
         m.ignored.push_back(*s);
@@ -67,6 +68,8 @@ ColumnMap load_column_map(const std::string& path) {
                        "one of q, q_dot, tau, u, tau_meas, q_d, q_d_dot, q_d_ddot, xi, beta_hat_E, z followed by 1, 2, ... or dt_ctrl, or ignored");
     const auto s = v.value<std::string>();
     if (!s || s->empty()) throw InputError(at(path, v, "columns." + key), "(not a string)", "the log's header name as a string");
+    if (*s == "time")
+      throw InputError(at(path, v, "columns." + key), "\"time\"", "a header other than time (the timestamps are read from it; it is no logical column)");
     if (!headers.insert(*s).second) throw InputError(at(path, v, "columns." + key), "\"" + *s + "\"", "each header once in the map");
     m.source[key] = *s;
   }

@@ -18,6 +18,10 @@ namespace sasmc {
 namespace {
 
 constexpr std::size_t kBuffer = 1 << 20;
+// A line longer than this is not a log's row (a row of 1000 columns of 17-digit numbers is 18 kB):
+// without a bound, a file without newlines would be held whole in memory.
+constexpr std::size_t kMaxLine = std::size_t{1} << 20;
+constexpr const char* kTooLong = "line longer than 1 MiB (kMaxLine: not a log's row, or a file without newlines)";
 
 // An InputError whose message is "FILE:LINE: column NAME: PROBLEM".
 class LogError : public InputError {
@@ -90,6 +94,12 @@ LogReader::LogReader(const std::string& path, const std::vector<std::string>& co
   for (std::size_t i = 0; i < columns.size(); ++i) {
     auto it = map.source.find(columns[i]);
     source[i] = it == map.source.end() ? columns[i] : it->second;
+    // One file column feeds one logical column, and time is its own: a second binding would be left
+    // unfilled (0) without a word.
+    if (source[i] == "time")
+      fail(1, source[i], "mapped to " + columns[i] + " (the time column is the timestamps; it cannot also be " + columns[i] + ")");
+    for (std::size_t k = 0; k < i; ++k)
+      if (source[k] == source[i]) fail(1, source[i], "mapped to both " + columns[k] + " and " + columns[i] + " (one column each)");
   }
   slot_of_field_.assign(header_.size(), -1);
   wanted_names_ = header_;
@@ -128,6 +138,7 @@ void LogReader::fail(long line, const std::string& column, const std::string& pr
   throw LogError(path_ + ":" + std::to_string(line) + (column.empty() ? "" : ": column " + column), problem);
 }
 
+
 bool LogReader::read_line(std::string_view& out) {
   carry_.clear();
   while (true) {
@@ -136,6 +147,7 @@ bool LogReader::read_line(std::string_view& out) {
       const void* nl = std::memchr(p, '\n', end_ - begin_);
       if (nl) {
         const std::size_t len = static_cast<const char*>(nl) - p;
+        if (carry_.size() + len > kMaxLine) fail(line_ + 1, "", kTooLong);
         if (carry_.empty()) {
           out = std::string_view(p, len);
         } else {
@@ -145,6 +157,7 @@ bool LogReader::read_line(std::string_view& out) {
         begin_ += len + 1;
         return true;
       }
+      if (carry_.size() + (end_ - begin_) > kMaxLine) fail(line_ + 1, "", kTooLong);
       carry_.append(p, end_ - begin_);
       begin_ = end_;
     }
@@ -287,7 +300,11 @@ std::vector<std::string> log_header(const std::string& path) {
   if (!f) throw LogError(path, "cannot be opened for reading (" + std::string(std::strerror(errno)) + ")");
   std::string line;
   int c = 0;
-  while ((c = std::fgetc(f.get())) != EOF && c != '\n') line += static_cast<char>(c);
+  while ((c = std::fgetc(f.get())) != EOF && c != '\n') {
+    if (line.size() >= kMaxLine)
+      throw LogError(path + ":1", "header line longer than " + std::to_string(kMaxLine >> 20) + " MiB (kMaxLine; not a log's header, or no newlines)");
+    line += static_cast<char>(c);
+  }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> h;
   std::size_t pos = 0;
