@@ -27,3 +27,14 @@ foreach(t mcap cdr)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# fuzz_cdr_def: (ros2msg definition, CDR message) pairs through MessageType, FieldReader and decode,
+# seeds in tests/fuzz/cdr_def_corpus/ (make_cdr_def_seeds.py). fuzz_bag: an MCAP (or .db3) file
+# through BagRows with a [reference] mapping, seeds in bag_corpus/ (make_bag_seeds.py). fuzz_yaml: a
+# bag folder's metadata.yaml and a DFKI model_parameters.yml, seeds in yaml_corpus/.
+foreach(t cdr_def bag yaml)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE sasmc::hw_replay sasmc::scenarios sasmc::warnings)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
