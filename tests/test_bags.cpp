@@ -791,3 +791,20 @@ TEST(Bags, DfkiParameterYamlWithAMappingAsKeyIsALocatedInputError) {
   const std::string e = input_error_of([&] { load_dfki_parameters((d / "p.yml").string()); });
   EXPECT_NE(e.find("InputError: " + (d / "p.yml").string() + ":1 = (a key that is not a name)"), std::string::npos) << e;
 }
+
+// Found by fuzz_bag: a first JointState without names kept the (empty) index of joints, which was
+// then read past its end (a null reference). Now the names are matched at the first message too.
+TEST(Bags, FirstJointStateWithoutNamesIsALocatedInputError) {
+  const fs::path d = temp("no_names");
+  const std::string p = (d / "no_names.db3").string();
+  fs::copy_file(bags + "/dfki_00_v4.db3", p);
+  // stamp (sec, nanosec), frame_id "" (length 1, its NUL, padding), name, position, velocity, effort: no elements.
+  const std::int32_t sec = 1663156800;
+  std::string body(reinterpret_cast<const char*>(&sec), 4);
+  body += u32(0) + u32(1) + std::string("\0\0\0\0", 4) + u32(0) + u32(0) + u32(0) + u32(0);
+  db3_exec(p, "UPDATE messages SET data = ? WHERE id = 2", cdr_message(body));
+  const std::string e = input_error_of([&] { read_all(p, bags + "/dfki.toml"); });
+  EXPECT_NE(e.find("InputError: " + p + ": topic /joint_states, message 1 (stamp 1663156800000000000 ns): name = []: expected names that include joint \"shoulder\""),
+            std::string::npos)
+      << e;
+}

@@ -530,7 +530,8 @@ struct BagRows::Impl {
   std::unique_ptr<Storage> storage;
   std::vector<std::string> columns;
   cdr::JointState js;
-  std::vector<std::string> cached_names;   // the names the index below is for
+  std::optional<std::vector<std::string>> cached_names;  // the names the index below is for (none yet: not
+                                                         // empty, or a first message without names kept no index)
   std::vector<std::size_t> slot;           // model joint i -> index in the message's arrays
   std::vector<double> command;
   bool have_command = false;
@@ -538,7 +539,7 @@ struct BagRows::Impl {
   std::optional<cdr::FieldReader> ref_reader;
   std::string ref_type, ref_text;          // what it was built from
   std::size_t ref_file = 0;                // the file whose definition it was checked against
-  std::vector<std::string> ref_cached_names;
+  std::optional<std::vector<std::string>> ref_cached_names;
   std::vector<std::size_t> ref_slot;
   std::vector<double> reference;           // q_d, then q_d_dot, q_d_ddot as mapped, per model joint
   bool have_reference = false;
@@ -626,7 +627,7 @@ struct BagRows::Impl {
     }
     const auto& names = ref_reader->strings(0);
     const std::size_t n = map.joints.size();
-    if (names != ref_cached_names) {
+    if (!ref_cached_names || names != *ref_cached_names) {
       ref_slot.assign(n, 0);
       for (std::size_t i = 0; i < n; ++i) {
         const auto it = std::find(names.begin(), names.end(), map.joints[i]);
@@ -768,7 +769,7 @@ bool BagRows::next(double& time, std::vector<double>& values) {
     if (d.js.position.size() < k) short_array("position", d.js.position.size());
     if (d.map.velocity && d.js.velocity.size() < k) short_array("velocity", d.js.velocity.size());
     if (d.map.effort && d.js.effort.size() < k) short_array("effort", d.js.effort.size());
-    if (d.js.name != d.cached_names) {
+    if (!d.cached_names || d.js.name != *d.cached_names) {
       d.slot.assign(n, 0);
       for (std::size_t i = 0; i < n; ++i) {
         const auto it = std::find(d.js.name.begin(), d.js.name.end(), d.map.joints[i]);
