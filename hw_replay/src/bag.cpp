@@ -700,24 +700,16 @@ long convert_bag(const std::string& bag, const BagMapping& map, const std::strin
   ColumnMap cm;
   cm.bag = std::make_shared<const BagMapping>(map);
   LogReader r(bag, cols, cm);
-  // Written to a temporary name and renamed at the end: a failed conversion leaves no half-written log.
-  const std::string tmp = out_csv + ".partial";
+  // LogWriter writes whole or not at all: a failed conversion leaves no half-written log.
   long rows = 0;
-  try {
-    LogWriter w(tmp, cols);
-    double t = 0.0;
-    std::vector<double> v;
-    while (r.next(t, v)) {
-      w.row(t, v);
-      ++rows;
-    }
-    w.close();
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
+  LogWriter w(out_csv, cols);
+  double t = 0.0;
+  std::vector<double> v;
+  while (r.next(t, v)) {
+    w.row(t, v);
+    ++rows;
   }
-  fs::rename(tmp, out_csv);
+  w.close();
   return rows;
 }
 
