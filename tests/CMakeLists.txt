@@ -230,3 +230,9 @@ add_test(NAME report.reproduce_and_sweeps
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:sasmc> $<TARGET_FILE:report_check>
                  ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(report.reproduce_and_sweeps PROPERTIES LABELS cli TIMEOUT 600)
+
+# A failed command leaves no output file (falsify --out, sample --out; replay's in run_log_replay.sh).
+add_test(NAME cli.failed_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failed_outputs.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/small.toml)
+set_tests_properties(cli.failed_outputs PROPERTIES LABELS cli)

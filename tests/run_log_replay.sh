@@ -19,4 +19,23 @@ head -1 "$d/res.csv" | grep -q "^time,q_dot1,q_dot2,q_ddot1,q_ddot2,f_tilde1,f_t
 # The re-simulation follows the log to the integration error: every horizon's max below 1e-6 rad.
 awk '/horizon \[s\]/{on=1; next} on && NF==6 { if ($5+0 > 1e-6) { print "resim error " $5 " at horizon " $1; bad=1 } n++ }
      END { if (n < 7) { print "too few horizons: " n; exit 1 } exit bad }' "$d/out.txt"
+# Outputs are whole or absent: a replay whose log goes bad at row 5000 exits 2 and leaves neither
+# --out nor --residual-out (not a well-formed shorter CSV that a later replay would accept), and an
+# existing --out file stays as it was.
+head -5001 "$d/run.SASMC_II.csv" > "$d/bad.csv"
+echo "9.999,not-a-number$(head -2 "$d/run.SASMC_II.csv" | tail -1 | cut -d, -f3- | sed 's/^/,/')" >> "$d/bad.csv"
+tail -n +5002 "$d/run.SASMC_II.csv" >> "$d/bad.csv"
+echo "old" > "$d/kept.csv"
+for out in "--out $d/ctrl.csv" "--residual-out $d/res2.csv" "--out $d/kept.csv"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$sasmc" replay "$d/bad.csv" --scenario "$scenario" --controller "SASMC II" --mode controller,residual --velocity log $out \
+    > /dev/null 2> "$d/err.txt"; rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "replay of a log bad at row 5000 exited $rc, expected 2"; cat "$d/err.txt"; exit 1; }
+  grep -q "bad.csv:5002" "$d/err.txt" || { echo "the error is not located at line 5002:"; cat "$d/err.txt"; exit 1; }
+done
+[ ! -e "$d/ctrl.csv" ] && [ ! -e "$d/res2.csv" ] || { echo "a failed replay left a shorter output log"; ls "$d"; exit 1; }
+[ "$(cat "$d/kept.csv")" = old ] || { echo "a failed replay changed an existing output file"; exit 1; }
+[ -z "$(find "$d" -name '*partial*')" ] || { echo "a failed replay left a temporary file"; ls "$d"; exit 1; }
 echo "run --log / replay, four modes: ok"
