@@ -371,3 +371,23 @@ def test_replay_of_a_bag_equals_cli(tmp_path):
     assert got["text"] == p.stdout and "bag: time from the JointState header stamps" in got["text"]
     ref = np.loadtxt(tmp_path / "r.csv", delimiter=",", skiprows=1)
     assert np.array_equal(got["residual"]["series"]["f_tilde1"], ref[:, 5])
+
+
+def test_a_malformed_bag_is_a_value_error(tmp_path):
+    # A bag from elsewhere whose MCAP summary is broken (the first Schema record's name runs past the
+    # record) is bad input, ValueError naming the file, not a RuntimeError ("internal error").
+    import struct
+    b = bytearray(open(os.path.join(SRC, "tests", "bags", "dfki_00.mcap"), "rb").read())
+    p = 8
+    while b[p] != 0x0F:  # the DataEnd record; the summary's first record (a Schema) follows it
+        p += 9 + struct.unpack_from("<Q", b, p + 1)[0]
+    schema = p + 9 + 4
+    assert b[schema] == 0x03
+    struct.pack_into("<I", b, schema + 9 + 2, 0xFFFFFF00)
+    bad = tmp_path / "bad_summary.mcap"
+    bad.write_bytes(bytes(b))
+    d = os.path.join(os.path.dirname(os.path.abspath(SRC)), "shared", "data", "dfki_double_pendulum_sysid")
+    params = os.path.join(d, "design_C.0_model_3.0_parameters.yml")
+    with pytest.raises(ValueError, match="bad_summary.mcap: offset"):
+        sasmc.replay(str(bad), modes="residual", model="dfki", params=params,
+                     map=os.path.join(SRC, "tests", "bags", "dfki.toml"))
