@@ -31,7 +31,8 @@ add_executable(sasmc_tests
   test_replay.cpp
   test_replay_model.cpp
   test_reference_table.cpp
-  test_lanes.cpp)
+  test_lanes.cpp
+  test_lanes_record.cpp)
 target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -174,6 +175,9 @@ add_test(NAME sweep.checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_checks.sh $
 set_tests_properties(sweep.checks PROPERTIES LABELS cli TIMEOUT 300)
 
 # Logs and replay (hw_replay/): run --log, then replay through the same controller, bit for bit.
+# Asking for the series (--report, --csv) changes no printed or written number (one loop for both).
+add_test(NAME cli.outputs_same_numbers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_outputs_same_numbers.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.outputs_same_numbers PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME cli.run_log_replay
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_log_replay.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml)
 set_tests_properties(cli.run_log_replay PROPERTIES LABELS cli)

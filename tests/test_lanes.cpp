@@ -18,6 +18,7 @@
 #include "sasmc/core/random.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 #include "sasmc/scenarios/scenario.hpp"
+#include "lane_laws.hpp"
 #include "source_dir.hpp"
 
 namespace sasmc {
@@ -48,6 +49,7 @@ std::vector<Sample> samples(int count, std::uint64_t seed, double T_f) {
     w.rho = s.rho;
     s.setup.plant.effects.disturbances = {w};
     s.setup.trajectory.table = paper_reference(s.setup.options, true);
+    test::add_extra_laws(s.setup);
     out.push_back(std::move(s));
   }
   return out;
@@ -72,7 +74,10 @@ void expect_same_bits(const ScaraRun& a, const ScaraRun& b, const std::string& w
     EXPECT_TRUE(same_bits(fa[i].second, fb[i].second)) << what << ": " << fa[i].first << " " << fa[i].second << " vs " << fb[i].second;
 }
 
-const char* const kLaws[] = {"SASMC I", "SSMC I(i)", "SSMC I(ii)", "SASMC II", "SSMC II", "AC(i)", "AC(ii)"};
+// The seven laws of 6-4, the ideal SMC (11) and SASMC I and II with (42) (lane_laws.hpp): every
+// robust term and adaptation law the lanes implement.
+const char* const kLaws[] = {"SASMC I", "SSMC I(i)", "SSMC I(ii)", "SASMC II", "SSMC II", "AC(i)", "AC(ii)",
+                             "SMC", "SASMC I (42)", "SASMC II (42)"};
 
 // Every width gives the bits of W = 1, for every law of 6-4 and any neighbours: 8 samples run
 // alone (W = 1), in two batches of 4, in one of 8, and in a batch of 8 in reverse order.
@@ -135,7 +140,7 @@ TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
           expect_same_bits(part[static_cast<std::size_t>(i)], one[static_cast<std::size_t>(5 + i)], what + " W=" + std::to_string(W) + ", 3 jobs, lane " + std::to_string(i));
       }
     }
-  EXPECT_EQ(laws_run, 7 + 5) << "the seven laws of 6-4 and the five of 6-5 that share their names";
+  EXPECT_EQ(laws_run, 10 + 5) << "the ten laws of kLaws on 6-4 and the five of 6-5 that share their names";
   if (widest < 16) GTEST_SKIP() << "this CPU runs at most " << widest << " lanes (" << lanes::cpu_features() << "): wider batches not tested";
 }
 
@@ -150,6 +155,7 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
   auto ss = samples(4, 162, 10.0);
   // And the simulation of 6-4 itself: no disturbance, m̂_p(0) = 6 kg at the edge of the box of (36).
   ss.push_back({paper_sim(), 0.0, 6.0, 0.0});
+  test::add_extra_laws(ss.back().setup);
   double worst_smooth = 0.0, worst_ratio = 0.0;
   std::string where_smooth, where_ratio;
   for (const auto& s : ss)
@@ -240,7 +246,7 @@ TEST(Lanes, UnsupportedNamesWhatIsOutside) {
             "");
   EXPECT_EQ(with([](RunSetup& s) { s.options.mode = LoopMode::continuous; }), "the continuous-time loop");
   EXPECT_EQ(with([](RunSetup& s) { s.options.integrator.stepper = StepperKind::dopri5; }), "the adaptive stepper dopri5");
-  EXPECT_EQ(with([](RunSetup& s) { s.options.record = true; }), "a recorded time series");
+  EXPECT_EQ(with([](RunSetup& s) { s.options.record = true; }), "");  // recorded at W = 1 (test_lanes_record.cpp)
   EXPECT_EQ(with([](RunSetup& s) { s.options.state_jitter = 1e-12; }), "the sensitivity probe (state_jitter)");
   EXPECT_EQ(with([](RunSetup& s) { s.plant.effects.elasticity.enabled = true; }), "joint elasticity");
   EXPECT_EQ(with([](RunSetup& s) {

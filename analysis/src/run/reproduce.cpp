@@ -14,8 +14,6 @@
 
 #include "sasmc/core/lanes.hpp"
 
-
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -75,6 +73,8 @@ ScaraRun run_case_generic(const RunSetup& setup, const RunCase& c, const SimOpti
   return simulate(setup.plant, ctrl, setup.trajectory, setup.q0, setup.q0_dot, opt);
 }
 
+// The one place `run`, `reproduce`, the reports and the Python module choose a loop: by what the run
+// is (lanes::unsupported()), never by what is kept of it (opt.record).
 ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt) {
   if (!lanes::unsupported(setup.plant, c.controller, opt).empty()) return run_case_generic(setup, c, opt);
   const lanes::Job j{&setup.plant, &c.controller, setup.q0, setup.q0_dot};

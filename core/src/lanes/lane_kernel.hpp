@@ -2,10 +2,12 @@
 // of lane_types.hpp: W runs of one controller law on the paper's SCARA (45), each lane its own
 // sample (plant, gains, initial state, disturbance). Included by lanes_w*.cpp after lane_types.hpp.
 //
-// The subset it covers (lanes.cpp, unsupported() says why a run is outside it): rigid plant, exact
-// sensors, saturation without DAC, friction, constant / proportional / worst-case f̃, no payload
-// step, RK4 with fixed substeps, no recording. The equations are those of the scalar path, in the
-// same order of evaluation where that is cheap; the math library (SLEEF, lane_types.hpp) and the
+// The subset it covers (lanes.cpp: unsupported() is its allow-list, and names what a run has outside
+// it): rigid plant with friction, constant / proportional / worst-case f̃, sensors, DAC and the
+// exactly solved torque-path mode, no payload step, RK4 with fixed substeps. Recording the series is
+// a policy of the loop (Recorder: NoRecorder, or SeriesRecorder at W = 1) that only reads the loop's
+// values, so a recorded run computes the same bits as an unrecorded one. The equations are those of
+// the scalar path, in the same order of evaluation where that is cheap; the math library (SLEEF, lane_types.hpp) and the
 // evaluation order differ from it in the last bits, so the two agree to a tolerance
 // (tests/test_lanes.cpp), while the lanes agree with each other bit for bit.
 #pragma once
@@ -112,13 +114,13 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
   V2 tau_r{zero(), zero()};
   const L nx = norm(o.xi);
   o.xi_norm = nx;
-  if (s.robust != 0) {
+  if (s.robust != kRobustNone) {
     const L h = P.h_f + norm(Y_E) * P.beta_max;  // (11), (33), h_β by (10)
-    if (s.robust == 1) {         // ideal (11)
+    if (s.robust == kRobustIdeal) {              // ideal (11)
       tau_r = select(nx == zero(), V2{zero(), zero()}, -((h + P.eps) / nx) * o.xi);
-    } else if (s.robust == 2) {  // smoothing 1 (18)
+    } else if (s.robust == kRobustSmoothing1) {  // smoothing 1 (18)
       tau_r = -(((1.0 + P.alpha1 * h) * h) / (nx + phi_of(P, t))) * o.xi;
-    } else {                     // smoothing 2 (22)
+    } else if (s.robust == kRobustSmoothing2) {  // smoothing 2 (22)
       const L phi_h = phi_of(P, t) / (h + P.eps1);
       const V2 Kx = P.Kts * o.xi;
       const L c3 = (nx - phi_h) / (P.eps2 * phi_h);
@@ -134,15 +136,14 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
   // Adaptation (27), (34), (36), (42) with ρ = Y_Eᵀ ξ
   const L rho = dot(Y_E, o.xi);
   switch (s.adaptation) {
-    case 0: o.beta_hat_E_dot = zero(); break;
-    case 1: o.beta_hat_E_dot = -(P.Gamma * rho); break;  // (27)
-    case 2: {                                             // (36)
+    case kAdaptGradient: o.beta_hat_E_dot = -(P.Gamma * rho); break;  // (27)
+    case kAdaptProjection: {                                             // (36)
       const L g = P.Gamma * rho;
       const L::M stop = mask_or(mask_and(beta_hat_E >= P.bmax, g < zero()), mask_and(beta_hat_E <= P.bmin, g > zero()));
       o.beta_hat_E_dot = select(stop, zero(), -g);
       break;
     }
-    default: {                                            // (34) with l_β of (42)
+    case kAdaptModification: {                            // (34) with l_β of (42)
       const L dd = beta_hat_E - P.beta_a;
       const L wd = P.Gw * dd;
       const L r = vsqrt(wd * wd);
@@ -151,13 +152,15 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       const L out = P.gamma_beta * w2d;
       const L l = select(r <= P.delta_beta, zero(), select(r <= P.delta_beta + P.eps3, ramp, out));
       o.beta_hat_E_dot = -(P.Gamma * (rho + l));
+      break;
     }
+    default: o.beta_hat_E_dot = zero();  // kAdaptNone (pack() lets no other code through)
   }
   return o;
 }
 
-// ẋ of the rigid plant (1) with its effects (RealPlant::rhs), given sin q2, cos q2.
-inline void plant_rhs(const BatchSpec& s, const Params& P, V2 q_dot, V2 u, V2 xi, L s2, L c2, V2& q_ddot) noexcept {
+// Friction and f̃ of (1) at q̇ (RealPlant::rhs's lhs_extra); ξ for a worst-case term.
+inline V2 friction_and_f_tilde(const BatchSpec& s, const Params& P, V2 q_dot, V2 xi) noexcept {
   V2 lhs{zero(), zero()};
   if (s.friction) {
     const V2 sg = vmin(vmax({q_dot.a / P.vb, q_dot.b / P.vb}, v2(-1.0, -1.0)), v2(1.0, 1.0));
@@ -169,7 +172,12 @@ inline void plant_rhs(const BatchSpec& s, const Params& P, V2 q_dot, V2 u, V2 xi
     const L nx = norm(xi);
     lhs = lhs + select(nx > zero(), -(P.rho_h_f / nx) * xi, V2{zero(), zero()});
   }
-  const V2 tau = u - lhs;
+  return lhs;
+}
+
+// ẋ of the rigid plant (1) with its effects (RealPlant::rhs), given sin q2, cos q2.
+inline void plant_rhs(const BatchSpec& s, const Params& P, V2 q_dot, V2 u, V2 xi, L s2, L c2, V2& q_ddot) noexcept {
+  const V2 tau = u - friction_and_f_tilde(s, P, q_dot, xi);
   // (45): M(q), C(q, q̇) q̇
   const L m00 = P.p1 + 2.0 * P.p3 * c2, m01 = P.p2 + P.p3 * c2, m11 = P.p2;
   const L c00 = -(P.p3 * q_dot.b * s2), c01 = -(P.p3 * (q_dot.a + q_dot.b) * s2), c10 = P.p3 * q_dot.a * s2;
@@ -201,8 +209,25 @@ struct Mode {
   }
 };
 
-inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, LaneOutcome* out) noexcept {
+// Recording policies of the loop. NoRecorder compiles to nothing. SeriesRecorder (W = 1) keeps what
+// run_sampled's recording keeps (SampleRecord) at the same instants; it only reads the loop's values.
+struct NoRecorder {
+  static constexpr bool on = false;
+};
+struct SeriesRecorder {
+  static constexpr bool on = true;
+  LaneSample* series;
+  long n = 0;
+};
+inline void put2(double* d, V2 v) noexcept {
+  d[0] = lane(v.a, 0);
+  d[1] = lane(v.b, 0);
+}
+
+template <class Recorder>
+void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, LaneOutcome* out, Recorder& rec) noexcept {
   constexpr int W = L::W;
+  static_assert(W == 1 || !Recorder::on, "the series is recorded at W = 1");
   const Params P(lp);
   const long N = s.samples;
   const double dt = s.dt;
@@ -259,6 +284,7 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
     mode.tau_a_dot0 = select(bad, V2{zero(), zero()}, mode.tau_a_dot0);
     mode.u = select(bad, V2{zero(), zero()}, mode.u);
   };
+  [[maybe_unused]] L beta_clamp = zero();  // what the clamp removed at the last update (recorded)
   const int subs = s.substeps;
   long steps = 0;
   double buf[2 * W], buf2[2 * W], buf3[2 * W];
@@ -334,6 +360,24 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
       Ldu = Ldu + vabs(u - u_prev);
     }
     u_prev = u;
+    if constexpr (Recorder::on) {  // run_sampled's SampleRecord at t_k
+      LaneSample& r = rec.series[rec.n++];
+      r.t = t;
+      put2(r.q, q); put2(r.q_dot, q_dot); put2(r.q_d, d.q_d); put2(r.e, e); put2(r.xi, o.xi);
+      put2(r.q_meas, qm); put2(r.q_dot_meas, vm); put2(r.u, u); put2(r.tau_cmd, o.tau);
+      put2(r.xi_true, stage_xi(d, P, z, q, q_dot));  // (5) from the true state and z_k
+      // f̃ relative to u: u − τ_a (the mode's output at t_k, else u), friction, f̃ at the controller's ξ
+      V2 tau_a = u;
+      if (s.mode) {
+        V2 b;
+        mode.at(sigma, omega_d, omega2, t - mode_t0, tau_a, b);
+      }
+      put2(r.f_tilde, (u - tau_a) + friction_and_f_tilde(s, P, q_dot, o.xi));
+      r.beta_hat_E = lane(bh, 0);
+      r.beta_hat_E_dot = lane(o.beta_hat_E_dot, 0);
+      r.beta_clamp = lane(beta_clamp, 0);
+      put2(r.z, z);
+    }
     if (k == N) break;
     // RK4 over [t, t + ΔT] with the held u (odeint's runge_kutta4 stages and times)
     const double t1 = t + dt, h = (t1 - t) / subs;
@@ -381,7 +425,11 @@ inline void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scr
     // advance_euler: forward Euler at ΔT, a projected estimate clamped to its box
     z = z + L::set1(dt) * o.z_dot;
     bh = bh + L::set1(dt) * o.beta_hat_E_dot;
-    if (s.adaptation == 2 && !SASMC_MUTANT(lanes_clamp_dropped)) bh = vmin(vmax(bh, P.bmin), P.bmax);
+    if (s.adaptation == kAdaptProjection && !SASMC_MUTANT(lanes_clamp_dropped)) {
+      [[maybe_unused]] const L unclamped = bh;
+      bh = vmin(vmax(bh, P.bmin), P.bmax);  // (36): the closed box
+      if constexpr (Recorder::on) beta_clamp = unclamped - bh;
+    }
   }
   for (int i = 0; i < W; ++i) {
     if (!active[i]) continue;

@@ -49,6 +49,21 @@ void initial_z_of(const void* c, const double* q_m, const double* v_m, double* z
   }
 }
 
+Vec<2> vec2(const double* a) { return Vec<2>(a[0], a[1]); }
+
+SampleRecord<2, 2, 1> sample_record(const LaneSample& l) {
+  SampleRecord<2, 2, 1> r;
+  r.t = l.t;
+  r.q = vec2(l.q); r.q_dot = vec2(l.q_dot); r.q_d = vec2(l.q_d); r.e = vec2(l.e); r.xi = vec2(l.xi);
+  r.q_meas = vec2(l.q_meas); r.q_dot_meas = vec2(l.q_dot_meas); r.u = vec2(l.u); r.tau_cmd = vec2(l.tau_cmd);
+  r.xi_true = vec2(l.xi_true); r.f_tilde = vec2(l.f_tilde);
+  r.beta_hat_E[0] = l.beta_hat_E;
+  r.beta_hat_E_dot[0] = l.beta_hat_E_dot;
+  r.beta_clamp[0] = l.beta_clamp;
+  r.z = vec2(l.z);
+  return r;
+}
+
 void set4(Row* r, int i, const Mat<2, 2>& m) {
   r[0][i] = m(0, 0); r[1][i] = m(0, 1); r[2][i] = m(1, 0); r[3][i] = m(1, 1);
 }
@@ -92,21 +107,103 @@ std::string math_path() {
 
 std::string isa_of(int W) { return W == 16 ? "avx512f+fma, two batches of 8 interleaved" : W == 8 ? "avx512f+fma" : W == 4 ? "avx2+fma" : has_fma() ? "scalar+fma" : "scalar, no fma"; }
 
-std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
-  (void)c;
-  const auto& fx = plant.effects;
-  if (mutation::generic_active())
-    return std::string("the mutation build's active mutant ") + mutation::active_name() + " (in the generic loop)";
-  if (o.mode != LoopMode::sampled) return "the continuous-time loop";
-  if (o.integrator.stepper != StepperKind::rk4) return std::string("the adaptive stepper ") + to_string(o.integrator.stepper);
-  if (o.record) return "a recorded time series";
+// The allow-list: every enum value of the parts a run is made of is named here, either as what the
+// kernel implements or with the reason it does not; a value outside the enum (a kind added later
+// and not yet listed, or a corrupted one) is refused with its number. The switches have no
+// default, so adding an enumerator without listing it here does not compile (-Wswitch -Werror).
+namespace {
+
+std::string unknown(const char* what, int value) {
+  return std::string("an unknown ") + what + " (enum value " + std::to_string(value) + ", not on the lanes' allow-list)";
+}
+
+// The laws and their kernel codes (batch.hpp); -1 for a value outside the enum.
+int robust_code(RobustKind k) noexcept {
+  switch (k) {
+    case RobustKind::none: return kRobustNone;
+    case RobustKind::ideal: return kRobustIdeal;            // (11)
+    case RobustKind::smoothing1: return kRobustSmoothing1;  // (18)
+    case RobustKind::smoothing2: return kRobustSmoothing2;  // (22)
+  }
+  return -1;
+}
+int adaptation_code(AdaptationKind k) noexcept {
+  switch (k) {
+    case AdaptationKind::none: return kAdaptNone;
+    case AdaptationKind::gradient: return kAdaptGradient;                   // (27)
+    case AdaptationKind::projection: return kAdaptProjection;               // (36)
+    case AdaptationKind::continuous_modification: return kAdaptModification;  // (34) with (42)
+  }
+  return -1;
+}
+
+std::string law_unsupported(const ControllerParams<Scara2>& c) {
+  if (robust_code(c.robust.kind) < 0) return unknown("robust term kind", static_cast<int>(c.robust.kind));
+  if (adaptation_code(c.adaptation.kind) < 0) return unknown("adaptation kind", static_cast<int>(c.adaptation.kind));
+  return {};
+}
+
+std::string why_not(LoopMode m) {
+  switch (m) {
+    case LoopMode::sampled: return {};
+    case LoopMode::continuous: return "the continuous-time loop";
+  }
+  return unknown("loop mode", static_cast<int>(m));
+}
+std::string why_not(StepperKind k) {
+  switch (k) {
+    case StepperKind::rk4: return {};
+    case StepperKind::rkck54:
+    case StepperKind::dopri5:
+    case StepperKind::rkf78: return std::string("the adaptive stepper ") + to_string(k);
+  }
+  return unknown("stepper", static_cast<int>(k));
+}
+std::string why_not(DisturbanceKind k) {
+  switch (k) {
+    case DisturbanceKind::constant:
+    case DisturbanceKind::proportional:
+    case DisturbanceKind::worst_case: return {};
+    case DisturbanceKind::sinusoids:
+    case DisturbanceKind::random: return "a sinusoidal or random disturbance";
+  }
+  return unknown("disturbance kind", static_cast<int>(k));
+}
+std::string why_not(VelocitySource v) {
+  switch (v) {
+    case VelocitySource::exact:
+    case VelocitySource::filtered_difference: return {};
+  }
+  return unknown("velocity source", static_cast<int>(v));
+}
+
+std::string loop_unsupported(const SimOptions& o) {
+  if (std::string why = why_not(o.mode); !why.empty()) return why;
+  if (std::string why = why_not(o.integrator.stepper); !why.empty()) return why;
   if (o.state_jitter > 0.0) return "the sensitivity probe (state_jitter)";
+  return {};
+}
+
+// Friction, the sensor's noise and quantisation, saturation and the DAC are numbers the kernel
+// takes for every run (zero: off).
+std::string effects_unsupported(const PlantEffects<2>& fx) {
   if (fx.elasticity.enabled) return "joint elasticity";
   if (fx.flexible_mode.enabled && !TorquePathSolution<2>::applicable(fx.flexible_mode)) return "an overdamped torque-path mode";
   if (fx.payload_step) return "a payload step";
   for (const auto& d : fx.disturbances)
-    if (d.kind == DisturbanceKind::sinusoids || d.kind == DisturbanceKind::random) return "a sinusoidal or random disturbance";
-  return {};
+    if (std::string why = why_not(d.kind); !why.empty()) return why;
+  return why_not(fx.sensor.velocity);
+}
+
+}  // namespace
+
+// The model is Scara2 (45) by the signature: the kernel's regressor and M, C are its closed forms.
+std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
+  if (mutation::generic_active())
+    return std::string("the mutation build's active mutant ") + mutation::active_name() + " (in the generic loop)";
+  if (std::string why = loop_unsupported(o); !why.empty()) return why;
+  if (std::string why = effects_unsupported(plant.effects); !why.empty()) return why;
+  return law_unsupported(c);
 }
 
 BatchKey batch_key(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o) {
@@ -150,11 +247,15 @@ void pack(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<con
   if (W != 1 && W != 4 && W != 8 && W != 16) throw InputError("lanes", std::to_string(W), "1, 4, 8 or 16");
   if (jobs.empty() || static_cast<int>(jobs.size()) > W)
     throw InputError("lane batch", std::to_string(jobs.size()) + " jobs", "1 to " + std::to_string(W) + " jobs");
+  if (o.record && W != 1) throw InputError("lanes", std::to_string(W), "1 lane for a recorded run (the series is kept at W = 1)");
   const BatchKey key = batch_key(*jobs[0].plant, *jobs[0].controller, o);
+  // The laws through the allow-list: a kind the kernel does not implement never runs as another.
+  if (const std::string why = law_unsupported(*jobs[0].controller); !why.empty())
+    throw InputError("lane batch", why, "a law the lane kernel implements (lanes::unsupported())");
   s = BatchSpec{};
   s.W = W;
-  s.robust = key.robust;
-  s.adaptation = key.adaptation;
+  s.robust = robust_code(jobs[0].controller->robust.kind);
+  s.adaptation = adaptation_code(jobs[0].controller->adaptation.kind);
   s.friction = key.friction;
   s.constant = key.constant;
   s.proportional = key.proportional;
@@ -264,7 +365,13 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   pack(W, traj, o, jobs, s, p, ctx);
   std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
   LaneOutcome out[kMaxLanes];
-  if (W == 16) run_batch_w16(s, p, scratch.data(), out);
+  std::vector<LaneSample> series;
+  long recorded = 0;
+  if (o.record) {  // W = 1 (pack): the same kernel with the series recorder
+    series.resize(static_cast<std::size_t>(s.samples + 1));
+    recorded = has_fma() ? run_batch_w1_recorded(s, p, scratch.data(), out, series.data())
+                         : run_batch_w1_nofma_recorded(s, p, scratch.data(), out, series.data());
+  } else if (W == 16) run_batch_w16(s, p, scratch.data(), out);
   else if (W == 8) run_batch_w8(s, p, scratch.data(), out);
   else if (W == 4) run_batch_w4(s, p, scratch.data(), out);
   else if (has_fma()) run_batch_w1(s, p, scratch.data(), out);
@@ -280,6 +387,10 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
     rr.t_end = r.t_end;
     rr.reason = r.reason;
     rr.integrator_steps = r.steps;
+    if (o.record) {
+      rr.series.reserve(static_cast<std::size_t>(recorded));
+      for (long k = 0; k < recorded; ++k) rr.series.push_back(sample_record(series[static_cast<std::size_t>(k)]));
+    }
     if (r.status != 0) {
       rr.indices = Indices<2, 1>::nan();
       continue;

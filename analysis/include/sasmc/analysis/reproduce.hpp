@@ -54,9 +54,11 @@ struct ConvergenceReport {
 // Relative difference |a − b| / max(|a|, |b|), 0 when both are 0; inf when either is NaN.
 double relative_difference(double a, double b);
 
-// One run of a case. A run in the SIMD lanes' subset (sasmc/core/lanes.hpp: no recording, RK4,
-// rigid plant, exact sensors, ...) goes through the lane kernel at W = 1, whose bits equal every
-// width's, so a run here gives the row a sweep stores for it; any other through simulate().
+// One run of a case. A run in the SIMD lanes' subset (sasmc/core/lanes.hpp: sampled loop, RK4,
+// rigid plant, ...) goes through the lane kernel at W = 1, whose bits equal every width's, so a run
+// here gives the row a sweep stores for it; any other through simulate(). The choice does not depend
+// on SimOptions::record: the lanes record at W = 1 with the bits of an unrecorded run, so asking for
+// the series (--csv, --report, --log) changes no printed or written number.
 ScaraRun run_case(const RunSetup& setup, const RunCase& c, const SimOptions& opt);
 // Always simulate() (closed_loop.hpp, glibc's libm): the reference the lanes are tested against.
 ScaraRun run_case_generic(const RunSetup& setup, const RunCase& c, const SimOptions& opt);

@@ -10,12 +10,15 @@
 // count or on the ISA (tests/test_lanes.cpp). It differs from the generic loop of closed_loop.hpp
 // (glibc's libm, Eigen's evaluation order) in the last bits only; the tests bound the difference.
 //
-// The subset the lanes cover (unsupported() names what a run has outside it): the sampled loop,
-// RK4 with fixed substeps, the rigid plant with friction, constant, proportional or worst-case f̃
-// and the torque-path mode (a) solved exactly over the held torque (0 <= ζ_f < 1), sensor noise,
+// The subset the lanes cover is an allow-list of the parts' enum values (unsupported() names what a
+// run has outside it, a value it does not list included): the sampled loop, RK4 with fixed
+// substeps, the SCARA (45), the robust terms none, (11), (18), (22) and the adaptation laws none,
+// (27), (36), (42), the rigid plant with friction, constant, proportional or worst-case f̃ and the
+// torque-path mode (a) solved exactly over the held torque (0 <= ζ_f < 1), sensor noise,
 // quantisation and the filtered velocity, saturation and the DAC; no joint elasticity, payload
-// step, sinusoidal or random f̃, recording or probe. A run outside
-// it goes through simulate() as before, and the sweep says how many did.
+// step, sinusoidal or random f̃ or probe. A run outside it goes through simulate() as before, and
+// the sweep says how many did. Recording the series (SimOptions::record) is in the subset at W = 1:
+// it is a compile-time policy of the same loop, so a recorded run gives the bits of an unrecorded one.
 #pragma once
 
 #include <cstdint>
@@ -44,7 +47,9 @@ std::string math_path();
 // The ISA a width runs on here: "avx512f+fma", "avx2+fma", "scalar+fma" or "scalar, no fma".
 std::string isa_of(int W);
 
-// Why a run of `c` on `plant` with options `o` is not in the lanes' subset; empty when it is.
+// Why a run of `c` on `plant` with options `o` is not in the lanes' subset; empty when it is. Every
+// loop mode, stepper, robust term, adaptation law, disturbance kind and velocity source is listed by
+// its enum value; a value not listed is refused with its number.
 std::string unsupported(const Plant<Scara2>& plant, const ControllerParams<Scara2>& c, const SimOptions& o);
 
 // Runs that may share a batch: the same laws, the same plant terms and the same grid.
@@ -70,7 +75,8 @@ void validate(const Job& j, const SimOptions& o);
 
 // Runs up to W jobs of one batch key (each supported and validated) in one batch of W lanes on
 // `traj` (the paper's trajectory; its table is used when it has the time). Results in job order,
-// as simulate() reports them (status, t_end, reason, indices, integrator steps; no series).
+// as simulate() reports them (status, t_end, reason, indices, integrator steps, and with o.record the
+// series, which needs W = 1: InputError otherwise). A law outside the allow-list is an InputError.
 std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const SimOptions& o, std::span<const Job> jobs);
 
 // For bench/: the time of the kernel's pieces per width. `reps` controller steps (one sin/cos and
