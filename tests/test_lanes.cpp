@@ -6,6 +6,7 @@
 //  - what the lanes do not cover is named, and the CPU's width is checked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -151,6 +152,11 @@ TEST(Lanes, EveryWidthGivesTheBitsOfOneLane) {
 // uses it). SSMC I(ii), the chattering case of 6-4, is such a case: its indices move by up to 1 %
 // under the probe, and the lanes stay inside that; so is SASMC I on the simulation of 6-4, whose
 // projection switches at the edge of its box (--verify-convergence: "sensitive", 1.4 % on eF[2]).
+// The ideal law (11) under the worst-case f̃ chatters on ξ = 0, where the law's sign and f̃'s
+// direction ξ/‖ξ‖ both turn with the last bits: the probe's q and the lanes' q leave the generic
+// loop's alike (1e-4 rad after 1 s), and an index is one draw from that spread (its 10-probe ratio
+// reached 1.7e3 on xi_max). Its yardstick is the whole run instead: max over the samples of
+// |q_lanes − q_generic| within 10 times max |q_probe − q_generic|, on the recorded series.
 TEST(Lanes, AgreeWithTheGenericLoop) {
   auto ss = samples(4, 162, 10.0);
   // And the simulation of 6-4 itself: no disturbance, m̂_p(0) = 6 kg at the edge of the box of (36).
@@ -169,6 +175,23 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
       const auto probe = run_case_generic(s.setup, c, probe_o);
       ASSERT_EQ(lane.status, ref.status) << law;
       EXPECT_EQ(lane.integrator_steps, ref.integrator_steps);
+      if (c.controller.robust.kind == RobustKind::ideal && s.rho > 0.0) {
+        SimOptions rec = s.setup.options, rec_probe = probe_o;
+        rec.record = rec_probe.record = true;
+        const auto l = lanes::run(1, s.setup.trajectory, rec, std::span(&j, 1))[0];
+        const auto g = run_case_generic(s.setup, c, rec), p = run_case_generic(s.setup, c, rec_probe);
+        ASSERT_EQ(l.series.size(), g.series.size());
+        double dl = 0.0, dp = 0.0;
+        for (std::size_t k = 0; k < g.series.size(); ++k) {
+          dl = std::max(dl, (l.series[k].q - g.series[k].q).cwiseAbs().maxCoeff());
+          dp = std::max(dp, (p.series[k].q - g.series[k].q).cwiseAbs().maxCoeff());
+        }
+        EXPECT_LE(dl, 10.0 * dp) << law << " payload " << s.payload << " rho " << s.rho << ": max |q_lanes - q_generic| " << dl
+                                 << ", max |q_probe - q_generic| " << dp;
+        std::printf("%s payload %.3g rho %.3g: max |q_lanes - q_generic| %.3g rad, max |q_probe - q_generic| %.3g rad\n", law,
+                    s.payload, s.rho, dl, dp);
+        continue;
+      }
       const auto fa = flatten(lane.indices), fb = flatten(ref.indices), fp = flatten(probe.indices);
       for (std::size_t i = 0; i < fa.size(); ++i) {
         const double diff = std::abs(fa[i].second - fb[i].second);
@@ -190,6 +213,70 @@ TEST(Lanes, AgreeWithTheGenericLoop) {
               "|probe - generic| = %.3g (%s)\n", worst_smooth, where_smooth.c_str(), worst_ratio, where_ratio.c_str());
 }
 
+// (22)'s three regions and (42)'s, visited and agreeing with the generic loop: SASMC II with
+// φ = 0.3 (6-4 has φ = 20, whose layer ‖ξ‖ <= φ_h holds the whole run) under a worst-case f̃, so
+// ‖ξ‖ crosses φ_h and (1 + ε2) φ_h; and SASMC II (42) from m̂_p(0) = 6.2 kg, beyond δ_β + ε3 of
+// Ω's centre, so β̂_E passes outside, the ramp and inside. The regions are counted on the generic
+// loop's recorded series (h from Controller::evaluate at each sample); the lanes' indices are held
+// to AgreeWithTheGenericLoop's bound, their recorded ‖ξ‖ to 1e-9 of its largest value or 10 times
+// the probe's envelope.
+TEST(Lanes, SmoothingTwoAndModificationVisitEveryRegion) {
+  RunSetup s = paper_sim({}, 2.0);
+  Disturbance<2> w;
+  w.kind = DisturbanceKind::worst_case;
+  w.rho = 0.5;
+  s.plant.effects.disturbances = {w};
+  s.trajectory.table = paper_reference(s.options, true);
+  test::add_extra_laws(s);
+  SimOptions rec = s.options;
+  rec.record = true;
+  SimOptions probe_o = rec;
+  probe_o.state_jitter = 1e-12;
+  for (const char* law : {"SASMC II", "SASMC II (42)"}) {
+    RunCase c = case_named(s, law);
+    const bool s2 = std::string(law) == "SASMC II";
+    if (s2) c.controller.robust.phi.phi0 = 0.3;
+    else c.controller.beta_nominal[3] = 6.2;  // m̂_p(0): β̂_E(0)
+    const Controller<Scara2> ctrl(c.controller);
+    const auto g = run_case_generic(s, c, rec), p = run_case_generic(s, c, probe_o);
+    const auto j = job_of(s, c);
+    const auto l = lanes::run(1, s.trajectory, rec, std::span(&j, 1))[0];
+    ASSERT_EQ(g.status, RunStatus::ok) << law;
+    ASSERT_EQ(l.status, RunStatus::ok) << law;
+    long regions[3] = {0, 0, 0};  // (22): inner, band, outer; (42): inside, ramp, outside
+    const auto& a = c.controller.adaptation;
+    for (const auto& r : g.series) {
+      if (s2) {
+        const auto out = ctrl.evaluate(r.t, {r.z, r.beta_hat_E}, r.q_meas, r.q_dot_meas, s.trajectory(r.t));
+        const double phi_h = c.controller.robust.phi(r.t) / (out.h + c.controller.robust.epsilon1), nx = r.xi.norm();  // (22)
+        ++regions[nx <= phi_h ? 0 : nx <= (1.0 + c.controller.robust.epsilon2) * phi_h ? 1 : 2];
+      } else {
+        const double dist = std::abs(a.Gamma_w(0, 0) * (r.beta_hat_E[0] - a.beta_a[0]));  // (42)
+        ++regions[dist <= a.delta_beta ? 0 : dist <= a.delta_beta + a.epsilon3 ? 1 : 2];
+      }
+    }
+    std::printf("%s: samples in the regions %ld, %ld, %ld\n", law, regions[0], regions[1], regions[2]);
+    for (long n : regions) EXPECT_GT(n, 0) << law << ": a region not visited";
+    const auto fa = flatten(l.indices), fb = flatten(g.indices), fp = flatten(p.indices);
+    for (std::size_t i = 0; i < fa.size(); ++i) {
+      const double diff = std::abs(fa[i].second - fb[i].second);
+      if (diff <= 1e-9 * std::abs(fb[i].second) + 1e-12) continue;
+      EXPECT_LE(diff, 10.0 * std::abs(fp[i].second - fb[i].second))
+          << law << " " << fa[i].first << " lanes " << fa[i].second << " generic " << fb[i].second << " probe " << fp[i].second;
+    }
+    ASSERT_EQ(l.series.size(), g.series.size());
+    double scale = 0.0, env = 0.0;
+    for (const auto& r : g.series) scale = std::max(scale, r.xi.norm());
+    for (std::size_t k = 0; k < g.series.size(); ++k) {
+      env = std::max(env, std::abs(p.series[k].xi.norm() - g.series[k].xi.norm()));
+      const double diff = std::abs(l.series[k].xi.norm() - g.series[k].xi.norm());
+      if (diff > 1e-9 * scale + 1e-12 && diff > 10.0 * env) {
+        ADD_FAILURE() << law << " |xi| at t = " << g.series[k].t << ": lanes " << l.series[k].xi.norm() << " generic " << g.series[k].xi.norm();
+        break;
+      }
+    }
+  }
+}
 
 // A lane that diverges ends with the status and time it has alone (W = 1) and that the generic loop
 // reports; the lanes beside it keep their bits. AC(i) has no robust term: under a worst-case
