@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Asking for more outputs changes no number: `reproduce paper-sim` and `run scenarios/paper-sim.toml`
 # write byte-identical --json and print the same text (but for the wall time and the report's
-# path) with and without --report and --csv, which record the series. Usage: SASMC SOURCE_DIR
+# path) with and without --report, --csv and --log, which record the series. Usage: SASMC SOURCE_DIR
 set -euo pipefail
 sasmc="$1"; src="$2"; d="$(mktemp -d)"
 trap 'rm -rf "$d"' EXIT
@@ -43,7 +43,10 @@ same_text "$d/a.txt" "$d/c.txt" "reproduce paper-sim's printed text without and 
 rc0=""
 run "$d/r.txt" run "$src/scenarios/paper-sim.toml" --json "$d/r.json"
 run "$d/s.txt" run "$src/scenarios/paper-sim.toml" --json "$d/s.json" --report "$d/report2" --csv "$d/csv2"
+run "$d/t.txt" run "$src/scenarios/paper-sim.toml" --json "$d/t.json" --log "$d/log.csv"
 same "$d/r.json" "$d/s.json" "run scenarios/paper-sim.toml --json without and with --report --csv:"
+same "$d/r.json" "$d/t.json" "run scenarios/paper-sim.toml --json without and with --log:"
+same_text "$d/r.txt" "$d/t.txt" "run scenarios/paper-sim.toml's printed text without and with --log:"
 same_text "$d/r.txt" "$d/s.txt" "run scenarios/paper-sim.toml's printed text without and with --report --csv:"
 # The scenario file is the set-up of `reproduce paper-sim`: the same runs, the same numbers.
 same "$d/a.json" "$d/r.json" "reproduce paper-sim --json and run scenarios/paper-sim.toml --json:"

@@ -159,8 +159,16 @@ std::string run_log_path(const std::string& path, const std::string& controller,
   return path.substr(0, dot) + "." + name + path.substr(dot);
 }
 
-void write_run_logs(const std::string& path, const std::vector<NamedRun>& runs, double dt) {
-  for (const auto& [name, run] : runs) write_run_log(run_log_path(path, name, runs.size() > 1), run, dt);
+// The logs are the generic loop's runs (run_case_generic: simulate(), glibc's libm), whose torques
+// `sasmc replay` reproduces bit for bit through Controller::evaluate; the printed and written numbers
+// stay the lanes' (run_case), log or not. Until the controller is one template for both loops, a
+// lane-run case's log differs from its printed run in the last bits (the chattering SSMC I(ii) and
+// SASMC I of 6-4 in the 4th digit of some indices).
+void write_run_logs(const std::string& path, const RunSetup& setup, const SimOptions& opt) {
+  SimOptions rec = opt;
+  rec.record = true;
+  for (const auto& c : setup.cases)
+    write_run_log(run_log_path(path, c.name, setup.cases.size() > 1), run_case_generic(setup, c, rec), opt.dt);
 }
 
 }  // namespace
@@ -236,9 +244,9 @@ int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostr
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup s = make_setup(sc);
   SimOptions opt = s.options;
-  opt.record = !o.csv_dir.empty() || !o.log_path.empty() || !o.report_dir.empty();
+  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
   const auto runs = run_all(s, opt);
-  if (!o.log_path.empty()) write_run_logs(o.log_path, runs, opt.dt);
+  if (!o.log_path.empty()) write_run_logs(o.log_path, s, opt);
   print_header(out, "sasmc run " + path + ": " + s.name, s, opt);
   print_index_table(out, runs);
   print_statuses(out, runs);  // a diverged controller is a result of the scenario, not an error
