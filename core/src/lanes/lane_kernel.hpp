@@ -86,8 +86,18 @@ inline L phi_of(const Params& P, double t) noexcept {
   return select(P.lambda_phi == zero(), P.phi0, P.phi0 * vexp(-(P.lambda_phi * L::set1(t))));
 }
 
+// evaluate() is inlined into the loop at W <= 8, as GCC chose by itself while the loop had one
+// instantiation: with the recorder's second one it kept it out of line at W = 1 and 4 (callgrind:
+// 4.9 % more instructions per 10-s run at W = 1). At W = 16 (two registers per value) GCC keeps it
+// out of line either way.
+#if SASMC_LANE_W <= 8
+#define SASMC_LANE_EVALUATE_INLINE [[gnu::always_inline]] inline
+#else
+#define SASMC_LANE_EVALUATE_INLINE inline
+#endif
+
 // Controller::evaluate for the SCARA, given sin q2, cos q2 of the measured q.
-inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L beta_hat_E, V2 q, V2 q_dot, const Ref& d,
+SASMC_LANE_EVALUATE_INLINE Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L beta_hat_E, V2 q, V2 q_dot, const Ref& d,
                         L s2, L c2) noexcept {
   // Compensator (4), (5), (12)
   const V2 e = q - d.q_d, e_dot = q_dot - d.q_d_dot;
@@ -120,7 +130,7 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       tau_r = select(nx == zero(), V2{zero(), zero()}, -((h + P.eps) / nx) * o.xi);
     } else if (s.robust == kRobustSmoothing1) {  // smoothing 1 (18)
       tau_r = -(((1.0 + P.alpha1 * h) * h) / (nx + phi_of(P, t))) * o.xi;
-    } else if (s.robust == kRobustSmoothing2) {  // smoothing 2 (22)
+    } else {  // smoothing 2 (22): kRobustSmoothing2, pack() lets no other code through
       const L phi_h = phi_of(P, t) / (h + P.eps1);
       const V2 Kx = P.Kts * o.xi;
       const L c3 = (nx - phi_h) / (P.eps2 * phi_h);
@@ -136,6 +146,7 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
   // Adaptation (27), (34), (36), (42) with ρ = Y_Eᵀ ξ
   const L rho = dot(Y_E, o.xi);
   switch (s.adaptation) {
+    case kAdaptNone: o.beta_hat_E_dot = zero(); break;
     case kAdaptGradient: o.beta_hat_E_dot = -(P.Gamma * rho); break;  // (27)
     case kAdaptProjection: {                                             // (36)
       const L g = P.Gamma * rho;
@@ -143,7 +154,7 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       o.beta_hat_E_dot = select(stop, zero(), -g);
       break;
     }
-    case kAdaptModification: {                            // (34) with l_β of (42)
+    default: {  // kAdaptModification, (34) with l_β of (42): pack() lets no other code through
       const L dd = beta_hat_E - P.beta_a;
       const L wd = P.Gw * dd;
       const L r = vsqrt(wd * wd);
@@ -152,9 +163,7 @@ inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L b
       const L out = P.gamma_beta * w2d;
       const L l = select(r <= P.delta_beta, zero(), select(r <= P.delta_beta + P.eps3, ramp, out));
       o.beta_hat_E_dot = -(P.Gamma * (rho + l));
-      break;
     }
-    default: o.beta_hat_E_dot = zero();  // kAdaptNone (pack() lets no other code through)
   }
   return o;
 }
