@@ -168,7 +168,10 @@ SASMC_LANE_EVALUATE_INLINE Control evaluate(const BatchSpec& s, const Params& P,
   return o;
 }
 
-// Friction and f̃ of (1) at q̇ (RealPlant::rhs's lhs_extra); ξ for a worst-case term.
+// Friction and f̃ of (1) at q̇, ξ for a worst-case term, for the recorder (with u − τ_a:
+// RealPlant::lumped_f_tilde). The same terms as plant_rhs()'s lhs, written out there again: with
+// plant_rhs() calling this, GCC schedules the W = 16 loop differently (17 more instructions).
+// tests/test_lanes_record.cpp holds this to the generic loop's f_tilde, plant_rhs() to its q.
 inline V2 friction_and_f_tilde(const BatchSpec& s, const Params& P, V2 q_dot, V2 xi) noexcept {
   V2 lhs{zero(), zero()};
   if (s.friction) {
@@ -186,7 +189,18 @@ inline V2 friction_and_f_tilde(const BatchSpec& s, const Params& P, V2 q_dot, V2
 
 // ẋ of the rigid plant (1) with its effects (RealPlant::rhs), given sin q2, cos q2.
 inline void plant_rhs(const BatchSpec& s, const Params& P, V2 q_dot, V2 u, V2 xi, L s2, L c2, V2& q_ddot) noexcept {
-  const V2 tau = u - friction_and_f_tilde(s, P, q_dot, xi);
+  V2 lhs{zero(), zero()};
+  if (s.friction) {
+    const V2 sg = vmin(vmax({q_dot.a / P.vb, q_dot.b / P.vb}, v2(-1.0, -1.0)), v2(1.0, 1.0));
+    lhs = lhs + V2{P.Fv.a * q_dot.a + P.Fc.a * sg.a, P.Fv.b * q_dot.b + P.Fc.b * sg.b};
+  }
+  if (s.constant) lhs = lhs + P.f_const;
+  if (s.proportional) lhs = lhs + V2{P.f_coef.a * q_dot.a, P.f_coef.b * q_dot.b};
+  if (s.worst_case) {  // f̃ = −ρ h_f ξ/‖ξ‖ (0 at ξ = 0)
+    const L nx = norm(xi);
+    lhs = lhs + select(nx > zero(), -(P.rho_h_f / nx) * xi, V2{zero(), zero()});
+  }
+  const V2 tau = u - lhs;
   // (45): M(q), C(q, q̇) q̇
   const L m00 = P.p1 + 2.0 * P.p3 * c2, m01 = P.p2 + P.p3 * c2, m11 = P.p2;
   const L c00 = -(P.p3 * q_dot.b * s2), c01 = -(P.p3 * (q_dot.a + q_dot.b) * s2), c10 = P.p3 * q_dot.a * s2;
@@ -227,6 +241,7 @@ struct SeriesRecorder {
   static constexpr bool on = true;
   LaneSample* series;
   long n = 0;
+  double beta_clamp = 0.0;  // what the clamp (36) removed at the last update
 };
 inline void put2(double* d, V2 v) noexcept {
   d[0] = lane(v.a, 0);
@@ -293,7 +308,6 @@ void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, L
     mode.tau_a_dot0 = select(bad, V2{zero(), zero()}, mode.tau_a_dot0);
     mode.u = select(bad, V2{zero(), zero()}, mode.u);
   };
-  [[maybe_unused]] L beta_clamp = zero();  // what the clamp removed at the last update (recorded)
   const int subs = s.substeps;
   long steps = 0;
   double buf[2 * W], buf2[2 * W], buf3[2 * W];
@@ -384,7 +398,7 @@ void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, L
       put2(r.f_tilde, (u - tau_a) + friction_and_f_tilde(s, P, q_dot, o.xi));
       r.beta_hat_E = lane(bh, 0);
       r.beta_hat_E_dot = lane(o.beta_hat_E_dot, 0);
-      r.beta_clamp = lane(beta_clamp, 0);
+      r.beta_clamp = rec.beta_clamp;
       put2(r.z, z);
     }
     if (k == N) break;
@@ -435,9 +449,9 @@ void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, L
     z = z + L::set1(dt) * o.z_dot;
     bh = bh + L::set1(dt) * o.beta_hat_E_dot;
     if (s.adaptation == kAdaptProjection && !SASMC_MUTANT(lanes_clamp_dropped)) {
-      [[maybe_unused]] const L unclamped = bh;
+      if constexpr (Recorder::on) rec.beta_clamp = lane(bh, 0);
       bh = vmin(vmax(bh, P.bmin), P.bmax);  // (36): the closed box
-      if constexpr (Recorder::on) beta_clamp = unclamped - bh;
+      if constexpr (Recorder::on) rec.beta_clamp = rec.beta_clamp - lane(bh, 0);  // what the clamp removed
     }
   }
   for (int i = 0; i < W; ++i) {
