@@ -12,7 +12,9 @@ add_library(sasmc_core
   src/lanes/lanes_w8.cpp
   src/lanes/lanes_w4.cpp
   src/lanes/lanes_w1.cpp
-  src/lanes/lanes_w1_nofma.cpp)
+  src/lanes/lanes_w1_nofma.cpp
+  src/lanes/lanes_w1_recorded.cpp
+  src/lanes/lanes_w1_nofma_recorded.cpp)
 add_library(sasmc::core ALIAS sasmc_core)
 if(SASMC_MUTATION)
   target_sources(sasmc_core PRIVATE src/mutation.cpp)
@@ -31,4 +33,5 @@ pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 target_link_libraries(sasmc_core PRIVATE PkgConfig::SLEEF)
 set_source_files_properties(src/lanes/lanes_w16.cpp src/lanes/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-ffp-contract=off")
 set_source_files_properties(src/lanes/lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
-set_source_files_properties(src/lanes/lanes_w1.cpp src/lanes/lanes_w1_nofma.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/lanes/lanes_w1.cpp src/lanes/lanes_w1_nofma.cpp src/lanes/lanes_w1_recorded.cpp
+                            src/lanes/lanes_w1_nofma_recorded.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -17,6 +17,21 @@ using Row = std::array<double, kMaxLanes>;  // one parameter, one entry per lane
 inline constexpr int kRobustNone = 0, kRobustIdeal = 1, kRobustSmoothing1 = 2, kRobustSmoothing2 = 3;  // -, (11), (18), (22)
 inline constexpr int kAdaptNone = 0, kAdaptGradient = 1, kAdaptProjection = 2, kAdaptModification = 3;  // -, (27), (36), (42)
 
+// One sample of a recorded W = 1 run: SampleRecord<2, 2, 1> (closed_loop.hpp) as plain doubles, the
+// same fields at the same instant t_k with the same meaning.
+struct LaneSample {
+  double t;
+  double q[2], q_dot[2], q_d[2], e[2], xi[2];  // true link state and error; the controller's ξ
+  double q_meas[2], q_dot_meas[2];             // what the controller saw
+  double u[2];                                 // torque applied on [t_k, t_{k+1})
+  double tau_cmd[2];                           // torque computed from the sample at t_k
+  double xi_true[2];                           // ξ from the true state and z_k (5)
+  double f_tilde[2];                           // f̃ of (1) relative to u at t_k (RealPlant::lumped_f_tilde)
+  double beta_hat_E, beta_hat_E_dot;           // β̂_E(t_k) and the rate applied from t_k
+  double beta_clamp;                           // what the clamp (36) removed at the update ending at t_k
+  double z[2];
+};
+
 // Uniform over a batch: the laws, which plant terms exist, the loop's grid.
 struct BatchSpec {
   int W = 1;
@@ -41,6 +56,9 @@ struct BatchSpec {
   // q_m[j W + i], v_m[j W + i] -> z0[j W + i].
   void (*initial_z)(const void* ctx, const double* q_m, const double* v_m, double* z0) = nullptr;
   const void* ctx = nullptr;
+  // The recorded kernels' output: room for samples + 1 samples, their t set to NaN beforehand
+  // (a run that stops early leaves the rest NaN). Unused by the unrecorded kernels.
+  LaneSample* series = nullptr;
 };
 
 // Per lane (row-major 2×2 matrices as four rows).
@@ -69,34 +87,17 @@ struct LaneOutcome {
   long steps = 0;
 };
 
-// One sample of a recorded W = 1 run: SampleRecord<2, 2, 1> (closed_loop.hpp) as plain doubles, the
-// same fields at the same instant t_k with the same meaning.
-struct LaneSample {
-  double t;
-  double q[2], q_dot[2], q_d[2], e[2], xi[2];  // true link state and error; the controller's ξ
-  double q_meas[2], q_dot_meas[2];             // what the controller saw
-  double u[2];                                 // torque applied on [t_k, t_{k+1})
-  double tau_cmd[2];                           // torque computed from the sample at t_k
-  double xi_true[2];                           // ξ from the true state and z_k (5)
-  double f_tilde[2];                           // f̃ of (1) relative to u at t_k (RealPlant::lumped_f_tilde)
-  double beta_hat_E, beta_hat_E_dot;           // β̂_E(t_k) and the rate applied from t_k
-  double beta_clamp;                           // what the clamp (36) removed at the update ending at t_k
-  double z[2];
-};
-
 // One kernel per width; `scratch` holds 2 (delay + 1) W doubles (the torques in flight).
 void run_batch_w16(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w8(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w4(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w1(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 void run_batch_w1_nofma(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
-// The same W = 1 kernels, recording every sample into series[0..N] (room for s.samples + 1):
-// the same arithmetic as the unrecorded ones (the recording is a compile-time policy of the loop
-// that only reads), so the same bits. Returns the number of samples recorded (fewer than N + 1 when
-// the run stops early, as the generic loop's series).
-long run_batch_w1_recorded(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out, LaneSample* series) noexcept;
-long run_batch_w1_nofma_recorded(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out,
-                                 LaneSample* series) noexcept;
+// The same W = 1 kernels, recording every sample into s.series: the same arithmetic as the
+// unrecorded ones (the recording is a compile-time policy of the loop that only reads), so the same
+// bits. A run that stops early records the samples before the stop, as the generic loop's series.
+void run_batch_w1_recorded(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
+void run_batch_w1_nofma_recorded(const BatchSpec& s, const LaneParams& p, double* scratch, LaneOutcome* out) noexcept;
 
 // Microbenchmarks (lanes::bench_kernel): `reps` controller steps (what = 0) or plant right-hand
 // sides (1) in a chain on the batch's initial state; returns a value that depends on every one.

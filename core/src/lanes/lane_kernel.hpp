@@ -86,18 +86,8 @@ inline L phi_of(const Params& P, double t) noexcept {
   return select(P.lambda_phi == zero(), P.phi0, P.phi0 * vexp(-(P.lambda_phi * L::set1(t))));
 }
 
-// evaluate() is inlined into the loop at W <= 8, as GCC chose by itself while the loop had one
-// instantiation: with the recorder's second one it kept it out of line at W = 1 and 4 (callgrind:
-// 4.9 % more instructions per 10-s run at W = 1). At W = 16 (two registers per value) GCC keeps it
-// out of line either way.
-#if SASMC_LANE_W <= 8
-#define SASMC_LANE_EVALUATE_INLINE [[gnu::always_inline]] inline
-#else
-#define SASMC_LANE_EVALUATE_INLINE inline
-#endif
-
 // Controller::evaluate for the SCARA, given sin q2, cos q2 of the measured q.
-SASMC_LANE_EVALUATE_INLINE Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L beta_hat_E, V2 q, V2 q_dot, const Ref& d,
+inline Control evaluate(const BatchSpec& s, const Params& P, double t, V2 z, L beta_hat_E, V2 q, V2 q_dot, const Ref& d,
                         L s2, L c2) noexcept {
   // Compensator (4), (5), (12)
   const V2 e = q - d.q_d, e_dot = q_dot - d.q_d_dot;
@@ -236,12 +226,14 @@ struct Mode {
 // run_sampled's recording keeps (SampleRecord) at the same instants; it only reads the loop's values.
 struct NoRecorder {
   static constexpr bool on = false;
+  static NoRecorder of(const BatchSpec&) noexcept { return {}; }
 };
 struct SeriesRecorder {
   static constexpr bool on = true;
   LaneSample* series;
   long n = 0;
   double beta_clamp = 0.0;  // what the clamp (36) removed at the last update
+  static SeriesRecorder of(const BatchSpec& s) noexcept { return {s.series}; }
 };
 inline void put2(double* d, V2 v) noexcept {
   d[0] = lane(v.a, 0);
@@ -249,9 +241,10 @@ inline void put2(double* d, V2 v) noexcept {
 }
 
 template <class Recorder>
-void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, LaneOutcome* out, Recorder& rec) noexcept {
+void run_batch_impl(const BatchSpec& s, const LaneParams& lp, double* scratch, LaneOutcome* out) noexcept {
   constexpr int W = L::W;
   static_assert(W == 1 || !Recorder::on, "the series is recorded at W = 1");
+  [[maybe_unused]] Recorder rec = Recorder::of(s);
   const Params P(lp);
   const long N = s.samples;
   const double dt = s.dt;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "batch.hpp"
 #include "sasmc/core/random.hpp"
@@ -366,11 +367,13 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
   std::vector<double> scratch(static_cast<std::size_t>(2 * (o.delay + 1) * W), 0.0);
   LaneOutcome out[kMaxLanes];
   std::vector<LaneSample> series;
-  long recorded = 0;
   if (o.record) {  // W = 1 (pack): the same kernel with the series recorder
-    series.resize(static_cast<std::size_t>(s.samples + 1));
-    recorded = has_fma() ? run_batch_w1_recorded(s, p, scratch.data(), out, series.data())
-                         : run_batch_w1_nofma_recorded(s, p, scratch.data(), out, series.data());
+    LaneSample unset{};
+    unset.t = std::numeric_limits<double>::quiet_NaN();
+    series.assign(static_cast<std::size_t>(s.samples + 1), unset);
+    s.series = series.data();
+    if (has_fma()) run_batch_w1_recorded(s, p, scratch.data(), out);
+    else run_batch_w1_nofma_recorded(s, p, scratch.data(), out);
   } else if (W == 16) run_batch_w16(s, p, scratch.data(), out);
   else if (W == 8) run_batch_w8(s, p, scratch.data(), out);
   else if (W == 4) run_batch_w4(s, p, scratch.data(), out);
@@ -387,9 +390,12 @@ std::vector<RunResult<2, 2, 1>> run(int W, const PaperTrajectory& traj, const Si
     rr.t_end = r.t_end;
     rr.reason = r.reason;
     rr.integrator_steps = r.steps;
-    if (o.record) {
-      rr.series.reserve(static_cast<std::size_t>(recorded));
-      for (long k = 0; k < recorded; ++k) rr.series.push_back(sample_record(series[static_cast<std::size_t>(k)]));
+    if (o.record) {  // the samples before a stop (the rest keep t = NaN)
+      rr.series.reserve(series.size());
+      for (const LaneSample& l : series) {
+        if (std::isnan(l.t)) break;
+        rr.series.push_back(sample_record(l));
+      }
     }
     if (r.status != 0) {
       rr.indices = Indices<2, 1>::nan();
