@@ -467,6 +467,24 @@ std::vector<lanes::Job> lane_jobs(benchmark::State& state, const std::vector<Pap
   return jobs;
 }
 
+// The same run at W = 1 with the series recorded (SimOptions::record: the recorder's loop and the
+// 10 001 SampleRecords a report or --csv reads), against BM_Lanes10sWorstCase/W:1.
+void BM_Lanes10sRecorded(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
+  const std::vector<lanes::Job> jobs = lane_jobs(state, sims, c);
+  if (jobs.empty()) return;
+  SimOptions o = (*sims)[0].options;
+  o.record = true;
+  for (auto _ : state) {
+    auto res = lanes::run(1, (*sims)[0].trajectory, o, jobs);
+    benchmark::DoNotOptimize(res[0].series.data());
+    if (res[0].status != RunStatus::ok) {
+      state.SkipWithError("the run did not end ok");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * (o.samples() + 1));
+}
+
 // Issue 16, item 3: one batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
 // with rho = 1, the shared reference table), W = 1, 4, 8, 16; each lane its own payload. Counter:
 // sample-controllers per second on one thread.
@@ -692,6 +710,8 @@ int main(int argc, char** argv) {
     if (c.name == "SASMC II") sasmc2 = &c;
   benchmark::RegisterBenchmark("BM_Lanes10sWorstCase/SASMC II", BM_Lanes10sWorstCase, &lane_sims, sasmc2)
       ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_Lanes10sRecorded/SASMC II", BM_Lanes10sRecorded, &lane_sims, sasmc2)
+      ->Arg(1)->ArgName("W")->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_LanesKernel/controller step/SASMC II", BM_LanesKernel, &lane_sims, sasmc2,
                                lanes::KernelPart::controller_step)
       ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMicrosecond);
