@@ -7,9 +7,9 @@
 // exactly solved torque-path mode, no payload step, RK4 with fixed substeps. Recording the series is
 // a policy of the loop (Recorder: NoRecorder, or SeriesRecorder at W = 1) that only reads the loop's
 // values, so a recorded run computes the same bits as an unrecorded one. The equations are those of
-// the scalar path, in the same order of evaluation where that is cheap; the math library (SLEEF, lane_types.hpp) and the
-// evaluation order differ from it in the last bits, so the two agree to a tolerance
-// (tests/test_lanes.cpp), while the lanes agree with each other bit for bit.
+// the scalar path, in the same order of evaluation where that is cheap; the math library (SLEEF,
+// lane_types.hpp) and the evaluation order differ from it in the last bits, so the two agree to a
+// tolerance (tests/test_lanes.cpp), while the lanes agree with each other bit for bit.
 #pragma once
 
 #include "batch.hpp"
