@@ -47,10 +47,10 @@ def flat(entry):
 
 @pytest.mark.parametrize("record", [False, True])
 def test_run_equals_cli_bit_for_bit(tmp_path, record):
-    # Recording takes the generic loop (the lanes keep no series), as `sasmc run --csv` does: its last
-    # bits differ from the lanes' (and chattering amplifies that), so each is compared with its CLI run.
+    # A recorded run takes the same loop as an unrecorded one (recording is a policy of the lane loop),
+    # so both equal the CLI's plain run bit for bit.
     path = os.path.join(SRC, "scenarios", "paper-sim.toml")
-    cli("run", path, "--json", tmp_path / "r.json", *(["--csv", tmp_path / "csv"] if record else []))
+    cli("run", path, "--json", tmp_path / "r.json")
     ref = json.load(open(tmp_path / "r.json"))
     got = sasmc.run(sasmc.load_scenario(path), record=record)
     assert sorted(got) == sorted(ref)
