@@ -260,7 +260,13 @@ int main(int argc, char** argv) {
                   "monte_carlo: stop when the Clopper-Pearson half-width is below this fraction of the estimate")->capture_default_str();
   est->add_option("--sprt", est_sprt, "monte_carlo: Wald's test of p <= p0 against p >= p1: p0,p1,alpha,beta");
   est->add_option("--batch", esto.batch, "monte_carlo: points between stopping decisions")->capture_default_str();
-  est->add_option("--level-size", esto.level_size, "subset, cross_entropy: points per level or iteration")->capture_default_str();
+  est->add_option("--level-size", esto.level_size, "subset: points per level of each replicate (0: 300); cross_entropy: per iteration (0: 500)")
+      ->capture_default_str();
+  est->add_option("--replicates", esto.replicates, "subset: independent runs, their spread the interval (0: 4)")->capture_default_str();
+  est->add_option("--ce-components", esto.ce_components, "cross_entropy: Gaussians of the density, 2+ for several failure regions (0: 1)")
+      ->capture_default_str();
+  est->add_option("--ce-defensive", esto.ce_defensive, "cross_entropy: the nominal density's share of the mixture (0: 0.1)")
+      ->capture_default_str();
   est->add_option("--p-level", esto.p_level, "subset: conditional probability per level; cross_entropy: elite fraction")
       ->capture_default_str();
   est->add_option("--max-levels", esto.max_levels, "subset, cross_entropy: most levels or iterations")->capture_default_str();

@@ -1,8 +1,8 @@
-// sasmc estimate (estimate.hpp): plain Monte Carlo with sequential stopping, subset simulation
-// (Au & Beck 2001, modified Metropolis) and cross-entropy importance sampling, over the points of a
-// sweep's parameter space, each point stored in a results store.
+// sasmc estimate (estimate.hpp): the options' checks, plain Monte Carlo with sequential stopping,
+// the sweep's points through a results store, the estimate's record and the command. Subset
+// simulation is in estimate_subset.cpp, cross-entropy in estimate_ce.cpp.
 #include "short_number.hpp"
-#include "sasmc/analysis/estimate.hpp"
+#include "estimate_internal.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
@@ -26,16 +27,30 @@
 #include "sasmc/core/random.hpp"
 
 namespace sasmc {
-namespace {
-
-constexpr double kUMin = 1e-16, kUMax = 1.0 - 1e-16;
+namespace est {
 
 double Phi(double z) { return std::clamp(0.5 * std::erfc(-z / std::sqrt(2.0)), kUMin, kUMax); }
 double Phi_inv(double u) {
   static const boost::math::normal_distribution<double> n01(0.0, 1.0);
   return boost::math::quantile(n01, std::clamp(u, kUMin, kUMax));
 }
-double log_phi(double z) { return -0.5 * z * z - 0.9189385332046727; }  // ln N(z; 0, 1)
+double zq(double confidence) {
+  static const boost::math::normal_distribution<double> n01(0.0, 1.0);
+  return boost::math::quantile(n01, 0.5 + 0.5 * confidence);
+}
+double tq(double confidence, double df) {
+  const boost::math::students_t_distribution<double> t(df);
+  return boost::math::quantile(t, 0.5 + 0.5 * confidence);
+}
+std::vector<double> to_unit(const std::vector<double>& z) {
+  std::vector<double> u;
+  u.reserve(z.size());
+  for (double x : z) u.push_back(Phi(x));
+  return u;
+}
+
+}  // namespace est
+namespace {
 
 const char* method_name(EstimateMethod m) {
   switch (m) {
@@ -122,23 +137,9 @@ class Points {
   bool params_only_ = false;
 };
 
-double zq(double confidence) {
-  static const boost::math::normal_distribution<double> n01(0.0, 1.0);
-  return boost::math::quantile(n01, 0.5 + 0.5 * confidence);
-}
-
-void interval_from_cov(EstimateResult& r, double confidence) {
-  const double z = zq(confidence);
-  r.lo = std::max(0.0, r.p * (1.0 - z * r.cov));
-  r.hi = std::min(1.0, r.p * (1.0 + z * r.cov));
-}
-
-EstimateResult monte_carlo(const Sweep& s, const EstimateOptions& o, Points& pts, std::ostream& progress) {
-  if (s.design != Design::random)
-    throw InputError(s.path + ": sweep.design", "(not random)", "design = \"random\" for --method monte_carlo (its samples are the sweep's)");
+EstimateResult monte_carlo(const RareEventProblem& pr, const EstimateOptions& o, long n_max, std::ostream& progress) {
   EstimateResult r;
   r.method = "monte_carlo";
-  const long n_max = o.budget > 0 ? o.budget : s.samples;
   long n = 0, k = 0;
   const double A = o.sprt ? std::log((1.0 - o.beta) / o.alpha) : 0.0, B = o.sprt ? std::log(o.beta / (1.0 - o.alpha)) : 0.0;
   r.stop = "the budget of " + std::to_string(n_max) + " points ended";
@@ -146,8 +147,8 @@ EstimateResult monte_carlo(const Sweep& s, const EstimateOptions& o, Points& pts
   while (n < n_max) {
     const long b = std::min(o.batch, n_max - n);
     std::vector<std::vector<double>> u;
-    for (long i = n; i < n + b; ++i) u.push_back(random_unit_point(s, i));
-    const auto y = pts.eval(u, 0, std::vector<double>(u.size(), 1.0));
+    for (long i = n; i < n + b; ++i) u.push_back(pr.random_point(i));
+    const auto y = pr.eval(u, 0, std::vector<double>(u.size(), 1.0));
     n += b;
     k += std::count_if(y.begin(), y.end(), [](double v) { return v >= 1.0; });
     const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), static_cast<std::size_t>(n), o.confidence);
@@ -177,222 +178,31 @@ EstimateResult monte_carlo(const Sweep& s, const EstimateOptions& o, Points& pts
   return r;
 }
 
-// Au & Beck's correlation factor γ of a level's indicator over its Nc chains of Ns states.
-double chain_gamma(const std::vector<std::vector<char>>& I, double p) {
-  if (p <= 0.0 || p >= 1.0) return 0.0;
-  const std::size_t Nc = I.size(), Ns = I.empty() ? 0 : I[0].size(), N = Nc * Ns;
-  const double R0 = p * (1.0 - p);
-  double gamma = 0.0;
-  for (std::size_t tau = 1; tau < Ns; ++tau) {
-    double sum = 0.0;
-    for (const auto& chain : I)
-      for (std::size_t t = 0; t + tau < Ns; ++t) sum += static_cast<double>(chain[t] && chain[t + tau]);
-    const double R = sum / static_cast<double>(N - tau * Nc) - p * p;
-    gamma += 2.0 * (1.0 - static_cast<double>(tau * Nc) / static_cast<double>(N)) * R / R0;
-  }
-  return gamma;
-}
-
-EstimateResult subset_simulation(const Sweep& s, const EstimateOptions& o, Points& pts, std::ostream& progress) {
-  EstimateResult r;
-  r.method = "subset";
-  const long N = o.level_size;
-  const long Nc = std::lround(o.p_level * static_cast<double>(N));
-  const long Ns = N / Nc;
-  const std::size_t m = design_axes(s).size();
-  if (m == 0) throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for subset simulation");
-  // Level 0: the sweep's random samples.
-  std::vector<std::vector<double>> z(static_cast<std::size_t>(N)), u(static_cast<std::size_t>(N));
-  for (long i = 0; i < N; ++i) {
-    u[static_cast<std::size_t>(i)] = random_unit_point(s, i);
-    for (double x : u[static_cast<std::size_t>(i)]) z[static_cast<std::size_t>(i)].push_back(Phi_inv(x));
-  }
-  std::vector<double> y = pts.eval(u, 0, std::vector<double>(u.size(), 1.0));
-  std::vector<std::vector<char>> chains_prev;  // the level's chain structure (empty at level 0: independent)
-  double p_acc = 1.0, delta2 = 0.0, b_prev = -std::numeric_limits<double>::infinity();
-  r.stop = "";
-  for (int level = 0;; ++level) {
-    std::vector<std::size_t> order(y.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return y[a] > y[b]; });
-    const double b = 0.5 * (y[order[static_cast<std::size_t>(Nc - 1)]] + y[order[static_cast<std::size_t>(Nc)]]);
-    auto level_delta2 = [&](double threshold, double p_cond) {
-      if (chains_prev.empty()) return (1.0 - p_cond) / (p_cond * static_cast<double>(N));
-      std::vector<std::vector<char>> I(chains_prev.size());
-      for (std::size_t c = 0; c < chains_prev.size(); ++c)
-        for (long t = 0; t < Ns; ++t) I[c].push_back(y[c * static_cast<std::size_t>(Ns) + static_cast<std::size_t>(t)] >= threshold);
-      return (1.0 - p_cond) / (p_cond * static_cast<double>(N)) * (1.0 + chain_gamma(I, p_cond));
-    };
-    // A tie across the split (the Nc-th and the next value equal) leaves no threshold with p_level above
-    // it: the performance is flat there.
-    const bool flat = !(b > b_prev) || y[order[static_cast<std::size_t>(Nc - 1)]] == y[order[static_cast<std::size_t>(Nc)]];
-    const bool last = b >= 1.0 || level + 1 >= o.max_levels || flat;
-    if (last) {
-      const long nf = std::count_if(y.begin(), y.end(), [](double v) { return v >= 1.0; });
-      const double P = static_cast<double>(nf) / static_cast<double>(N);
-      r.p = p_acc * P;
-      r.failures = nf;
-      if (P > 0) delta2 += level_delta2(1.0, P);
-      r.cov = P > 0 ? std::sqrt(delta2) : std::numeric_limits<double>::infinity();
-      r.stop = b >= 1.0 ? "the failure threshold was reached at level " + std::to_string(level)
-               : flat
-                   ? "the threshold stopped rising at level " + std::to_string(level) +
-                         " (b = " + short_value(b) + "): the performance is flat there (a failure on a status or another "
-                         "discontinuous index), where subset simulation cannot rank points; use --method monte_carlo"
-                   : "the last level (--max-levels " + std::to_string(o.max_levels) + ") was reached below the threshold";
-      if (!o.quiet) progress << "estimate: level " << level << ", " << nf << " of " << N << " points fail; p = " << r.p << "\n";
-      break;
-    }
-    r.thresholds.push_back(b);
-    delta2 += level_delta2(b, o.p_level);
-    p_acc *= o.p_level;
-    b_prev = b;
-    if (!o.quiet) progress << "estimate: level " << level << ", threshold b = " << b << ", p so far " << p_acc << "\n";
-    // Seeds: the Nc highest; each grows a chain of Ns states by modified Metropolis (component-wise
-    // proposals N(z_j, 1), accepted by the ratio of standard normal densities; the candidate then
-    // accepted when it stays at or above b).
-    std::vector<std::vector<double>> cz(static_cast<std::size_t>(Nc)), nz(static_cast<std::size_t>(N));
-    std::vector<double> cy(static_cast<std::size_t>(Nc)), ny(static_cast<std::size_t>(N));
-    for (long c = 0; c < Nc; ++c) {
-      cz[static_cast<std::size_t>(c)] = z[order[static_cast<std::size_t>(c)]];
-      cy[static_cast<std::size_t>(c)] = y[order[static_cast<std::size_t>(c)]];
-      nz[static_cast<std::size_t>(c * Ns)] = cz[static_cast<std::size_t>(c)];
-      ny[static_cast<std::size_t>(c * Ns)] = cy[static_cast<std::size_t>(c)];
-    }
-    for (long t = 1; t < Ns; ++t) {
-      std::vector<std::vector<double>> cand_u;
-      std::vector<std::vector<double>> cand_z;
-      std::vector<long> which;
-      for (long c = 0; c < Nc; ++c) {
-        const RandomStream rs(s.seed, static_cast<std::uint64_t>(((level + 1) * 1000003L + c) * 1009L + t), "subset/proposal");
-        std::vector<double> zc = cz[static_cast<std::size_t>(c)];
-        bool moved = false;
-        for (std::size_t j = 0; j < m; ++j) {
-          const double xi = zc[j] + rs.normal(j);
-          if (rs.uniform(2 * m + j) < std::exp(log_phi(xi) - log_phi(zc[j]))) {
-            zc[j] = xi;
-            moved = true;
-          }
-        }
-        if (!moved) continue;
-        std::vector<double> uc;
-        for (double x : zc) uc.push_back(Phi(x));
-        cand_z.push_back(std::move(zc));
-        cand_u.push_back(std::move(uc));
-        which.push_back(c);
-      }
-      const auto yc = pts.eval(cand_u, level + 1, std::vector<double>(cand_u.size(), 1.0));
-      for (std::size_t k = 0; k < which.size(); ++k)
-        if (yc[k] >= b) {
-          cz[static_cast<std::size_t>(which[k])] = cand_z[k];
-          cy[static_cast<std::size_t>(which[k])] = yc[k];
-        }
-      for (long c = 0; c < Nc; ++c) {
-        nz[static_cast<std::size_t>(c * Ns + t)] = cz[static_cast<std::size_t>(c)];
-        ny[static_cast<std::size_t>(c * Ns + t)] = cy[static_cast<std::size_t>(c)];
-      }
-    }
-    z = std::move(nz);
-    y = std::move(ny);
-    chains_prev.assign(static_cast<std::size_t>(Nc), std::vector<char>(static_cast<std::size_t>(Ns), 0));
-  }
-  interval_from_cov(r, o.confidence);
-  return r;
-}
-
-EstimateResult cross_entropy(const Sweep& s, const EstimateOptions& o, Points& pts, std::ostream& progress) {
-  EstimateResult r;
-  r.method = "cross_entropy";
-  const long N = o.level_size;
-  const std::size_t m = design_axes(s).size();
-  if (m == 0) throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for cross-entropy");
-  std::vector<double> mu(m, 0.0), sd(m, 1.0);
-  long drawn = 0;
-  auto draw = [&](int stage, std::vector<std::vector<double>>& z, std::vector<double>& w) {
-    z.assign(static_cast<std::size_t>(N), std::vector<double>(m));
-    w.assign(static_cast<std::size_t>(N), 0.0);
-    std::vector<std::vector<double>> u(static_cast<std::size_t>(N));
-    for (long i = 0; i < N; ++i) {
-      const RandomStream rs(s.seed, static_cast<std::uint64_t>(drawn++), "cross_entropy/draw");
-      double lw = 0.0;
-      for (std::size_t j = 0; j < m; ++j) {
-        const double n = rs.normal(j);
-        const double x = mu[j] + sd[j] * n;
-        z[static_cast<std::size_t>(i)][j] = x;
-        lw += log_phi(x) - (log_phi(n) - std::log(sd[j]));  // ln φ(z) − ln q(z)
-        u[static_cast<std::size_t>(i)].push_back(Phi(x));
-      }
-      w[static_cast<std::size_t>(i)] = std::exp(lw);
-    }
-    return pts.eval(u, stage, w);
-  };
-  std::vector<std::vector<double>> z;
-  std::vector<double> w;
-  double g_prev = -std::numeric_limits<double>::infinity();
-  r.stop = "the last iteration (--max-levels " + std::to_string(o.max_levels) + ") was reached below the threshold";
-  for (int it = 0; it < o.max_levels; ++it) {
-    const auto y = draw(it, z, w);
-    std::vector<double> ys = y;
-    std::sort(ys.begin(), ys.end());
-    const double g = std::min(1.0, ys[static_cast<std::size_t>(std::floor((1.0 - o.p_level) * static_cast<double>(N - 1)))]);
-    r.thresholds.push_back(g);
-    if (!o.quiet) progress << "estimate: iteration " << it << ", elite threshold " << g << "\n";
-    double sw = 0.0;
-    std::vector<double> m1(m, 0.0), m2(m, 0.0);
-    for (long i = 0; i < N; ++i)
-      if (y[static_cast<std::size_t>(i)] >= g) {
-        const double wi = w[static_cast<std::size_t>(i)];
-        sw += wi;
-        for (std::size_t j = 0; j < m; ++j) m1[j] += wi * z[static_cast<std::size_t>(i)][j];
-      }
-    if (!(sw > 0.0)) break;
-    for (std::size_t j = 0; j < m; ++j) m1[j] /= sw;
-    for (long i = 0; i < N; ++i)
-      if (y[static_cast<std::size_t>(i)] >= g)
-        for (std::size_t j = 0; j < m; ++j)
-          m2[j] += w[static_cast<std::size_t>(i)] * std::pow(z[static_cast<std::size_t>(i)][j] - m1[j], 2);
-    for (std::size_t j = 0; j < m; ++j) {
-      mu[j] = m1[j];
-      sd[j] = std::max(0.05, std::sqrt(m2[j] / sw));  // a floor keeps the density from collapsing onto the elite
-    }
-    if (g >= 1.0) {
-      r.stop = "the failure threshold was reached at iteration " + std::to_string(it);
-      break;
-    }
-    if (!(g > g_prev)) {
-      r.stop = "the elite threshold stopped rising at iteration " + std::to_string(it) + " (" + short_value(g) +
-               "): the performance is flat there (a failure on a status or another discontinuous index); use --method monte_carlo";
-      break;
-    }
-    g_prev = g;
-  }
-  // The final batch from the fitted density, weighted.
-  const auto y = draw(o.max_levels, z, w);
-  double s1 = 0.0, s2 = 0.0;
-  long nf = 0;
-  for (long i = 0; i < N; ++i)
-    if (y[static_cast<std::size_t>(i)] >= 1.0) {
-      ++nf;
-      s1 += w[static_cast<std::size_t>(i)];
-      s2 += w[static_cast<std::size_t>(i)] * w[static_cast<std::size_t>(i)];
-    }
-  const double dn = static_cast<double>(N);
-  r.p = s1 / dn;
-  r.failures = nf;
-  r.ess = s2 > 0 ? s1 * s1 / s2 : 0.0;
-  const double var = std::max(0.0, s2 / dn - r.p * r.p) / dn;
-  r.cov = r.p > 0 ? std::sqrt(var) / r.p : std::numeric_limits<double>::infinity();
-  interval_from_cov(r, o.confidence);
-  return r;
-}
-
 std::string options_text(const Sweep& s, const EstimateOptions& o) {
   std::ostringstream os;
   os.precision(17);
   os << method_name(o.method) << " budget " << (o.budget > 0 ? o.budget : s.samples) << " rel " << o.rel_precision << " sprt "
-     << o.sprt << " " << o.p0 << " " << o.p1 << " " << o.alpha << " " << o.beta << " batch " << o.batch << " N " << o.level_size
-     << " p_level " << o.p_level << " max_levels " << o.max_levels;
+     << o.sprt << " " << o.p0 << " " << o.p1 << " " << o.alpha << " " << o.beta << " batch " << o.batch << " N "
+     << o.resolved_level_size() << " p_level " << o.p_level << " max_levels " << o.max_levels;
+  if (o.method == EstimateMethod::subset) os << " replicates " << o.resolved_replicates() << " acceptance " << o.target_acceptance;
+  if (o.method == EstimateMethod::cross_entropy)
+    os << " components " << o.resolved_components() << " defensive " << o.resolved_defensive() << " min_ess " << o.ce_min_ess
+       << " max_share " << o.ce_max_share;
   return os.str();
+}
+
+// A failure condition no varied parameter can move: on a parameter the sweep does not vary.
+void refuse_flat_by_construction(const Sweep& s) {
+  for (std::size_t k = 0; k < s.failures.size(); ++k) {
+    const auto& f = s.failures[k];
+    if (f.kind != Sweep::Failure::Kind::parameter) continue;
+    const auto& p = s.parameters[static_cast<std::size_t>(f.parameter)];
+    if (p.distribution == Distribution::fixed && p.tied_to < 0)
+      throw InputError(s.path + ":" + std::to_string(f.line) + ": failure[" + std::to_string(k) + "].parameter",
+                       "\"" + p.name + "\" (fixed at " + short_value(p.value) + ")",
+                       "a parameter the sweep varies: no sample can move this condition (" + f.text +
+                           "), so the failure is flat by construction");
+  }
 }
 
 }  // namespace
@@ -427,40 +237,81 @@ void parse_sprt(const std::string& text, EstimateOptions& o) {
   o.beta = v[3];
 }
 
-EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& progress) {
-  if (s.failures.empty())
-    throw InputError(s.path, "(no failure defined)", "[[failure]] tables or [limits] saying what a failed sample is");
+void check_estimate_options(const EstimateOptions& o) {
   if (o.threads < 0) throw InputError("--threads", std::to_string(o.threads), "an integer >= 0 (0: all cores)");
   if (o.budget < 0) throw InputError("--budget", std::to_string(o.budget), "an integer >= 0 (0: the sweep's samples)");
   if (o.batch < 1) throw InputError("--batch", std::to_string(o.batch), "an integer >= 1");
-  if (o.level_size < 10) throw InputError("--level-size", std::to_string(o.level_size), "an integer >= 10");
+  if (o.level_size != 0 && o.level_size < 10) throw InputError("--level-size", std::to_string(o.level_size), "an integer >= 10");
   if (!(o.p_level > 0 && o.p_level < 0.5)) throw InputError("--p-level", format_value(o.p_level), "a probability in (0, 0.5)");
   if (o.max_levels < 1 || o.max_levels > 100) throw InputError("--max-levels", std::to_string(o.max_levels), "an integer in [1, 100]");
   if (!(o.rel_precision >= 0 && o.rel_precision < 1)) throw InputError("--rel-precision", format_value(o.rel_precision), "a number in [0, 1)");
   if (o.method == EstimateMethod::subset) {
-    const long N = o.level_size, Nc = std::lround(o.p_level * static_cast<double>(N));
-    if (Nc < 1 || N % Nc != 0 || std::abs(static_cast<double>(Nc) - o.p_level * static_cast<double>(N)) > 1e-9)
+    const long N = o.resolved_level_size(), Nc = std::lround(o.p_level * static_cast<double>(N));
+    if (Nc < 2 || N % Nc != 0 || std::abs(static_cast<double>(Nc) - o.p_level * static_cast<double>(N)) > 1e-9)
       throw InputError("--level-size", std::to_string(N), "a number of points per level that p_level = " + short_value(o.p_level) +
-                                                              " divides into whole chains (e.g. 1000 at 0.1)");
+                                                              " divides into whole chains, at least 2 (e.g. 300 at 0.1)");
   }
-  if (design_axes(s).empty() && o.method != EstimateMethod::monte_carlo)
-    throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for --method " +
-                                                                       std::string(method_name(o.method)));
-  if (o.method == EstimateMethod::monte_carlo && s.design != Design::random)
-    throw InputError(s.path + ": sweep.design", "(not random)", "design = \"random\" for --method monte_carlo (its samples are the sweep's)");
+  if (o.replicates != 0 && (o.method != EstimateMethod::subset || o.replicates < 2 || o.replicates > 1000))
+    throw InputError("--replicates", std::to_string(o.replicates),
+                     o.method != EstimateMethod::subset ? "only with --method subset" : "an integer in [2, 1000] (their spread is the interval)");
+  if (!(o.target_acceptance > 0.05 && o.target_acceptance < 0.95))
+    throw InputError("target_acceptance", format_value(o.target_acceptance), "a rate in (0.05, 0.95)");
+  if (o.ce_components != 0 && (o.method != EstimateMethod::cross_entropy || o.ce_components < 1 || o.ce_components > 20))
+    throw InputError("--ce-components", std::to_string(o.ce_components),
+                     o.method != EstimateMethod::cross_entropy ? "only with --method cross_entropy" : "an integer in [1, 20]");
+  if (o.ce_defensive != 0 && (o.method != EstimateMethod::cross_entropy || !(o.ce_defensive > 0 && o.ce_defensive < 1)))
+    throw InputError("--ce-defensive", format_value(o.ce_defensive),
+                     o.method != EstimateMethod::cross_entropy ? "only with --method cross_entropy" : "a share in (0, 1)");
   if (o.method != EstimateMethod::monte_carlo && o.budget > 0)
     throw InputError("--budget", std::to_string(o.budget),
                      "only with --method monte_carlo (subset and cross_entropy use --level-size x --max-levels at most)");
   if (o.method != EstimateMethod::monte_carlo && (o.sprt || o.rel_precision > 0))
     throw InputError(o.sprt ? "--sprt" : "--rel-precision", "(given)", "only with --method monte_carlo");
+}
+
+EstimateResult estimate_rare_event(const RareEventProblem& p, const EstimateOptions& o, std::ostream& progress) {
+  check_estimate_options(o);
+  if (p.dim == 0 && o.method != EstimateMethod::monte_carlo)
+    throw InputError("estimate", "(no axis)", "at least one varied parameter for --method " + std::string(method_name(o.method)));
+  RareEventProblem q = p;
+  if (!q.random_point) {
+    const std::size_t m = p.dim;
+    const std::uint64_t seed = p.seed;
+    q.random_point = [m, seed](long i) {
+      const RandomStream rs(seed, static_cast<std::uint64_t>(i), "estimate/point");
+      std::vector<double> u(m);
+      for (std::size_t j = 0; j < m; ++j) u[j] = rs.uniform(j);
+      return u;
+    };
+  }
+  switch (o.method) {
+    case EstimateMethod::monte_carlo: return monte_carlo(q, o, o.budget > 0 ? o.budget : 10000, progress);
+    case EstimateMethod::subset: return est::subset_simulation(q, o, progress);
+    case EstimateMethod::cross_entropy: return est::cross_entropy(q, o, progress);
+  }
+  return {};
+}
+
+EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& progress) {
+  if (s.failures.empty())
+    throw InputError(s.path, "(no failure defined)", "[[failure]] tables or [limits] saying what a failed sample is");
+  check_estimate_options(o);
+  if (design_axes(s).empty() && o.method != EstimateMethod::monte_carlo)
+    throw InputError(s.path, "(no parameter with a distribution)", "at least one varied parameter for --method " +
+                                                                       std::string(method_name(o.method)));
+  if (o.method == EstimateMethod::monte_carlo && s.design != Design::random)
+    throw InputError(s.path + ": sweep.design", "(not random)", "design = \"random\" for --method monte_carlo (its samples are the sweep's)");
+  refuse_flat_by_construction(s);
   std::unique_ptr<tbb::global_control> gc;
   if (o.threads > 0)
     gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
   RunInfo info = sweep_run_info(s);
   // The most points the estimator can ask for: the budget, or for the rare-event methods their levels.
-  info.n_samples = o.method != EstimateMethod::monte_carlo ? (static_cast<long>(o.max_levels) + 1) * o.level_size
-                   : o.budget > 0                           ? o.budget
-                                                            : s.samples;
+  const long N = o.resolved_level_size();
+  info.n_samples = o.method == EstimateMethod::subset          ? static_cast<long>(o.resolved_replicates()) * N * o.max_levels
+                   : o.method == EstimateMethod::cross_entropy ? (static_cast<long>(o.max_levels) + 1) * N
+                   : o.budget > 0                              ? o.budget
+                                                               : s.samples;
   const std::string opts = options_text(s, o);
   if (!o.resume && std::filesystem::exists(o.db_path))
     throw InputError("--db " + o.db_path, "a file that already exists",
@@ -477,18 +328,36 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
     store.set_meta("estimate_options", opts);
   }
   Points pts(s, o, store);
-  EstimateResult r;
-  switch (o.method) {
-    case EstimateMethod::monte_carlo: r = monte_carlo(s, o, pts, progress); break;
-    case EstimateMethod::subset: r = subset_simulation(s, o, pts, progress); break;
-    case EstimateMethod::cross_entropy: r = cross_entropy(s, o, pts, progress); break;
-  }
+  RareEventProblem prob;
+  prob.dim = design_axes(s).size();
+  prob.seed = s.seed;
+  prob.eval = [&pts](const std::vector<std::vector<double>>& u, int stage, const std::vector<double>& w) { return pts.eval(u, stage, w); };
+  prob.random_point = [&s](long i) { return random_unit_point(s, i); };
+  EstimateResult r = o.method == EstimateMethod::monte_carlo ? monte_carlo(prob, o, o.budget > 0 ? o.budget : s.samples, progress)
+                                                             : estimate_rare_event(prob, o, progress);
   r.points = pts.points();
   r.simulations = pts.simulations();
-  nlohmann::json j = {{"method", r.method}, {"p", r.p}, {"lo", r.lo}, {"hi", r.hi}, {"cov", std::isfinite(r.cov) ? r.cov : -1.0},
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json density = nlohmann::json::array();
+  for (const auto& c : r.density) density.push_back({{"weight", c.weight}, {"mean", c.mean}, {"sd", c.sd}});
+  nlohmann::json j = {{"method", r.method}, {"status", r.status}, {"p", r.reported() ? num(r.p) : nlohmann::json(nullptr)},
+                      {"lo", r.reported() ? num(r.lo) : nlohmann::json(nullptr)}, {"hi", r.reported() ? num(r.hi) : nlohmann::json(nullptr)},
+                      {"cov", r.reported() ? num(r.cov) : nlohmann::json(nullptr)},
                       {"points", r.points}, {"simulations", r.simulations}, {"failures", r.failures}, {"stop", r.stop},
-                      {"decision", r.decision}, {"thresholds", r.thresholds}, {"ess", r.ess}, {"options", opts},
-                      {"confidence", o.confidence}};
+                      {"decision", r.decision}, {"thresholds", r.thresholds}, {"options", opts},
+                      {"confidence", o.confidence}, {"highest", num(r.highest)}};
+  if (r.method == "subset") {
+    j["replicates"] = r.replicate_p;
+    j["acceptance"] = r.acceptance;
+    j["spread"] = r.spread;
+  }
+  if (r.method == "cross_entropy") {
+    j["ess"] = r.ess;
+    j["max_weight_share"] = r.max_weight_share;
+    j["defensive"] = r.defensive;
+    j["density"] = density;
+    if (!r.reported()) j["p_refused"] = num(r.p);
+  }
   store.set_meta("estimate", j.dump());
   store.set_status("complete");
   return r;
@@ -501,20 +370,51 @@ int estimate_command(const std::string& sweep_file, const EstimateOptions& o, st
   out << "estimate " << sweep_file << " -> " << o.db_path << " (" << r.method << ")\n  failure: "
       << (s.failure_all ? "all" : "any") << " of";
   for (std::size_t k = 0; k < s.failures.size(); ++k) out << (k ? "; " : " ") << s.failures[k].text;
-  out << "\n  p = " << r.p << ", " << static_cast<int>(std::lround(100 * o.confidence)) << " % interval [" << r.lo << ", "
-      << r.hi << "], CoV " << (std::isfinite(r.cov) ? r.cov : std::numeric_limits<double>::infinity());
-  if (r.method == "cross_entropy") out << ", effective sample size " << r.ess;
+  if (r.reported()) {
+    out << "\n  p = " << r.p << ", " << static_cast<int>(std::lround(100 * o.confidence)) << " % interval [" << r.lo << ", "
+        << r.hi << "], CoV " << (std::isfinite(r.cov) ? r.cov : std::numeric_limits<double>::infinity());
+  } else {
+    out << "\n  no estimate (" << r.status << ")";
+  }
+  if (r.method == "cross_entropy" && r.status != "not_reached" && r.status != "flat")
+    out << (r.reported() ? ", " : ": ") << "effective sample size " << r.ess << ", largest weight's share " << r.max_weight_share;
   out << "\n  points " << r.points << ", simulations " << r.simulations
       << (failure_on_parameters_only(s) ? " (the failure is on parameters alone: nothing to simulate)" : "")
       << ", failed points " << r.failures << "\n";
   if (!r.thresholds.empty()) {
-    out << "  " << (r.method == "subset" ? "level thresholds b" : "elite thresholds") << ":";
+    out << "  " << (r.method == "subset" ? "level thresholds b (replicate 0)" : "elite thresholds") << ":";
     for (double b : r.thresholds) out << " " << b;
     out << "\n";
   }
+  if (r.method == "subset") {
+    if (!r.replicate_p.empty()) {
+      out << "  replicates (" << r.replicate_p.size() << "):";
+      for (double v : r.replicate_p) out << " " << v;
+      out << "\n";
+    }
+    out << "  acceptance per level:";
+    for (double a : r.acceptance) out << " " << a;
+    out << "\n  proposal scale lambda per level:";
+    for (double a : r.spread) out << " " << a;
+    out << "\n";
+  }
+  if (r.method == "cross_entropy" && !r.density.empty()) {
+    out << "  fitted density: " << r.defensive << " nominal";
+    for (const auto& c : r.density) {
+      out << " + " << (1.0 - r.defensive) * c.weight << " N(";
+      bool any = false;
+      for (std::size_t j = 0; j < c.mean.size(); ++j)
+        if (c.mean[j] != 0.0 || c.sd[j] != 1.0) {
+          out << (any ? "; " : "") << "axis " << j << ": " << c.mean[j] << ", " << c.sd[j];
+          any = true;
+        }
+      out << (any ? "" : "nominal") << ")";
+    }
+    out << " (standard normal space; axes not named are N(0, 1))\n";
+  }
   if (!r.decision.empty()) out << "  SPRT (p0 " << o.p0 << ", p1 " << o.p1 << "): " << r.decision << "\n";
   out << "  stopped: " << r.stop << "\n";
-  return 0;
+  return r.reported() ? 0 : 1;
 }
 
 }  // namespace sasmc
