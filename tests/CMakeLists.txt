@@ -126,6 +126,12 @@ set_tests_properties(layering.analysis PROPERTIES LABELS cli)
 # sasmc estimate (issue 18): the estimators on failures of known probability, stops, resume, bad input.
 add_test(NAME estimate.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
 set_tests_properties(estimate.cli PROPERTIES LABELS cli TIMEOUT 300)
+# The estimators' validation suite: known-probability failures on the parameters alone over many
+# seeds (coverage, refusals, points, relative error); 10 seeds, or 100 with SASMC_CI_DEPTH=nightly.
+add_executable(sasmc_estimate_coverage estimate_coverage.cpp)
+target_link_libraries(sasmc_estimate_coverage PRIVATE sasmc::analysis TBB::tbb sasmc::warnings)
+add_test(NAME estimate.coverage COMMAND sasmc_estimate_coverage)
+set_tests_properties(estimate.coverage PROPERTIES LABELS estimate_coverage TIMEOUT 1800)
 # The nightly gate (issue 15): compare's status rates and sweep identity, the base scenario in the
 # store, Ctrl-C, command-line errors.
 add_test(NAME sweep.nightly_gate

@@ -333,6 +333,7 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
   prob.seed = s.seed;
   prob.eval = [&pts](const std::vector<std::vector<double>>& u, int stage, const std::vector<double>& w) { return pts.eval(u, stage, w); };
   prob.random_point = [&s](long i) { return random_unit_point(s, i); };
+  prob.union_conditions = s.failure_all ? 1 : s.failures.size();
   EstimateResult r = o.method == EstimateMethod::monte_carlo ? monte_carlo(prob, o, o.budget > 0 ? o.budget : s.samples, progress)
                                                              : estimate_rare_event(prob, o, progress);
   r.points = pts.points();

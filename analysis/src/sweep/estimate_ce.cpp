@@ -27,9 +27,13 @@ namespace sasmc::est {
 namespace {
 
 using Component = EstimateResult::Component;
-// Narrower than the failure region's own spread in z is what makes weights degenerate (the fit
-// then shrinks on itself); wider is safe. A tail beyond z = 5 (p ~ 3e-7) has a spread of about 0.19.
-constexpr double kSdFloor = 0.2;
+// The fitted spread is at least the nominal's: with σ >= 1 the weight φ/N(μ, σ²) falls (or stays
+// bounded) into a tail beyond μ, so the rare points far out carry small weights. Narrower fits
+// are closer to the optimal density but their weights grow without bound beyond μ + a few σ,
+// points the final batch rarely draws: the estimate is then low in most runs with a CoV that
+// looks small (measured: 11 of 20 intervals held p on a 50-parameter case at 1e-6 with a floor of
+// 0.2; see bench/RESULTS.md).
+constexpr double kSdFloor = 1.0;
 
 double log_normal_diag(const std::vector<double>& z, const Component& c) {
   double l = 0;
@@ -191,6 +195,14 @@ EstimateResult cross_entropy(const RareEventProblem& pr, const EstimateOptions& 
   const std::size_t m = pr.dim;
   const double alpha = o.resolved_defensive();
   r.defensive = alpha;
+  if (pr.union_conditions > static_cast<std::size_t>(o.resolved_components())) {
+    r.status = "refused";
+    r.stop = "refused: the failure is a union of " + std::to_string(pr.union_conditions) +
+             " conditions (failure = \"any\"), each a region of its own, and " + std::to_string(o.resolved_components()) +
+             " Gaussian(s) follow the region the elite sees first and miss the others (the estimate comes out low with a small "
+             "CoV, which no weight diagnostic sees); use --ce-components " + std::to_string(pr.union_conditions) + " or --method subset";
+    return r;
+  }
   std::vector<Component> comps;  // empty: q = φ
   long drawn = 0;
   auto draw = [&](int stage, std::vector<std::vector<double>>& z, std::vector<double>& w) {

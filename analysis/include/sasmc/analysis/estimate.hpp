@@ -22,7 +22,8 @@
 //
 // An estimate has a status: "estimate" (p and interval), or one of "not_reached" (the threshold
 // was never reached within max_levels), "flat" (distinct points share a value across a level's
-// split: the performance cannot rank them), "degenerate_weights" (cross-entropy's diagnostics):
+// split: the performance cannot rank them), "degenerate_weights" (cross-entropy's diagnostics),
+// "refused" (cross-entropy with fewer Gaussians than the union's conditions, before any point):
 // then no p and no interval, the exit code is 1 and the text says what to do instead.
 //
 // Every point is stored in a results store (its parameters, rows, stage, weight and performance
@@ -58,7 +59,7 @@ struct EstimateOptions {
   double p0 = 0, p1 = 0, alpha = 0.05, beta = 0.05;
   long batch = 1000;           // points between stopping decisions
   // subset, cross_entropy
-  long level_size = 0;         // points per level (subset: per replicate) / iteration; 0: 300 subset, 500 CE
+  long level_size = 0;         // points per level (subset: per replicate) / iteration; 0: 300 subset, 1000 CE
   double p_level = 0.1;        // subset: conditional probability per level; CE: elite fraction
   int max_levels = 12;
   double confidence = 0.95;
@@ -73,12 +74,12 @@ struct EstimateOptions {
   int resolved_replicates() const { return replicates > 0 ? replicates : 4; }
   int resolved_components() const { return ce_components > 0 ? ce_components : 1; }
   double resolved_defensive() const { return ce_defensive > 0 ? ce_defensive : 0.1; }
-  long resolved_level_size() const { return level_size > 0 ? level_size : method == EstimateMethod::subset ? 300 : 500; }
+  long resolved_level_size() const { return level_size > 0 ? level_size : method == EstimateMethod::subset ? 300 : 1000; }
 };
 
 struct EstimateResult {
   std::string method;
-  // "estimate" (p, lo, hi hold), "not_reached", "flat", "degenerate_weights" (no p, no interval).
+  // "estimate" (p, lo, hi hold), "not_reached", "flat", "degenerate_weights", "refused" (no p, no interval).
   std::string status = "estimate";
   double p = 0, lo = 0, hi = 0;  // estimate and interval (MC: Clopper–Pearson; else p·(1 ± z·CoV) clipped)
   double cov = 0;                // coefficient of variation of the estimate
@@ -115,6 +116,9 @@ struct RareEventProblem {
   std::uint64_t seed = 0;
   std::function<std::vector<double>(const std::vector<std::vector<double>>& u, int stage, const std::vector<double>& weights)> eval;
   std::function<std::vector<double>(long i)> random_point;
+  // The number of conditions the failure is a union of (failure = "any"), 1 otherwise: each can be a
+  // region of its own, which cross-entropy needs one Gaussian for.
+  std::size_t union_conditions = 1;
 };
 // InputError for options that do not fit the method (as the command refuses them).
 void check_estimate_options(const EstimateOptions& o);
