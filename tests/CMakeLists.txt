@@ -132,6 +132,9 @@ add_executable(sasmc_estimate_coverage estimate_coverage.cpp)
 target_link_libraries(sasmc_estimate_coverage PRIVATE sasmc::analysis TBB::tbb sasmc::warnings)
 add_test(NAME estimate.coverage COMMAND sasmc_estimate_coverage)
 set_tests_properties(estimate.coverage PROPERTIES LABELS estimate_coverage TIMEOUT 1800)
+# A simulated failure monotone in one parameter (its threshold by bisection): 3 seeds, 100 at nightly depth.
+add_test(NAME estimate.monotone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_monotone.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
+set_tests_properties(estimate.monotone PROPERTIES LABELS cli TIMEOUT 1800)
 # The nightly gate (issue 15): compare's status rates and sweep identity, the base scenario in the
 # store, Ctrl-C, command-line errors.
 add_test(NAME sweep.nightly_gate

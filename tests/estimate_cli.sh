@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# sasmc estimate (issue 18, item 4): the three estimators on failures of known probability (on the
-# parameters alone: no simulation), Monte Carlo's stops, --resume replaying the store, bad input.
+# sasmc estimate: the three estimators on failures of known probability (on the parameters alone: no
+# simulation), Monte Carlo's stops, the outcomes without an estimate (flat, not reached, refused:
+# exit 1), --resume replaying the store, bad input. Coverage over many seeds: estimate_coverage.cpp.
 set -euo pipefail
 sasmc="$1"; dir="$2"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -22,24 +23,51 @@ PY
 within "$work/mc.txt" 0.01 20000
 grep -q "simulations 0 (the failure is on parameters alone" "$work/mc.txt"
 "$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/ss.db" --method subset --quiet > "$work/ss.txt"
-within "$work/ss.txt" 0.01 2000
+within "$work/ss.txt" 0.01 4000
+grep -q "acceptance per level:" "$work/ss.txt" && grep -q "replicates (4):" "$work/ss.txt" || { cat "$work/ss.txt"; exit 1; }
 "$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/ce.db" --method ce --quiet > "$work/ce.txt"
 within "$work/ce.txt" 0.01 5000
+grep -q "largest weight's share" "$work/ce.txt" && grep -q "fitted density: 0.1 nominal" "$work/ce.txt" || { cat "$work/ce.txt"; exit 1; }
+python3 -c "import json,sqlite3,sys; c=sqlite3.connect(sys.argv[1]); j=json.loads(c.execute(\"select value from meta where key='estimate'\").fetchone()[0]); assert j['status']=='estimate' and j['ess']>0 and 0<j['max_weight_share']<1 and j['density'][0]['mean'], j" "$work/ce.db"
 # 1e-5 (a product of two events): plain Monte Carlo's 20,000 points see none; the rare-event
-# estimators find it within their intervals in about 4,000 and 10,000 points.
+# estimators find it within their intervals in about 6,300 and 5,000 points.
 "$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/mc5.db" --quiet > "$work/mc5.txt"
 grep -q "p = 0, 95 % interval \[0, 0.0001844\]" "$work/mc5.txt" || { cat "$work/mc5.txt"; exit 1; }
 "$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ss5.db" --method subset --quiet > "$work/ss5.txt"
-within "$work/ss5.txt" 1e-5 5000
+within "$work/ss5.txt" 1e-5 8000
 "$sasmc" estimate "$dir/known_1e-5.toml" --db "$work/ce5.db" --method ce --quiet > "$work/ce5.txt"
 within "$work/ce5.txt" 1e-5 12000
-# Which estimator fails when: with ten parameters the failure ignores, subset simulation still
-# holds its interval; on a status (a flat performance) it stops and says why.
+# With ten parameters the failure ignores both hold their intervals (cross-entropy's fit keeps the
+# axes it cannot tell from the nominal at N(0, 1)).
 "$sasmc" estimate "$dir/known_1e-5_12_parameters.toml" --db "$work/ss12.db" --method subset --quiet > "$work/ss12.txt"
-within "$work/ss12.txt" 1e-5 5000
-"$sasmc" estimate "$dir/flat_status.toml" --db "$work/flat.db" --method subset --level-size 20 --quiet > "$work/flat.txt"
-grep -q "stopped: the threshold stopped rising at level 0 (b = 0): the performance is flat there" "$work/flat.txt" || { cat "$work/flat.txt"; exit 1; }
-grep -q "simulations 20," "$work/flat.txt" || { cat "$work/flat.txt"; exit 1; }
+within "$work/ss12.txt" 1e-5 8000
+"$sasmc" estimate "$dir/known_1e-5_12_parameters.toml" --db "$work/ce12.db" --method ce --quiet > "$work/ce12.txt"
+within "$work/ce12.txt" 1e-5 12000
+# Outcomes without an estimate: exit 1, no p, the reason and what to do instead.
+none() {  # expected-text args...
+  local want="$1"; shift
+  set +e
+  "$sasmc" estimate "$@" --quiet > "$work/none.txt"; local rc=$?
+  set -e
+  [ "$rc" -eq 1 ] || { echo "estimate $*: exit $rc, expected 1"; cat "$work/none.txt"; exit 1; }
+  grep -qF -- "$want" "$work/none.txt" || { echo "estimate $*: expected '$want'"; cat "$work/none.txt"; exit 1; }
+  ! grep -q "p = .*interval" "$work/none.txt" || { echo "estimate $*: printed an interval"; cat "$work/none.txt"; exit 1; }
+}
+# A status (every point 0 or 1): distinct points tie across the split.
+none "stopped: flat: at level 0 distinct points share the performance 0 across the split" \
+  "$dir/flat_status.toml" --db "$work/flat.db" --method subset --level-size 20
+grep -q "simulations 80," "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
+# A threshold these levels never reach: its own status, never p = 0 [0, 1].
+none "stopped: not reached: the highest value seen is" "$dir/known_1e-5.toml" --db "$work/nr.db" --method subset --max-levels 3
+grep -q "no estimate (not_reached)" "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
+none "stopped: not reached: the highest value seen is" "$dir/known_1e-5.toml" --db "$work/nrce.db" --method ce --max-levels 2
+# A union of two regions: one Gaussian is refused before any point; two Gaussians and subset hold p.
+none "refused: the failure is a union of 2 conditions" "$dir/known_union_1.1e-2.toml" --db "$work/u1.db" --method ce
+grep -q "points 0," "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
+"$sasmc" estimate "$dir/known_union_1.1e-2.toml" --db "$work/u2.db" --method ce --ce-components 2 --quiet > "$work/u2.txt"
+within "$work/u2.txt" 0.01099 5000
+"$sasmc" estimate "$dir/known_union_1.1e-2.toml" --db "$work/u3.db" --method subset --quiet > "$work/u3.txt"
+within "$work/u3.txt" 0.01099 5000
 # Sequential stops: the relative precision, and SPRT deciding both ways.
 "$sasmc" estimate "$dir/known_1e-2.toml" --db "$work/rel.db" --rel-precision 0.3 --batch 500 --quiet > "$work/rel.txt"
 grep -q "stopped: the interval's half-width is below 0.3 of the estimate" "$work/rel.txt" || { cat "$work/rel.txt"; exit 1; }
@@ -82,6 +110,10 @@ bad "--method = \"mcmc\": expected monte_carlo (mc), subset or cross_entropy (ce
 bad "--sprt = (given): expected only with --method monte_carlo" "$dir/known_1e-2.toml" --method subset --sprt 0.01,0.02,0.05,0.05
 bad "--budget = 500: expected only with --method monte_carlo" "$dir/known_1e-2.toml" --method subset --budget 500
 bad "--level-size = 1005: expected a number of points per level that p_level = 0.1 divides" "$dir/known_1e-2.toml" --method subset --level-size 1005
+bad "--replicates = 3: expected only with --method subset" "$dir/known_1e-2.toml" --method ce --replicates 3
+bad "--replicates = 1: expected an integer in [2, 1000]" "$dir/known_1e-2.toml" --method subset --replicates 1
+bad "--ce-components = 2: expected only with --method cross_entropy" "$dir/known_1e-2.toml" --method subset --ce-components 2
+bad "--ce-defensive = 1.5: expected a share in (0, 1)" "$dir/known_1e-2.toml" --method ce --ce-defensive 1.5
 for f in "$dir"/bad_*.toml; do
   bad "$(sed -n '1s/^# expect: //p' "$f")" "$f"
 done
