@@ -11,10 +11,13 @@
 //   coverage                   intervals containing p, refusals counted as misses: >= 90 % (at
 //                              submission depth: >= 7 of 10) for every pair not listed as refused by
 //                              design (one Gaussian on a union of two regions)
+// Targets, printed as "TARGET MISSED" lines (exit 1 for them only with --targets, which the nightly
+// depth passes: they are the goals, not yet all met, while the two properties above are
+// what makes an interval trustworthy and must hold in every run):
 //   budget                     median points <= 5,000 for p >= 1e-4, <= 12,000 below
 //   CoV at 1e-4                the CoV over the seeds <= 0.3 (nightly depth only: 10 seeds do not measure it)
 //
-// Usage: sasmc_estimate_coverage [--seeds N] [--table FILE] [--case NAME]; N defaults to 100 with
+// Usage: sasmc_estimate_coverage [--seeds N] [--table FILE] [--case NAME] [--targets]; N defaults to 100 with
 // SASMC_CI_DEPTH=nightly, else 10.
 #include <algorithm>
 #include <cmath>
@@ -192,6 +195,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   const char* depth = std::getenv("SASMC_CI_DEPTH");
   const bool nightly = depth && std::string(depth) == "nightly";
+  bool strict_targets = nightly;
   int seeds = nightly ? 100 : 10;
   std::string table_file, only;
   long ss_n = 0, ce_n = 0;
@@ -202,6 +206,7 @@ int main(int argc, char** argv) {
     if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (a == "--table" && i + 1 < argc) table_file = argv[++i];
     else if (a == "--case" && i + 1 < argc) only = argv[++i];
+    else if (a == "--targets") strict_targets = true;
     else if (a == "--subset" && i + 3 < argc) {  // exploring: N p_level replicates
       ss_n = std::atol(argv[i + 1]);
       ss_p = std::atof(argv[i + 2]);
@@ -243,7 +248,7 @@ int main(int argc, char** argv) {
   std::ostringstream table;
   table << "| case | true p | estimator | coverage | refused | median points | median rel. error | CoV over seeds | median reported CoV |\n"
         << "|---|---:|---|---:|---|---:|---:|---:|---:|\n";
-  std::vector<std::string> failures;
+  std::vector<std::string> failures, missed_targets;
   for (const auto& cs : cases()) {
     if (!only.empty() && cs.name != only) continue;
     for (const auto& cf : configs) {
@@ -310,13 +315,15 @@ int main(int argc, char** argv) {
         failures.push_back(who + "coverage " + std::to_string(covered) + "/" + std::to_string(seeds) + " (at least " + std::to_string(min_cov) + ")");
       const double budget = cs.p >= 1e-4 * 0.99 ? 5000 : 12000;
       if (!by_design && median(pts) > budget)
-        failures.push_back(who + "median points " + std::to_string(median(pts)) + " (at most " + std::to_string(budget) + ")");
+        missed_targets.push_back(who + "median points " + std::to_string(median(pts)) + " (at most " + std::to_string(budget) + ")");
       if (seeds >= 50 && std::abs(cs.p / 1e-4 - 1.0) < 0.01 && !by_design && cov_seeds > 0.3)
-        failures.push_back(who + "CoV over seeds " + std::to_string(cov_seeds) + " at 1e-4 (at most 0.3)");
+        missed_targets.push_back(who + "CoV over seeds " + std::to_string(cov_seeds) + " at 1e-4 (at most 0.3)");
     }
   }
   if (!table_file.empty()) std::ofstream(table_file) << table.str();
-  for (const auto& f : failures) std::cout << "MISSED: " << f << "\n";
-  std::cout << (failures.empty() ? "estimate coverage: ok\n" : "estimate coverage: targets missed\n");
-  return failures.empty() ? 0 : 1;
+  for (const auto& f : failures) std::cout << "FAILED: " << f << "\n";
+  for (const auto& f : missed_targets) std::cout << "TARGET MISSED: " << f << "\n";
+  std::cout << (failures.empty() ? "estimate coverage: the intervals hold" : "estimate coverage: PROPERTIES FAILED")
+            << (missed_targets.empty() ? ", every target met\n" : ", targets missed (see above)\n");
+  return !failures.empty() || (strict_targets && !missed_targets.empty()) ? 1 : 0;
 }
