@@ -19,13 +19,16 @@
 #include "sasmc/core/random.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 #include "sasmc/scenarios/scenario.hpp"
+#include "lane_compare.hpp"
 #include "lane_laws.hpp"
 #include "source_dir.hpp"
 
 namespace sasmc {
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::expect_same_bits;
+using test::job_of;
+using test::same_bits;
 
 struct Sample {
   RunSetup setup;
@@ -62,18 +65,6 @@ const RunCase& case_named(const RunSetup& s, const std::string& name) {
   throw std::runtime_error("no case " + name);
 }
 
-lanes::Job job_of(const RunSetup& s, const RunCase& c) { return {&s.plant, &c.controller, s.q0, s.q0_dot}; }
-
-void expect_same_bits(const ScaraRun& a, const ScaraRun& b, const std::string& what) {
-  ASSERT_EQ(a.status, b.status) << what;
-  EXPECT_TRUE(same_bits(a.t_end, b.t_end)) << what;
-  EXPECT_EQ(a.reason, b.reason) << what;
-  EXPECT_EQ(a.integrator_steps, b.integrator_steps) << what;
-  const auto fa = flatten(a.indices), fb = flatten(b.indices);
-  ASSERT_EQ(fa.size(), fb.size());
-  for (std::size_t i = 0; i < fa.size(); ++i)
-    EXPECT_TRUE(same_bits(fa[i].second, fb[i].second)) << what << ": " << fa[i].first << " " << fa[i].second << " vs " << fb[i].second;
-}
 
 // The seven laws of 6-4, the ideal SMC (11) and SASMC I and II with (42) (lane_laws.hpp): every
 // robust term and adaptation law the lanes implement.

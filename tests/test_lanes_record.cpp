@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "lane_compare.hpp"
 #include "lane_laws.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/core/errors.hpp"
@@ -23,25 +24,15 @@
 namespace sasmc {
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-lanes::Job job_of(const RunSetup& s, const RunCase& c) { return {&s.plant, &c.controller, s.q0, s.q0_dot}; }
+using test::expect_same_bits;
+using test::job_of;
+using test::same_bits;
 
 ScaraRun lane_run(const RunSetup& s, const RunCase& c, const SimOptions& o) {
   const auto j = job_of(s, c);
   return lanes::run(1, s.trajectory, o, std::span(&j, 1))[0];
 }
 
-void expect_same_result(const ScaraRun& a, const ScaraRun& b, const std::string& what) {
-  ASSERT_EQ(a.status, b.status) << what;
-  EXPECT_TRUE(same_bits(a.t_end, b.t_end)) << what;
-  EXPECT_EQ(a.reason, b.reason) << what;
-  EXPECT_EQ(a.integrator_steps, b.integrator_steps) << what;
-  const auto fa = flatten(a.indices), fb = flatten(b.indices);
-  ASSERT_EQ(fa.size(), fb.size());
-  for (std::size_t i = 0; i < fa.size(); ++i)
-    EXPECT_TRUE(same_bits(fa[i].second, fb[i].second)) << what << ": " << fa[i].first << " " << fa[i].second << " vs " << fb[i].second;
-}
 
 // The fields of a SampleRecord<2, 2, 1> by name, as one flat list.
 std::vector<std::pair<std::string, double>> fields(const SampleRecord<2, 2, 1>& r) {
@@ -96,15 +87,15 @@ TEST(LanesRecord, ARecordedRunHasTheBitsOfAnUnrecordedOne) {
     for (const auto& c : s.cases) {
       ASSERT_EQ(lanes::unsupported(s.plant, c.controller, rec), "") << c.name;
       const ScaraRun a = lane_run(s, c, plain), b = lane_run(s, c, rec);
-      expect_same_result(a, b, c.name + " (recorded vs unrecorded lanes)");
+      expect_same_bits(a, b, c.name + " (recorded vs unrecorded lanes)");
       EXPECT_TRUE(a.series.empty());
       ASSERT_EQ(b.series.size(), static_cast<std::size_t>(s.options.samples() + 1)) << c.name;
       for (std::size_t k = 0; k < b.series.size(); ++k)
         ASSERT_TRUE(same_bits(b.series[k].t, static_cast<double>(k) * s.options.dt)) << c.name << " sample " << k;
       EXPECT_TRUE(same_bits(b.series.back().beta_hat_E[0], b.indices.beta_hat_E_final[0])) << c.name << ": beta_hat_E(T_f)";
       const ScaraRun via_plain = run_case(s, c, plain), via_rec = run_case(s, c, rec);
-      expect_same_result(via_plain, a, c.name + " (run_case unrecorded vs lanes)");
-      expect_same_result(via_rec, a, c.name + " (run_case recorded vs lanes)");
+      expect_same_bits(via_plain, a, c.name + " (run_case unrecorded vs lanes)");
+      expect_same_bits(via_rec, a, c.name + " (run_case recorded vs lanes)");
       EXPECT_EQ(via_rec.series.size(), b.series.size());
       ++cases;
     }
@@ -131,7 +122,7 @@ TEST(LanesRecord, ADivergingRunKeepsTheSamplesBeforeItStopped) {
   const ScaraRun lane = lane_run(s, *c, s.options), generic = run_case_generic(s, *c, s.options);
   SimOptions plain = s.options;
   plain.record = false;
-  expect_same_result(lane, lane_run(s, *c, plain), "diverging AC(i), recorded vs unrecorded");
+  expect_same_bits(lane, lane_run(s, *c, plain), "diverging AC(i), recorded vs unrecorded");
   ASSERT_EQ(lane.status, RunStatus::diverged);
   ASSERT_EQ(generic.status, RunStatus::diverged);
   EXPECT_EQ(lane.series.size(), generic.series.size());
