@@ -181,6 +181,9 @@ sasmc_cli_test(falsify_remark9_literal 1 "optimizer crs2.*verdict violated.*repr
                "falsify|${CMAKE_CURRENT_SOURCE_DIR}/falsify/sasmc2.toml|--check|remark9_literal|--evals|200|--out|${CMAKE_CURRENT_BINARY_DIR}/falsify-remark9.toml")
 sasmc_cli_test(sweep_bad_check 2 "sweep.checks = \"theorem9\": expected a check name"
                "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_check.toml|--db|/tmp/sasmc_never.db")
+# The README's sweep-file example is examples/first-sweep.toml and runs.
+add_test(NAME readme.sweep_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_sweep_example.sh $<TARGET_FILE:sasmc> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme.sweep_example PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME sweep.checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_checks.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.checks PROPERTIES LABELS cli TIMEOUT 300)
 
