@@ -8,6 +8,7 @@ import re
 import signal
 import sqlite3
 import subprocess
+import sys
 import threading
 import time
 
@@ -31,6 +32,11 @@ def same(a, b):
     a = math.nan if a is None else a
     b = math.nan if b is None else b
     return (math.isnan(a) and math.isnan(b)) or np.float64(a).tobytes() == np.float64(b).tobytes()
+
+
+def same_column(a, b):
+    """Two columns of Rows hold the same values (NaN equals NaN in float columns)."""
+    return a.dtype == b.dtype and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
 
 
 def flat(entry):
@@ -142,7 +148,7 @@ def test_sweep_200_equals_cli_export(tmp_path):
     back = store.rows()
     for k in rows:
         a, b = rows[k], back[k]
-        assert (list(a) == list(b)) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+        assert same_column(a, b), k
     # summary: the CLI's statistics (bootstrap intervals, rates, pairs), its text and its JSON bit for bit
     p = cli("summary", tmp_path / "py.db", "--json", tmp_path / "s.json")
     s = store.summary()
@@ -183,7 +189,7 @@ def test_sweep_uses_two_worker_threads_at_once():
     assert one.report["peak_workers"] == 1
     for k in rows:  # the thread count does not change a bit
         a, b = rows[k], one[k]
-        assert (a == b) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+        assert same_column(a, b), k
 
 
 def test_keyboard_interrupt_stops_the_sweep_and_resume_completes_it(tmp_path):
@@ -212,7 +218,7 @@ def test_keyboard_interrupt_stops_the_sweep_and_resume_completes_it(tmp_path):
     full = sasmc.sweep(sweep)  # the same sweep uninterrupted: the same rows
     for k in full:
         a, b = rows[k], full[k]
-        assert (a == b) if isinstance(a, list) else np.array_equal(a, b, equal_nan=True), k
+        assert same_column(a, b), k
 
 
 def sweep_folders(*dirs):
@@ -353,11 +359,48 @@ def test_replay_equals_cli(tmp_path):
         sasmc.replay(tmp_path / "missing.csv", model="dfki", params=params, map="dfki")
 
 
-def test_to_pandas_when_installed():
-    pd = pytest.importorskip("pandas")
+def test_to_pandas():
+    import pandas as pd  # .ci/setup installs python3-pandas: this test runs in CI, it does not skip
     rows = sasmc.sweep(os.path.join(SRC, "tests", "sweeps", "python_200.toml"))
     df = rows.to_pandas()
     assert isinstance(df, pd.DataFrame) and len(df) == 400 and list(df.columns) == rows.columns
+    for c in rows.columns:  # every column's values, in order (NaN where the row has none)
+        want, got = rows[c], df[c].to_numpy()
+        if want.dtype.kind == "f":
+            assert np.array_equal(got.astype(float), want, equal_nan=True), c
+        else:
+            assert list(got) == list(want), c
+    assert df.groupby("controller").size().to_dict() == {"SASMC I": 200, "SASMC II": 200}
+
+
+def test_rows_are_arrays_and_name_what_they_have(tmp_path):
+    rows = sasmc.sweep(os.path.join(SRC, "tests", "sweeps", "python_200.toml"), db=tmp_path / "r.db")
+    for c in rows.columns:
+        assert isinstance(rows[c], np.ndarray), c
+    assert rows["status"].dtype.kind == "U" and rows["controller"].dtype.kind == "U"
+    assert (rows["status"] == "ok").sum() + (rows["status"] != "ok").sum() == len(rows)
+    assert rows.controllers == ["SASMC I", "SASMC II"]
+    with pytest.raises(KeyError, match=r"'payload_kg': no such column; the columns are sample, controller, .*payload"):
+        rows["payload_kg"]
+    with pytest.raises(ValueError, match=r"'SASMC 2': no such controller in these rows; they have 'SASMC I', 'SASMC II'"):
+        rows.where("SASMC 2")
+    two = rows.where("SASMC II")
+    assert len(two) == 200 and set(two["controller"]) == {"SASMC II"}
+    assert np.array_equal(two["sample"], rows["sample"][rows["controller"] == "SASMC II"])
+    stored = sasmc.open_store(tmp_path / "r.db").rows()  # a store read back: the same arrays
+    assert stored.columns == rows.columns
+    for c in rows.columns:
+        assert stored[c].dtype == rows[c].dtype and np.array_equal(stored[c], rows[c], equal_nan=rows[c].dtype.kind == "f"), c
+
+
+def test_import_without_numpy_names_the_package(tmp_path):
+    # An interpreter whose numpy import fails: a stub package that raises ImportError.
+    (tmp_path / "numpy").mkdir()
+    (tmp_path / "numpy" / "__init__.py").write_text("raise ImportError('no numpy here')\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")]))
+    p = subprocess.run([sys.executable, "-c", "import sasmc"], capture_output=True, text=True, env=env)
+    assert p.returncode != 0
+    assert "sasmc needs NumPy" in p.stderr and "apt install python3-numpy" in p.stderr, p.stderr
 
 
 def test_replay_of_a_bag_equals_cli(tmp_path):

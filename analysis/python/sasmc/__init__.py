@@ -19,6 +19,12 @@ import math
 import os
 from typing import Any, Callable, Dict, List, Optional, Union
 
+try:
+    import numpy as _np
+except ImportError as _e:  # checked here, not at the first call that returns an array
+    raise ImportError("sasmc needs NumPy: its columns and time series are NumPy arrays "
+                      "(Debian: apt install python3-numpy; pip: pip install numpy)") from _e
+
 from . import _sasmc
 
 __version__: str = _sasmc.__version__
@@ -30,9 +36,10 @@ __all__ = ["Scenario", "Rows", "Store", "load_scenario", "scenario_from_dict", "
 
 
 class Rows(dict):
-    """A sweep's rows as columns: ``sample`` (int64), ``controller``, ``status``, ``reason`` (lists of
-    str), ``t_end``, one column per swept parameter and one per metric (float64 NumPy arrays, NaN
-    where a run has no value). One entry per (sample, controller), in the store's order.
+    """A sweep's rows as columns, each a NumPy array with one entry per (sample, controller), in the
+    store's order: ``sample`` (int64), ``controller``, ``status``, ``reason`` (str arrays), ``t_end``,
+    one column per swept parameter and one per metric (float64, NaN where a run has no value).
+    An unknown column raises ``KeyError`` naming the columns there are.
 
     ``definition`` is the sweep (its file's text, base scenario, seed, controllers, parameters,
     math path); ``report`` what the run did (samples run, lane and generic runs, peak workers).
@@ -40,7 +47,7 @@ class Rows(dict):
 
     def __init__(self, columns: Dict[str, Any], definition: Dict[str, Any], report: Optional[Dict[str, Any]] = None,
                  db: Optional[str] = None):
-        super().__init__(columns)
+        super().__init__({k: (_np.asarray(v, dtype=str) if isinstance(v, list) else v) for k, v in columns.items()})
         self.definition = definition
         self.report = report or {}
         self.db = db
@@ -48,10 +55,18 @@ class Rows(dict):
     def __len__(self) -> int:  # the number of rows, not of columns
         return len(self["sample"]) if "sample" in self else 0
 
+    def __missing__(self, key):
+        raise KeyError(f"{key!r}: no such column; the columns are {', '.join(self.keys())}")
+
     @property
     def columns(self) -> List[str]:
         """The column names, in order."""
         return list(self.keys())
+
+    @property
+    def controllers(self) -> List[str]:
+        """The controllers of the rows, in the order of their first row."""
+        return list(dict.fromkeys(self["controller"].tolist())) if "controller" in self else []
 
     def to_pandas(self):
         """The rows as a pandas DataFrame (needs pandas: ``apt install python3-pandas``)."""
@@ -59,14 +74,15 @@ class Rows(dict):
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the machine
             raise ImportError("Rows.to_pandas needs pandas (Debian: apt install python3-pandas)") from e
-        return pd.DataFrame({k: list(v) if isinstance(v, list) else v for k, v in self.items()})
+        return pd.DataFrame(dict(self.items()))
 
     def where(self, controller: str) -> "Rows":
-        """The rows of one controller."""
-        import numpy as np
-        keep = np.array([c == controller for c in self["controller"]], dtype=bool)
-        cols = {k: (v[keep] if not isinstance(v, list) else [x for x, m in zip(v, keep) if m]) for k, v in self.items()}
-        return Rows(cols, self.definition, self.report, self.db)
+        """The rows of one controller. ValueError naming the controllers there are for another name."""
+        if controller not in self.controllers:
+            raise ValueError(f"{controller!r}: no such controller in these rows; they have "
+                             f"{', '.join(repr(c) for c in self.controllers)}")
+        keep = self["controller"] == controller
+        return Rows({k: v[keep] for k, v in self.items()}, self.definition, self.report, self.db)
 
 
 class Store:
@@ -128,9 +144,9 @@ def run(scenario: Union[Scenario, str, os.PathLike], record: bool = True) -> Dic
     ``record`` the time series as NumPy arrays that own their buffers: ``t`` (N), ``q``, ``q_d``,
     ``e``, ``xi``, ``u`` (the applied torque), ``tau_cmd`` (N x 2) and ``beta_hat`` (N x k_E).
 
-    Recording takes the generic loop (glibc's libm), as ``sasmc run --csv`` does; without it a SCARA
-    run takes the SIMD lanes (SLEEF), as plain ``sasmc run`` and sweeps do. The two differ in the last
-    bits, which a chattering law can amplify (SASMC I's L2[e] of 6-4 by 1e-4 relative)."""
+    ``record`` changes no number: the series are recorded inside the loop that runs the case (the
+    SIMD lanes at W = 1 for the SCARA's runs in their allow-list, as plain ``sasmc run`` and sweeps
+    run them), so the indices equal ``sasmc run``'s bit for bit with or without it."""
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     return _sasmc.run(scenario, record)
