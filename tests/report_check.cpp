@@ -1,7 +1,8 @@
-// Validates a report directory (issue 8): every link and image of index.html resolves to a file
-// in the directory; every <img> is a valid PNG of the width and height its tag states and not
-// blank (pixel variance); its SVG twin (NAME.svg) is an SVG of the same size with drawing
-// elements; at least --min-figures figures. Prints each problem and exits 1 when there is one.
+// Validates a report directory: every link and image of index.html resolves to a file in the
+// directory; every <img> is a valid PNG of twice the width and height its tag states (drawn at
+// 288 dpi, shown at 144) and not blank (pixel variance); its SVG twin (NAME.svg) is an SVG of the
+// stated size with drawing elements, its PDF twin (NAME.pdf) a complete PDF; at least
+// --min-figures figures. Prints each problem and exits 1 when there is one.
 //   report_check DIR [--min-figures N]
 //   report_check --screenshot FILE.png     a browser's screenshot of a page: a PNG, not blank
 #include <png.h>
@@ -100,9 +101,9 @@ int main(int argc, char** argv) {
     if (!read_png(dir + "/" + stem + ".png", w, h, var)) {
       problem(stem + ".png is not a readable PNG");
     } else {
-      if (w != W || h != H)
-        problem(stem + ".png is " + std::to_string(w) + "x" + std::to_string(h) + ", the page states " + std::to_string(W) +
-                "x" + std::to_string(H));
+      if (w != 2 * W || h != 2 * H)
+        problem(stem + ".png is " + std::to_string(w) + "x" + std::to_string(h) + ", twice what the page states is " +
+                std::to_string(2 * W) + "x" + std::to_string(2 * H));
       if (var < 50.0) problem(stem + ".png is blank (grey-level variance " + std::to_string(var) + ")");
     }
     const std::string svg = slurp(dir + "/" + stem + ".svg");
@@ -120,6 +121,9 @@ int main(int argc, char** argv) {
       if (drawn < 5) problem(stem + ".svg has " + std::to_string(drawn) + " drawing elements (blank?)");
       if (svg.find("</svg>") == std::string::npos) problem(stem + ".svg is truncated (no </svg>)");
     }
+    const std::string pdf = slurp(dir + "/" + stem + ".pdf");
+    if (pdf.rfind("%PDF-", 0) != 0 || pdf.find("%%EOF") == std::string::npos)
+      problem(stem + ".pdf is missing or not a complete PDF");
   }
   if (figures < min_figures) problem("index.html has " + std::to_string(figures) + " figures, expected at least " + std::to_string(min_figures));
   std::printf("report_check %s: %d figures, %d links, %d problem(s)\n", dir.c_str(), figures, links, problems);

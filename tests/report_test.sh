@@ -49,6 +49,8 @@ for f in by_rho_L2_e by_rho_diverged; do [ -f "$work/by/$f.png" ] || { echo "no 
 grep -q "set xlabel 'rho \[1\]'" "$work/by/data/by_rho_L2_e.gp" || { echo "no unit on the --by axis"; exit 1; }
 first="$(grep -o 'samples/sample_[0-9]*\.toml' "$work/by/index.html" | head -1)"
 [ -n "$first" ] && "$sasmc" run "$work/by/$first" > /dev/null || { echo "no runnable worst-sample file linked"; exit 1; }
+grep -q "<a href=\"$first\">" "$work/by/index.html" || { echo "the worst-sample link is not a link"; exit 1; }
+grep -q "&lt;a href=" "$work/by/index.html" && { echo "a link shown as escaped markup"; exit 1; }
 "$sasmc" sweep "$dir/gate_delay2_ac.toml" --db "$work/d2.db" --quiet >/dev/null
 "$sasmc" report --db "$work/d2.db" --out "$work/d2" > /dev/null
 grep -q "SASMC II (none: diverged 8/8, failed 0/8)" "$work/d2/data/box_L2_e.gp" || { echo "an empty box does not say why"; exit 1; }
@@ -58,6 +60,30 @@ for f in series_e1 series_e2 series_u1 series_u2; do
   [ -f "$work/trend/nominal_$f.png" ] || { echo "no nominal_$f figure in the sweep report"; exit 1; }
 done
 grep -q "'SSMC I(ii)'" "$work/repro/data/series_u1.gp" || { echo "the time series lack a controller"; exit 1; }
+# Figures fit for a paper. (1) Every sample is drawn: the largest torque u2 of SSMC I(ii) in its
+# envelope equals the full run's (reproduce --csv writes every sample); a series thinned to every
+# 10th sample misses it (135.7 against 162.3 N*m in 6-4).
+"$sasmc" reproduce paper-sim --csv "$work/repro_csv" > /dev/null || [ $? -eq 1 ]
+want="$(awk -F, 'NR == 1 {for (i = 1; i <= NF; ++i) if ($i == "tau2") c = i; next} {if (m == "" || $c + 0 > m + 0) m = $c} END {print m}'   "$work/repro_csv/SSMC_I_ii.csv")"
+got="$(awk 'NR == 1 {for (i = 2; i <= NF; ++i) if ($i == "SSMC_I_ii_max") c = i - 1; next} $c != "NaN" {if (m == "" || $c + 0 > m + 0) m = $c} END {print m}'   "$work/repro/data/series_u2.dat")"
+awk -v a="$want" -v b="$got" 'BEGIN {d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= 1e-8 * (a < 0 ? -a : a))}'   || { echo "the u2 figure does not keep SSMC I(ii)'s largest sample: $got against $want"; head -1 "$work/repro/data/series_u2.dat"; exit 1; }
+# (2) The paper's symbols as UTF-8 text, never enhanced-text markup or ASCII stand-ins.
+grep -q "set ylabel 'u₂ \[N·m\]'" "$work/repro/data/series_u2.gp" || { echo "no u₂ [N·m] label"; exit 1; }
+grep -q "set ylabel 'ξ \[rad/s\]'" "$work/repro/data/initial_error_xi.gp" || { echo "no ξ label"; exit 1; }
+grep -q "L\[Δu\]" "$work/repro/data/index_Ldu.gp" || { echo "no L[Δu] in the chattering figure"; exit 1; }
+grep -q "'10⁻²' 1e-2" "$work/repro/data/index_eM.gp" || { echo "the log axis' decades are not 10⁻ⁿ"; exit 1; }
+if grep -lE "^set (title|xlabel|ylabel) '.*(xi_|e_[12]|u_[12]|L\[du\]|\^\{)" "$work"/repro/data/*.gp; then
+  echo "an ASCII stand-in for a symbol in the scripts above"; exit 1
+fi
+grep -q "set termoption noenhanced" "$work/repro/data/series_u2.gp" || { echo "enhanced text is on"; exit 1; }
+# (3) The transient on a logarithmic time axis, and a caption that states the data's numbers.
+grep -q "set logscale x" "$work/repro/data/initial_error_xi.gp" || { echo "the ξ figure has no logarithmic time"; exit 1; }
+grep -q "removes the reaching transient" "$work/repro/index.html" && { echo "a caption contradicts the data"; exit 1; }
+grep -q "in the first 10 ms ξ₁ spans \[" "$work/repro/index.html" || { echo "the ξ caption does not state the first 10 ms"; exit 1; }
+# (4) Journal sizes: a two-column figure is 7.16 in wide in its PDF (515 pt) and the page links its PDF.
+grep -q 'href="series_u2.pdf"' "$work/repro/index.html" || { echo "no PDF link"; exit 1; }
+grep -aqE "MediaBox \[ ?0 0 515 " "$work/repro/series_u2.pdf" \
+  || { echo "series_u2.pdf is not 7.16 in wide"; grep -ao "MediaBox[^]]*]" "$work/repro/series_u2.pdf" | head -2; exit 1; }
 # The page renders in headless Chromium (Debian's chromium, flags from the machine notes): a
 # screenshot that is not blank.
 if command -v chromium >/dev/null; then

@@ -86,6 +86,16 @@ std::string text_cell(const std::string& s) {
 
 std::string gp_title(const std::string& name) { return gp_quote(name) + " noenhanced"; }
 
+double figure_width_in(const Figure& f) {
+  if (f.page_columns != 1 && f.page_columns != 2)
+    throw std::logic_error("figure \"" + show_escaped(f.name) + "\": page_columns must be 1 or 2");
+  return f.page_columns == 1 ? 3.5 : 7.16;
+}
+double figure_height_in(const Figure& f) {
+  if (f.height_in > 0) return f.height_in;
+  return f.page_columns == 1 ? 2.6 : 3.0;
+}
+
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -148,16 +158,22 @@ void Page::table(const std::vector<std::string>& header, const std::vector<std::
 
 namespace {
 
-// The figure's gnuplot script, its output files named `png` and `svg`. Every text from outside the
-// code (titles and labels may hold names) is single-quoted (gp_quote) and comment lines lose their
-// control characters, so nothing in a name is read as a command.
+// The figure's gnuplot script, its output files named `png`, `svg` and `pdf`. Every text from outside
+// the code (titles and labels may hold names) is single-quoted (gp_quote) and comment lines lose
+// their control characters, so nothing in a name is read as a command; no text is enhanced
+// (report.hpp). The plot is written once per terminal (not `replot`, which repeats only the last
+// panel of a multiplot).
 std::string script(const Figure& f, const std::string& gp, const std::string& png, const std::string& svg,
-                   const std::string& plot) {
+                   const std::string& pdf, const std::string& plot) {
   std::ostringstream s;
-  const std::string size = std::to_string(f.width) + "," + std::to_string(f.height) + (f.enhanced ? "" : " noenhanced");
+  const double w = figure_width_in(f), h = figure_height_in(f);
+  auto px = [](double inches, double per_inch) { return std::to_string(static_cast<long>(std::lround(inches * per_inch))); };
+  char in[64];
+  std::snprintf(in, sizeof in, "%.2fin,%.2fin", w, h);
   s << "# " << strip_control(f.title) << " (sasmc report; run from the report directory: gnuplot " << gp << ")\n"
     << "set datafile missing \"NaN\"\n"
     << "set encoding utf8\n"
+    << "set termoption noenhanced\n"
     << "set title " << gp_quote(f.title) << "\n"
     << "set xlabel " << gp_quote(f.xlabel) << "\n"
     << "set ylabel " << gp_quote(f.ylabel) << "\n"
@@ -174,12 +190,15 @@ std::string script(const Figure& f, const std::string& gp, const std::string& pn
     << "set linetype 8 lc rgb \"#F0E442\" lw 1.5 pt 2\n"
     << "set linetype cycle 8\n"
     << f.setup << "\n"
-    << "set terminal pngcairo size " << size << " font \"DejaVu Sans,10\"\n"
-    << "set output " << gp_quote(png) << "\n"
-    << plot << "\n"
-    << "set terminal svg size " << size << " font \"DejaVu Sans,10\"\n"
-    << "set output " << gp_quote(svg) << "\n"
-    << "replot\nset output\n";
+    // The PNG is exactly twice the size the page shows (the SVG's), whatever the rounding.
+    << "set terminal pngcairo size " << 2 * std::lround(w * 144) << "," << 2 * std::lround(h * 144)
+    << " font \"DejaVu Sans,8\" fontscale 4 linewidth 4 noenhanced\n"
+    << "set output " << gp_quote(png) << "\n" << plot << "\n"
+    << "set terminal svg size " << px(w, 144) << "," << px(h, 144) << " font \"DejaVu Sans,16\" linewidth 2 noenhanced\n"
+    << "set output " << gp_quote(svg) << "\n" << plot << "\n"
+    << "set terminal pdfcairo size " << in << " font \"DejaVu Sans,8\" noenhanced\n"
+    << "set output " << gp_quote(pdf) << "\n" << plot << "\n"
+    << "set output\n";
   return s.str();
 }
 
@@ -205,33 +224,36 @@ void Page::figure(const Figure& f) {
   std::string plot = f.plot;
   for (std::size_t p = plot.find("@DATA@"); p != std::string::npos; p = plot.find("@DATA@", p + 1))
     plot.replace(p, 6, gp_quote(dat));
-  write_file_atomic(dir_ + "/" + gp, script(f, gp, f.name + ".png", f.name + ".svg", plot), "--out");
+  write_file_atomic(dir_ + "/" + gp, script(f, gp, f.name + ".png", f.name + ".svg", f.name + ".pdf", plot), "--out");
   // gnuplot renders into temporary names (a script of its own, removed after), renamed when it has
   // succeeded: a failed or killed render leaves no half-drawn figure under the figure's name.
   const std::string tag = ".partial-" + std::to_string(::getpid());
-  const std::string png_tmp = f.name + tag + ".png", svg_tmp = f.name + tag + ".svg", gp_tmp = gp + tag;
+  const std::string png_tmp = f.name + tag + ".png", svg_tmp = f.name + tag + ".svg", pdf_tmp = f.name + tag + ".pdf";
+  const std::string gp_tmp = gp + tag;
   const std::string log = "data/" + f.name + tag + ".log";
-  write_file_atomic(dir_ + "/" + gp_tmp, script(f, gp, png_tmp, svg_tmp, plot), "--out");
+  write_file_atomic(dir_ + "/" + gp_tmp, script(f, gp, png_tmp, svg_tmp, pdf_tmp, plot), "--out");
   const int rc = run_gnuplot(find_gnuplot(), dir_, gp_tmp, log);
   std::error_code ec;
   std::filesystem::remove(dir_ + "/" + gp_tmp, ec);
   if (rc != 0) {
     const std::string why = read_file(dir_ + "/" + log);
-    for (const auto& t : {log, png_tmp, svg_tmp}) std::filesystem::remove(dir_ + "/" + t, ec);
+    for (const auto& t : {log, png_tmp, svg_tmp, pdf_tmp}) std::filesystem::remove(dir_ + "/" + t, ec);
     throw std::runtime_error("gnuplot failed on " + dir_ + "/" + gp + ": " + (rc < 0 ? std::string("could not be started") : why));
   }
   std::filesystem::remove(dir_ + "/" + log, ec);
-  for (const auto& [from, to] : {std::pair{png_tmp, f.name + ".png"}, std::pair{svg_tmp, f.name + ".svg"}}) {
+  for (const auto& [from, to] :
+       {std::pair{png_tmp, f.name + ".png"}, std::pair{svg_tmp, f.name + ".svg"}, std::pair{pdf_tmp, f.name + ".pdf"}}) {
     std::filesystem::rename(dir_ + "/" + from, dir_ + "/" + to, ec);
     if (ec) throw InputError("--out", dir_ + "/" + to, "a writable report directory (" + ec.message() + ")");
   }
   (void)fsync_dir(dir_);
   ++figures_;
-  const std::string w = std::to_string(f.width), h = std::to_string(f.height);
+  const std::string w = std::to_string(std::lround(figure_width_in(f) * 144)), h = std::to_string(std::lround(figure_height_in(f) * 144));
   body_ += "<figure id=\"" + f.name + "\"><a href=\"" + f.name + ".svg\"><img src=\"" + f.name + ".png\" width=\"" + w +
            "\" height=\"" + h + "\" alt=\"" + html_escape(f.title) + "\"></a>\n<figcaption><b>Figure " +
            std::to_string(figures_) + ".</b> " + html_escape(f.caption) + " <a href=\"" + dat + "\">data</a> · <a href=\"" +
-           gp + "\">gnuplot script</a> · <a href=\"" + f.name + ".svg\">SVG</a></figcaption></figure>\n";
+           gp + "\">gnuplot script</a> · <a href=\"" + f.name + ".svg\">SVG</a> · <a href=\"" + f.name +
+           ".pdf\">PDF</a></figcaption></figure>\n";
 }
 
 std::string Page::write() const {
@@ -239,7 +261,7 @@ std::string Page::write() const {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(title_)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-       "figure{margin:1.5em 0}figcaption{font-size:90%;max-width:760px}img{border:1px solid #ddd}"
+       "figure{margin:1.5em 0}figcaption{font-size:90%;max-width:1031px}img{border:1px solid #ddd;max-width:100%;height:auto}"
        "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
        "caption{text-align:left;font-weight:bold;padding:4px 0}pre{background:#f6f6f6;padding:8px;overflow-x:auto;font-size:85%}"
        "</style></head><body>\n<h1>"

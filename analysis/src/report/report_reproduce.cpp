@@ -2,7 +2,9 @@
 // `sasmc reproduce` (Figs. 1–3 / 5–8 index bars, Fig. 4 / 10 payload estimate, Fig. 9 control
 // input of SASMC II, Figs. 11–12 SASMC II from a non-zero initial error).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/reproduce.hpp"
@@ -18,6 +20,15 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// The decades of a log axis that holds every value of `v` (finite and > 0).
+std::string log_axis(const std::vector<double>& v) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (double x : v)
+    if (std::isfinite(x) && x > 0) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(hi > 0)) return "";
+  return "set logscale y\n" + log_tics('y', lo, hi);
+}
+
 // Per-controller bars of one per-joint index (clustered: joint 1, joint 2).
 Figure index_bars(const std::string& scenario, const std::vector<NamedRun>& runs, const std::string& name,
                   const std::string& label, const std::string& unit, bool log_y, Vec<2> Indices<2, 1>::*field,
@@ -27,14 +38,40 @@ Figure index_bars(const std::string& scenario, const std::vector<NamedRun>& runs
   f.title = label + " per controller and joint";
   f.caption = label + " of each controller, joint 1 and joint 2 (" + paper_figs + " of the paper in kind); scenario " +
               scenario + ", one run per controller." + (log_y ? " Logarithmic axis." : "");
-  f.ylabel = label + (unit.empty() ? "" : " [" + unit + "]");
+  f.ylabel = label.substr(0, label.find(" (")) + (unit.empty() ? "" : " [" + unit + "]");  // the symbol, its unit
+  f.height_in = 2.4;
   f.columns = {"controller", "joint1", "joint2"};
-  for (const auto& [c, r] : runs) f.rows.push_back({text_cell(c), cell((r.indices.*field)[0]), cell((r.indices.*field)[1])});
+  std::vector<double> all;
+  for (const auto& [c, r] : runs) {
+    f.rows.push_back({text_cell(c), cell((r.indices.*field)[0]), cell((r.indices.*field)[1])});
+    all.push_back((r.indices.*field)[0]);
+    all.push_back((r.indices.*field)[1]);
+  }
   f.setup = "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-            "set xtics rotate by -25\nset key inside top right\n" +
-            std::string(log_y ? "set logscale y\nset format y \"10^{%L}\"\n" : "set yrange [0:*]\n");
-  f.plot = "plot @DATA@ using 2:xtic(1) title \"joint 1\" lc rgb \"#1f77b4\", '' using 3 title \"joint 2\" lc rgb \"#ff7f0e\"";
+            "set xtics noenhanced scale 0\nset key inside top right\n" + (log_y ? log_axis(all) : std::string("set yrange [0:*]\n"));
+  f.plot = "plot @DATA@ using 2:xtic(1) title 'joint 1' lc rgb \"#0072B2\", '' using 3 title 'joint 2' lc rgb \"#D55E00\"";
   return f;
+}
+
+// The extremes of one joint's value over [a, b] of a run's series, and the last time from which
+// |value| stays at or below `bound` (the run's start when it always does; NaN when it ends above).
+struct Extent {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+};
+template <class Get>
+Extent extent(const ScaraRun& run, double a, double b, Get get) {
+  Extent e;
+  for (const auto& x : run.series)
+    if (x.t >= a && x.t <= b) e.lo = std::min(e.lo, get(x)), e.hi = std::max(e.hi, get(x));
+  return e;
+}
+template <class Get>
+double settles_below(const ScaraRun& run, double bound, Get get) {
+  double from = run.series.empty() ? std::numeric_limits<double>::quiet_NaN() : run.series.front().t;
+  for (const auto& x : run.series)
+    if (!(std::fabs(get(x)) <= bound)) from = std::numeric_limits<double>::quiet_NaN();
+    else if (std::isnan(from)) from = x.t;
+  return from;
 }
 
 bool adaptive(const RunSetup& s, const std::string& name) {
@@ -44,52 +81,6 @@ bool adaptive(const RunSetup& s, const std::string& name) {
 }
 
 }  // namespace
-
-void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const std::string& what, const std::string& prefix,
-                         std::size_t stride) {
-  std::vector<const NamedRun*> with;
-  for (const auto& nr : runs)
-    if (!nr.second.series.empty()) with.push_back(&nr);
-  if (with.empty()) return;
-  struct Quantity {
-    const char* name;
-    const char* label;
-    const char* unit;
-    int joint;
-    bool error;
-  };
-  for (const Quantity q : {Quantity{"e1", "tracking error e_1", "rad", 0, true}, Quantity{"e2", "tracking error e_2", "rad", 1, true},
-                           Quantity{"u1", "applied torque u_1", "N m", 0, false}, Quantity{"u2", "applied torque u_2", "N m", 1, false}}) {
-    Figure f;
-    f.enhanced = false;
-    f.name = prefix + "series_" + q.name;
-    f.title = std::string(q.label) + " of every controller";
-    f.xlabel = "t [s]";
-    f.ylabel = std::string(q.label) + " [" + q.unit + "]";
-    f.caption = std::string("The ") + q.label + " against time, every controller (" + std::to_string(with.size()) + "), " +
-                what + ", every " + std::to_string(stride) + "th sample; a run that diverged ends where it stopped.";
-    f.columns = {"t"};
-    for (const auto* nr : with) f.columns.push_back(file_stem(nr->first));
-    std::size_t n = 0;
-    for (const auto* nr : with) n = std::max(n, nr->second.series.size());
-    const auto* longest = *std::max_element(with.begin(), with.end(), [](const NamedRun* a, const NamedRun* b) {
-      return a->second.series.size() < b->second.series.size();
-    });
-    for (std::size_t k = 0; k < n; k += stride) {
-      std::vector<std::string> row{cell(longest->second.series[k].t)};
-      for (const auto* nr : with) {
-        const auto& se = nr->second.series;
-        row.push_back(k < se.size() ? cell(q.error ? se[k].e[q.joint] : se[k].u[q.joint]) : "NaN");
-      }
-      f.rows.push_back(row);
-    }
-    f.plot = "plot ";
-    for (std::size_t j = 0; j < with.size(); ++j)
-      f.plot += (j ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(j + 2) + " with lines lt " +
-                std::to_string(j + 1) + " title " + gp_title(with[j]->first);
-    page.figure(f);
-  }
-}
 
 std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
   Page page(dir, "sasmc: " + r.scenario);
@@ -103,52 +94,53 @@ std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
   {
     Figure f;
     f.name = "index_L2e";
-    f.title = "L2[e] per controller";
-    f.caption = "The RMS tracking error L2[e] of each controller; scenario " + sc + ", one run per controller. Logarithmic axis.";
-    f.ylabel = "L2[e] [rad]";
+    f.title = "L₂[e] per controller";
+    f.caption = "The RMS tracking error L₂[e] of each controller; scenario " + sc + ", one run per controller. Logarithmic axis.";
+    f.ylabel = "L₂[e] [rad]";
+    f.height_in = 2.4;
     f.columns = {"controller", "L2_e"};
-    for (const auto& [c, run] : r.runs) f.rows.push_back({text_cell(c), cell(run.indices.L2_e)});
-    f.setup = "set style data histograms\nset style fill solid 0.85 border -1\nset xtics rotate by -25\nset key off\n"
-              "set logscale y\nset format y \"10^{%L}\"\n";
-    f.plot = "plot @DATA@ using 2:xtic(1) lc rgb \"#2ca02c\"";
+    std::vector<double> all;
+    for (const auto& [c, run] : r.runs) {
+      f.rows.push_back({text_cell(c), cell(run.indices.L2_e)});
+      all.push_back(run.indices.L2_e);
+    }
+    f.setup = "set style data histograms\nset style fill solid 0.85 border -1\nset xtics noenhanced scale 0\nset key off\n" +
+              log_axis(all);
+    f.plot = "plot @DATA@ using 2:xtic(1) lc rgb \"#009E73\"";
     page.figure(f);
   }
   using I = Indices<2, 1>;
-  page.figure(index_bars(sc, r.runs, "index_eM", "e^M (max |e_i|)", "rad", true, &I::eM, "Figs. 1 and 5"));
-  page.figure(index_bars(sc, r.runs, "index_eF", "e^F (final max |e_i|)", "rad", true, &I::eF, "Figs. 1 and 5"));
-  page.figure(index_bars(sc, r.runs, "index_Lef", "L[e_f] (final mean |e_i|)", "rad", true, &I::Lef, "Figs. 2 and 6"));
-  page.figure(index_bars(sc, r.runs, "index_Lu", "L[u] (control effort)", "N m", false, &I::Lu, "Figs. 3 and 7"));
-  page.figure(index_bars(sc, r.runs, "index_Ldu", "L[du] (control chattering)", "N m", true, &I::Ldu, "Figs. 3 and 8"));
+  page.figure(index_bars(sc, r.runs, "index_eM", "eᴹ (max |eᵢ|)", "rad", true, &I::eM, "Figs. 1 and 5"));
+  page.figure(index_bars(sc, r.runs, "index_eF", "eᶠ (max |eᵢ| over the last 3 s)", "rad", true, &I::eF, "Figs. 1 and 5"));
+  page.figure(index_bars(sc, r.runs, "index_Lef", "L[e_f] (mean |eᵢ| over the last 3 s)", "rad", true, &I::Lef, "Figs. 2 and 6"));
+  page.figure(index_bars(sc, r.runs, "index_Lu", "L[u] (control effort)", "N·m", false, &I::Lu, "Figs. 3 and 7"));
+  page.figure(index_bars(sc, r.runs, "index_Ldu", "L[Δu] (control chattering)", "N·m", true, &I::Ldu, "Figs. 3 and 8"));
 
-  // Fig. 4 / 10: the payload estimate of the adaptive controllers against time (every 10th sample).
+  // Fig. 4 / 10: the payload estimate of the adaptive controllers against time, every sample.
   {
-    Figure f;
-    f.name = "payload_estimate";
-    f.title = "Payload estimate against time";
-    f.xlabel = "t [s]";
-    f.ylabel = "estimated payload m_p [kg]";
-    f.columns = {"t"};
     std::vector<const NamedRun*> ad;
     for (const auto& nr : r.runs)
-      if (adaptive(*r.setup, nr.first) && !nr.second.series.empty()) {
-        ad.push_back(&nr);
-        f.columns.push_back(file_stem(nr.first));
-      }
-    f.caption = "The payload estimate of each adaptive controller (the line: the true payload " +
-                fmt("%g", r.setup->true_payload) + " kg), Fig. 4 (simulation) / Fig. 10 (experiment) of the paper in kind; "
-                "scenario " + sc + ", one run per controller, every 10th sample.";
+      if (adaptive(*r.setup, nr.first) && !nr.second.series.empty()) ad.push_back(&nr);
     if (!ad.empty()) {
-      const std::size_t n = ad.front()->second.series.size();
-      for (std::size_t k = 0; k < n; k += 10) {
-        std::vector<std::string> row{cell(ad.front()->second.series[k].t)};
-        for (const auto* nr : ad) row.push_back(k < nr->second.series.size() ? cell(nr->second.series[k].beta_hat_E[0]) : "NaN");
-        f.rows.push_back(row);
+      std::vector<std::vector<double>> times(ad.size());
+      std::vector<EnvelopeLine> lines;
+      EnvelopeAxis axis;
+      axis.panels = false;
+      for (std::size_t j = 0; j < ad.size(); ++j) {
+        for (const auto& x : ad[j]->second.series) times[j].push_back(x.t);
+        axis.t1 = std::max(axis.t1, times[j].back());
       }
-      f.plot = "plot ";
-      for (std::size_t j = 0; j < ad.size(); ++j)
-        f.plot += (j ? ", " : "") + std::string("@DATA@ using 1:") + std::to_string(j + 2) + " with lines lw 1.5 title " +
-                  gp_title(ad[j]->first);
-      f.plot += ", " + fmt("%.17g", r.setup->true_payload) + " with lines dt 2 lc rgb \"black\" title \"true m_p\"";
+      for (std::size_t j = 0; j < ad.size(); ++j) {
+        EnvelopeLine l{ad[j]->first, &times[j], {}};
+        for (const auto& x : ad[j]->second.series) l.v.push_back(x.beta_hat_E[0]);
+        lines.push_back(std::move(l));
+      }
+      Figure f = envelope_figure("payload_estimate", "Payload estimate m̂ₚ against time", "m̂ₚ [kg]", lines, axis);
+      f.plot.insert(f.plot.rfind("\nunset multiplot"),
+                    ", " + fmt("%.17g", r.setup->true_payload) + " with lines dt 2 lc rgb \"black\" title 'true mₚ'");
+      f.caption = "The payload estimate m̂ₚ of each adaptive controller (dashed: the true payload " + fmt("%g", r.setup->true_payload) +
+                  " kg), Fig. 4 (simulation) / Fig. 10 (experiment) of the paper in kind; scenario " + sc +
+                  ", one run per controller, every sample (envelope per pixel column).";
       page.heading("Payload estimate (Fig. 4 / Fig. 10)");
       page.figure(f);
     }
@@ -156,21 +148,23 @@ std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
   // Fig. 9: the control input of SASMC II.
   for (const auto& [c, run] : r.runs) {
     if (c != "SASMC II" || run.series.empty()) continue;
-    Figure f;
-    f.name = "control_input_sasmc2";
-    f.title = "Control input of SASMC II";
-    f.xlabel = "t [s]";
-    f.ylabel = "u [N m]";
-    f.caption = "The torques u_1, u_2 applied by SASMC II (Fig. 9 of the paper in kind); scenario " + sc + ", one run.";
-    f.columns = {"t", "u1", "u2"};
-    for (const auto& s : run.series) f.rows.push_back({cell(s.t), cell(s.u[0]), cell(s.u[1])});
-    f.plot = "plot @DATA@ using 1:2 with lines lw 1 title \"u_1\", '' using 1:3 with lines lw 1 title \"u_2\"";
+    std::vector<double> t;
+    for (const auto& x : run.series) t.push_back(x.t);
+    std::vector<EnvelopeLine> lines{{"u₁", &t, {}}, {"u₂", &t, {}}};
+    for (const auto& x : run.series) lines[0].v.push_back(x.u[0]), lines[1].v.push_back(x.u[1]);
+    EnvelopeAxis axis;
+    axis.t1 = t.back();
+    axis.panels = false;
+    Figure f = envelope_figure("control_input_sasmc2", "Control input of SASMC II", "u [N·m]", lines, axis);
+    f.caption = "The torques u₁, u₂ applied by SASMC II (Fig. 9 of the paper in kind); scenario " + sc +
+                ", one run, every sample (envelope per pixel column).";
     page.heading("Control input (Fig. 9)");
     page.figure(f);
   }
   page.heading("Time series of every controller");
   time_series_figures(page, r.runs, "scenario " + sc + ", one run per controller", "");
-  // Figs. 11–12: SASMC II from q(0) = q_d(0) + e0, ξ(0) = 0 by (17).
+  // Figs. 11–12: SASMC II from q(0) = q_d(0) + e0, ξ(0) = 0 by (17), on a logarithmic time axis from
+  // the first sample, so that the first 50 ms and the whole run are in one figure.
   for (const auto& c : r.setup->cases) {
     if (c.name != "SASMC II") continue;
     RunSetup s = *r.setup;
@@ -178,28 +172,40 @@ std::string reproduce_report(const ReproduceReport& r, const std::string& dir) {
     SimOptions opt = r.options;
     opt.record = true;
     const ScaraRun run = run_case(s, c, opt);
+    if (run.series.size() < 2) continue;
     const std::string e0 = "e(0) = (" + fmt("%g", r.e0[0]) + ", " + fmt("%g", r.e0[1]) + ") rad";
-    Figure fe;
-    fe.name = "initial_error_e";
-    fe.title = "Tracking error of SASMC II, " + e0;
-    fe.xlabel = "t [s]";
-    fe.ylabel = "e [rad]";
-    fe.caption = "The joint tracking errors of SASMC II from a non-zero initial error " + e0 +
-                 " (Fig. 11 of the paper in kind; the paper does not state its e(0)); scenario " + sc + ", one run.";
-    fe.columns = {"t", "e1", "e2"};
-    Figure fx = fe;
-    fx.name = "initial_error_xi";
-    fx.title = "Switching functions of SASMC II, " + e0;
-    fx.ylabel = "xi [rad/s]";
-    fx.caption = "The switching functions xi_1, xi_2 of the same run: they start from 0, the compensator's z(0) of (17) "
-                 "removes the reaching transient (Fig. 12 of the paper in kind); scenario " + sc + ", one run.";
-    fx.columns = {"t", "xi1", "xi2"};
+    std::vector<double> t;
+    for (const auto& x : run.series) t.push_back(x.t);
+    EnvelopeAxis axis;
+    axis.t0 = run.series[1].t;
+    axis.t1 = run.series.back().t;
+    axis.log_time = true;
+    axis.panels = false;
+    std::vector<EnvelopeLine> le{{"e₁", &t, {}}, {"e₂", &t, {}}}, lx{{"ξ₁", &t, {}}, {"ξ₂", &t, {}}};
     for (const auto& x : run.series) {
-      fe.rows.push_back({cell(x.t), cell(x.e[0]), cell(x.e[1])});
-      fx.rows.push_back({cell(x.t), cell(x.xi[0]), cell(x.xi[1])});
+      le[0].v.push_back(x.e[0]), le[1].v.push_back(x.e[1]);
+      lx[0].v.push_back(x.xi[0]), lx[1].v.push_back(x.xi[1]);
     }
-    fe.plot = "plot @DATA@ using 1:2 with lines lw 1.5 title \"e_1\", '' using 1:3 with lines lw 1.5 title \"e_2\"";
-    fx.plot = "plot @DATA@ using 1:2 with lines lw 1.5 title \"xi_1\", '' using 1:3 with lines lw 1.5 title \"xi_2\"";
+    // The captions say what the data show (numbers from this run).
+    const double small = 0.01 * std::max(std::fabs(r.e0[0]), std::fabs(r.e0[1]));
+    const double te1 = settles_below(run, small, [](const auto& x) { return x.e[0]; });
+    const double te2 = settles_below(run, small, [](const auto& x) { return x.e[1]; });
+    const Extent x1 = extent(run, 0.0, 0.010, [](const auto& x) { return x.xi[0]; });
+    const Extent x2 = extent(run, 0.0, 0.010, [](const auto& x) { return x.xi[1]; });
+    const Extent l1 = extent(run, 0.050, axis.t1, [](const auto& x) { return x.xi[0]; });
+    const Extent l2 = extent(run, 0.050, axis.t1, [](const auto& x) { return x.xi[1]; });
+    const double late = std::max({std::fabs(l1.lo), std::fabs(l1.hi), std::fabs(l2.lo), std::fabs(l2.hi)});
+    Figure fe = envelope_figure("initial_error_e", "Tracking error of SASMC II, " + e0, "e [rad]", le, axis);
+    fe.caption = "The joint tracking errors of SASMC II from a non-zero initial error " + e0 +
+                 " (Fig. 11 of the paper in kind; the paper does not state its e(0)), logarithmic time from the first sample (" +
+                 fmt("%g", axis.t0) + " s). |e₁| stays within 1 % of max |e(0)| (" + fmt("%.3g", small) + " rad) from t = " +
+                 fmt("%.3g", te1) + " s, |e₂| from t = " + fmt("%.3g", te2) + " s; scenario " + sc + ", one run.";
+    Figure fx = envelope_figure("initial_error_xi", "Switching functions of SASMC II, " + e0, "ξ [rad/s]", lx, axis);
+    fx.caption = "The switching functions ξ₁, ξ₂ of the same run, logarithmic time. They start from ξ(0) = 0 (the compensator's "
+                 "z(0) of (17)), but the sampled loop does not keep them there: in the first 10 ms ξ₁ spans [" +
+                 fmt("%.3g", x1.lo) + ", " + fmt("%.3g", x1.hi) + "] rad/s and ξ₂ [" + fmt("%.3g", x2.lo) + ", " + fmt("%.3g", x2.hi) +
+                 "] rad/s; from 50 ms on |ξᵢ| ≤ " + fmt("%.3g", late) + " rad/s (Fig. 12 of the paper in kind); scenario " + sc +
+                 ", one run.";
     page.heading("Non-zero initial error (Figs. 11-12)");
     page.figure(fe);
     page.figure(fx);

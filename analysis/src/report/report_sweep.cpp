@@ -168,7 +168,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // Rates with Clopper–Pearson intervals.
   {
     Figure f;
-    f.enhanced = false;  // metric and check names carry _
     f.name = "rates";
     f.title = "Divergence, failure and chattering rates";
     f.ylabel = "rate [fraction of runs]";
@@ -213,7 +212,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     }
     const bool log_y = all_positive(cols);
     Figure b;
-    b.enhanced = false;  // metric and check names carry _
     b.name = "box_" + stem(m);
     b.title = m + " per controller";
     b.ylabel = m + " [" + metric_unit(m) + "]";
@@ -226,7 +224,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     b.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i";
     page.figure(b);
     Figure e;
-    e.enhanced = false;  // metric and check names carry _
     e.name = "ecdf_" + stem(m);
     e.title = "ECDF of " + m;
     e.xlabel = m + " [" + metric_unit(m) + "]";
@@ -272,7 +269,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       if (cols.empty()) continue;
       const bool log_y = all_positive(cols);
       Figure f;
-      f.enhanced = false;  // metric and check names carry _
       f.name = "ratio_" + stem(m);
       f.title = m + " of each controller / " + cs.front() + ", paired by sample";
       f.ylabel = "ratio [1]";
@@ -316,7 +312,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     // verdict codes: 0 holds, 1 violated (applies), 2 n/a and the bound holds, 3 n/a and it fails.
     for (const bool outside : {false, true}) {
       Figure f;
-      f.enhanced = false;  // check names carry _
       f.name = outside ? "check_fails_outside" : "check_violations";
       f.title = outside ? "Bound fails where the check does not apply" : "Violations where the check applies";
       f.ylabel = "rate [fraction of runs]";
@@ -350,7 +345,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         if (any) f.rows.push_back(row);
       }
       if (f.rows.empty()) continue;
-      f.width = 900;
       f.setup = "set style data histograms\nset style histogram errorbars gap 1 lw 1\nset style fill solid 0.8 border -1\n"
                 "set yrange [0:1.05]\nset xtics rotate by -45 font \",8\"\n";
       f.plot = "plot ";
@@ -380,7 +374,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       const int bins = 20;
       const double top = std::max(hi, 1.0) * 1.0000001;
       Figure f;
-      f.enhanced = false;  // metric and check names carry _
       f.name = std::string("tightness_") + stem(ci.name);
       f.title = std::string("Tightness of ") + ci.name;
       f.xlabel = "observed / bound [1]";
@@ -416,7 +409,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     const auto& ps = t.info.parameters;
     for (const auto& m : metrics) {
       Figure f;
-      f.enhanced = false;  // metric and check names carry _
       f.name = "sensitivity_" + stem(m);
       f.title = "Rank correlation of " + m + " with each parameter";
       f.ylabel = "Spearman rho [1]";
@@ -462,7 +454,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       page.figure(f);
       // Scatter of the metric against the most influential parameter.
       Figure s;
-      s.enhanced = false;  // metric and check names carry _
       s.name = "scatter_" + stem(m);
       s.title = m + " against " + ps[best_p];
       s.xlabel = ps[best_p] + " [" + parameter_unit(ps[best_p]) + "]";
@@ -504,7 +495,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     page.table({"run", "store", "sweep", "started", "samples"}, runs_table, "The runs of the trend, oldest first");
     for (const auto& m : metrics) {
       Figure f;
-      f.enhanced = false;  // metric and check names carry _
       f.name = "trend_" + stem(m);
       f.title = "Median of " + m + " across runs";
       f.xlabel = "run (oldest first) [index]";
@@ -550,7 +540,6 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     auto along = [&](const std::string& name, const std::string& title, const std::string& ylabel,
                      const std::function<std::array<double, 3>(const std::string&, std::size_t)>& at) {
       Figure f;
-      f.enhanced = false;
       f.name = name;
       f.title = title;
       f.xlabel = o.by + " [" + parameter_unit(o.by) + "]";

@@ -17,13 +17,23 @@ namespace sasmc::report {
 
 // One figure: a data file (a header of column names, then rows of whitespace-separated cells;
 // text cells are quoted) and the gnuplot commands that plot it, with @DATA@ standing for the
-// data file's path. The common preamble sets the terminal, size, title, labels, grid and key.
+// data file's path. The common preamble sets the terminals, size, title, labels, grid and key.
+//
+// Text is UTF-8 and never gnuplot's enhanced text: the paper's symbols are written as characters
+// (ξ₁, e₂, u₂ [N·m], L[Δu], eᴹ, decades as 10⁻³), so a name from a file is shown as written in
+// every element (an enhanced title would read _ ^ @ & { } in a controller's name as markup, and
+// escaping them for it differs between elements), and PNG, SVG and PDF show the same text.
+// Unicode has no subscript f, so L[e_f] keeps its ASCII underscore.
+//
+// Sizes are a journal page's: one column is 3.5 in wide, two columns 7.16 in. NAME.pdf is drawn at
+// that size in 8 pt DejaVu Sans (for a paper), NAME.png at 288 dpi and shown on the page at half
+// that, NAME.svg at 144 px per inch (the size the page shows).
 struct Figure {
-  std::string name;                 // file stem: NAME.png, NAME.svg, data/NAME.dat, data/NAME.gp
+  std::string name;                 // file stem: NAME.png, NAME.svg, NAME.pdf, data/NAME.dat, data/NAME.gp
   std::string title, caption;       // the caption names the scenario and the sample count
   std::string xlabel, ylabel;
-  int width = 760, height = 440;    // pixels (PNG) and user units (SVG)
-  bool enhanced = true;             // gnuplot's enhanced text (_ subscript, ^ superscript); off for raw names
+  int page_columns = 2;             // 1 or 2 columns of a journal page
+  double height_in = 0;             // inches; 0: 2.6 (one column) or 3.0 (two)
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;
   std::string setup;                // extra gnuplot settings before the plot (ranges, styles, logscale)
@@ -116,11 +126,51 @@ struct ReproduceReport {
 };
 std::string reproduce_report(const ReproduceReport& r, const std::string& dir);
 
-// Time series of one run per controller (runs with their series): e_1, e_2 and u_1, u_2 against
-// time, every controller in each figure (every `stride`-th sample). Used by the reproduction report
-// and, on the nominal run of the base scenario, by the sweep report (issue 15, item 5). `what`
-// names the run in the captions; `prefix` keeps the figure names apart.
-void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const std::string& what, const std::string& prefix,
-                         std::size_t stride = 10);
+// The figure's size in inches (page_columns, height_in) and the page's size for it in pixels.
+double figure_width_in(const Figure& f);
+double figure_height_in(const Figure& f);
+
+// Every sample of a signal, drawable at a figure's resolution: the time range [t0, t1] (log-spaced
+// with log_time, then t0 > 0) split into `bins` columns, each holding the smallest and largest of
+// the samples in it (NaN for a column without one; NaN samples are skipped). With no more samples
+// in range than bins, the samples themselves (lo = hi = the value, t the sample times). A line
+// through the maxima and one through the minima with the band between them filled show every
+// sample: a chattering signal stays a band instead of being thinned away.
+struct Envelope {
+  std::vector<double> t, lo, hi;
+};
+Envelope envelope(const std::vector<double>& t, const std::vector<double>& v, double t0, double t1, int bins,
+                  bool log_time = false);
+
+struct EnvelopeLine {
+  std::string label;                 // a name, shown as written
+  const std::vector<double>* t;      // sample times
+  std::vector<double> v;             // values at those times
+};
+struct EnvelopeAxis {
+  double t0 = 0, t1 = 1;
+  int bins = 1000;                   // about one per pixel column of a two-column PNG's plot area
+  bool log_time = false;             // logarithmic time (t0 > 0): the transient and the whole run in one axis
+  bool panels = true;                // one panel per family of names (panel_groups), else all in one
+};
+// A figure of envelopes (data: t, then LABEL_min, LABEL_max per line), in panels that share the
+// time axis, each with its own y tics; the caption is the caller's.
+Figure envelope_figure(const std::string& name, const std::string& title, const std::string& ylabel,
+                       const std::vector<EnvelopeLine>& lines, const EnvelopeAxis& axis);
+// Panels of names: by the leading word (up to a space or parenthesis: SASMC, SSMC, AC), in the
+// order of first appearance, when that gives at most 4 panels of at most 4; else threes in order.
+std::vector<std::vector<std::size_t>> panel_groups(const std::vector<std::string>& names);
+// n as Unicode superscript digits (-3 -> "⁻³"); gnuplot tics for decades from lo to hi labelled
+// 10⁻³ ... (labels false: the tics without labels, for a panel above another).
+std::string superscript(long n);
+std::string log_tics(char axis, double lo, double hi, bool labels = true);
+// A round tic step (1, 2 or 5 x 10^k) giving about `target` intervals over range.
+double nice_step(double range, int target);
+
+// Time series of one run per controller (runs with their series): e₁, e₂ and u₁, u₂ against time,
+// every sample (envelope_figure), one panel per controller family. Used by the reproduction report
+// and, on the nominal run of the base scenario, by the sweep report. `what` names the run in the
+// captions; `prefix` keeps the figure names apart.
+void time_series_figures(Page& page, const std::vector<NamedRun>& runs, const std::string& what, const std::string& prefix);
 
 }  // namespace sasmc::report
