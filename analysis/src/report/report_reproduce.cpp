@@ -48,7 +48,7 @@ Figure index_bars(const std::string& scenario, const std::vector<NamedRun>& runs
     all.push_back((r.indices.*field)[1]);
   }
   f.setup = "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-            "set xtics noenhanced scale 0\nset key inside top right\n" + (log_y ? log_axis(all) : std::string("set yrange [0:*]\n"));
+            "set xtics noenhanced scale 0\nset key outside center bottom horizontal\n" + (log_y ? log_axis(all) : std::string("set yrange [0:*]\n"));
   f.plot = "plot @DATA@ using 2:xtic(1) title 'joint 1' lc rgb \"#0072B2\", '' using 3 title 'joint 2' lc rgb \"#D55E00\"";
   return f;
 }
