@@ -179,16 +179,8 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
 
 }  // namespace sasmc::checks
 
-#include "sasmc/proofs_checks/monitors_impl.hpp"
-
 #include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/scara.hpp"
 
-namespace sasmc::checks {
-// The monitors are one large template; the two models are compiled once each, in
-// src/monitors_scara2.cpp and src/monitors_dfki.cpp (a sanitizer build spends minutes per copy).
-extern template std::vector<CheckResult> evaluate_checks<Scara2, 2>(const CheckContext<Scara2, 2>&,
-                                                                    const RunResult<2, 2, 1>&, const MonitorOptions&);
-extern template std::vector<CheckResult> evaluate_checks<DfkiArm, 2>(const CheckContext<DfkiArm, 2>&,
-                                                                     const RunResult<2, 2, 6>&, const MonitorOptions&);
-}  // namespace sasmc::checks
+// evaluate_checks is compiled for the models sasmc has, Scara2 and DfkiArm with Nc = 2 (its
+// definition and the checks, one file per group of theorems, are in proofs_checks/src/monitors/).
