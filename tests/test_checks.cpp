@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "check_helpers.hpp"
+#include "sasmc/proofs_checks/monitors/all.hpp"  // BrokenCoriolis: a model of the test's own
 #include "sasmc/core/presets.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
 

@@ -1,28 +1,10 @@
-// evaluate_checks (checks.hpp): one MonitorRun of the run, every group of checks on it, the
-// results in catalogue order.
-#include "monitor_run.hpp"
+// evaluate_checks (checks.hpp), compiled once per model sasmc has.
+#include "sasmc/proofs_checks/monitors/evaluate.hpp"
 
 namespace sasmc::checks {
-
-template <RobotModel Model, int Nc>
-std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx, const RunResult<Model::n, Nc, Model::kE>& run,
-                                         const MonitorOptions& mo) {
-  monitors::MonitorRun<Model, Nc> R(ctx, run, mo);
-  R.properties_and_assumptions();
-  R.sliding_checks();
-  R.adaptive_checks();
-  R.conformance_checks();
-  std::vector<CheckResult> ordered;
-  for (const auto& ci : check_catalogue())
-    for (auto& r : R.results)
-      if (r.name == ci.name) ordered.push_back(std::move(r));
-  return ordered;
-}
-
 #define SASMC_INSTANTIATE(M, NC)                                                                                        \
   template std::vector<CheckResult> evaluate_checks<M, NC>(const CheckContext<M, NC>&, const RunResult<M::n, NC, M::kE>&, \
                                                            const MonitorOptions&);
 SASMC_MONITORS_FOR_EACH_MODEL(SASMC_INSTANTIATE)
 #undef SASMC_INSTANTIATE
-
 }  // namespace sasmc::checks

@@ -182,5 +182,12 @@ std::vector<CheckResult> evaluate_checks(const CheckContext<Model, Nc>& ctx,
 #include "sasmc/core/dfki_arm.hpp"
 #include "sasmc/core/scara.hpp"
 
-// evaluate_checks is compiled for the models sasmc has, Scara2 and DfkiArm with Nc = 2 (its
-// definition and the checks, one file per group of theorems, are in proofs_checks/src/monitors/).
+// evaluate_checks is compiled in the library for the models sasmc has (Scara2 and DfkiArm, Nc = 2);
+// its definition and the checks, one header per group of theorems, are in
+// sasmc/proofs_checks/monitors/ (all.hpp for a model of your own).
+namespace sasmc::checks {
+extern template std::vector<CheckResult> evaluate_checks<Scara2, 2>(const CheckContext<Scara2, 2>&,
+                                                                    const RunResult<2, 2, 1>&, const MonitorOptions&);
+extern template std::vector<CheckResult> evaluate_checks<DfkiArm, 2>(const CheckContext<DfkiArm, 2>&,
+                                                                     const RunResult<2, 2, 6>&, const MonitorOptions&);
+}  // namespace sasmc::checks
