@@ -22,6 +22,7 @@ add_executable(sasmc_tests
   test_sweep.cpp
   test_shard.cpp
   test_stats.cpp
+  test_order_stats.cpp
   test_store.cpp
   test_checks.cpp
   test_properties_theorems.cpp

@@ -101,59 +101,40 @@ TEST(StatsSummary, KnownSample) {
   EXPECT_NEAR(s.p95, 9.25, 1e-12);
   EXPECT_NEAR(s.p99, 9.85, 1e-12);
   EXPECT_DOUBLE_EQ(s.max, 10.0);
-  EXPECT_LE(s.median_ci.lo, s.p50);
-  EXPECT_GE(s.median_ci.hi, s.p50);
-  EXPECT_GE(s.median_ci.lo, -2.0);
-  EXPECT_LE(s.median_ci.hi, 10.0);
+  // The exact 95% interval of the median at n = 7: Binomial(7, 1/2) has F(0) = 1/128 <= 0.025 <
+  // F(1) = 8/128, so l = 1 and u = 7: [x_(1), x_(7)] = [-2, 10], coverage 1 - 2/128.
+  EXPECT_EQ(s.median_ci.lo, -2.0);
+  EXPECT_EQ(s.median_ci.hi, 10.0);
+  EXPECT_DOUBLE_EQ(s.median_ci_coverage, 126.0 / 128.0);
 
   const Summary one = summarize({5.0});
   EXPECT_EQ(one.sd, 0.0);
   EXPECT_EQ(one.median_ci.lo, 5.0);
   EXPECT_EQ(one.median_ci.hi, 5.0);
+  EXPECT_EQ(one.median_ci_coverage, 0.0);  // one value cannot bracket the median
 }
 
-namespace {
-// Exponential(1) sample of size n from its own stream: median ln 2.
-std::vector<double> exponential_sample(std::size_t n, std::uint64_t seed) {
-  const RandomStream rs(seed, 0, "test-exponential");
-  std::vector<double> x(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = -std::log1p(-rs.uniform(i));
-  return x;
-}
-}  // namespace
-
-TEST(StatsSummary, BootstrapCiCoversTrueMedianWithAsymptoticWidth) {
-  // Exponential(1): median ln 2, density there 1/2, so the sample median has standard error
-  // 1 / (2 f(m) √n) = 1/√n (asymptotic normality of the median); for n = 4001 the 95% interval is
-  // about 2 · 1.96 / √4001 = 0.062 wide.
-  const auto x = exponential_sample(4001, 7);
-  const Summary s = summarize(x, 0.95, 2000, 1);
-  EXPECT_LT(s.median_ci.lo, std::log(2.0));
-  EXPECT_GT(s.median_ci.hi, std::log(2.0));
-  const double width = s.median_ci.hi - s.median_ci.lo;
-  EXPECT_GT(width, 0.04);
-  EXPECT_LT(width, 0.09);
-  // A 50% interval is nested and narrower (about 2 · 0.674 / √4001 = 0.021).
-  const Summary h = summarize(x, 0.50, 2000, 1);
-  EXPECT_GE(h.median_ci.lo, s.median_ci.lo);
-  EXPECT_LE(h.median_ci.hi, s.median_ci.hi);
-  EXPECT_LT(h.median_ci.hi - h.median_ci.lo, 0.5 * width);
-}
-
-TEST(StatsSummary, BootstrapIsDeterministicPerSeed) {
-  const auto x = exponential_sample(501, 3);
-  const Summary a = summarize(x, 0.95, 500, 42);
-  const Summary b = summarize(x, 0.95, 500, 42);
-  EXPECT_EQ(a.median_ci.lo, b.median_ci.lo);
-  EXPECT_EQ(a.median_ci.hi, b.median_ci.hi);
-  // The resampling is from the sorted sample, so the input order does not matter either.
-  const std::vector<double> rev(x.rbegin(), x.rend());
-  const Summary r = summarize(rev, 0.95, 500, 42);
-  EXPECT_EQ(a.median_ci.lo, r.median_ci.lo);
-  EXPECT_EQ(a.median_ci.hi, r.median_ci.hi);
-  // Another seed draws other resamples.
-  const Summary c = summarize(x, 0.95, 500, 43);
-  EXPECT_TRUE(c.median_ci.lo != a.median_ci.lo || c.median_ci.hi != a.median_ci.hi);
+TEST(StatsSummary, SelectionGivesTheSortedSampleQuantiles) {
+  // summarize selects ranks instead of sorting: its numbers equal those of the sorted sample.
+  const RandomStream rs(11, 0, "test-selection");
+  for (const std::size_t n : {2u, 3u, 10u, 101u, 1000u, 4097u}) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = std::floor(rs.uniform(n * 7 + i) * 50.0);  // with ties
+    std::vector<double> sorted = x;
+    std::sort(sorted.begin(), sorted.end());
+    const Summary s = summarize(x);
+    EXPECT_EQ(s.p5, quantile(x, 0.05)) << n;
+    EXPECT_EQ(s.p50, quantile(x, 0.5)) << n;
+    EXPECT_EQ(s.p95, quantile(x, 0.95)) << n;
+    EXPECT_EQ(s.p99, quantile(x, 0.99)) << n;
+    EXPECT_EQ(s.max, sorted.back()) << n;
+    const OrderRanks r = order_statistic_ranks(n, 0.5, 0.95);
+    EXPECT_EQ(s.median_ci.lo, sorted[std::max<std::size_t>(r.l, 1) - 1]) << n;
+    EXPECT_EQ(s.median_ci.hi, sorted[std::min(r.u, n) - 1]) << n;
+    const OrderRanks r95 = order_statistic_ranks(n, 0.95, 0.95);
+    EXPECT_EQ(s.p95_ci.lo, sorted[std::max<std::size_t>(r95.l, 1) - 1]) << n;
+    EXPECT_EQ(s.p95_ci.hi, sorted[std::min(r95.u, n) - 1]) << n;
+  }
 }
 
 TEST(StatsSummary, BadInput) {
@@ -162,7 +143,7 @@ TEST(StatsSummary, BadInput) {
   expect_input_error([] { summarize({1.0, 2.0}, 1.0); }, "level");
   expect_input_error([] { summarize({1.0, 2.0}, 0.0); }, "level");
   expect_input_error([] { summarize({1.0, 2.0}, kNaN); }, "level");
-  expect_input_error([] { summarize({1.0, 2.0}, 0.95, 0); }, "n_boot");
+  expect_input_error([] { bootstrap_mean_interval({1.0, 2.0}, 0.95, 0, 1, "m"); }, "n_boot");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -509,7 +509,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.title = "Median of " + m + " across runs";
       f.xlabel = "run (oldest first) [index]";
       f.ylabel = "median " + m + " [" + metric_unit(m) + "]";
-      f.caption = "Per controller the median of " + m + " in each run, with its bootstrap " + g4(100 * o.level) +
+      f.caption = "Per controller the median of " + m + " in each run, with its exact order-statistic " + g4(100 * o.level) +
                   "% interval, oldest run first (the table above names them); newest: " + what + ".";
       f.columns = {"run"};
       for (const auto& c : cs) {
@@ -522,7 +522,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         for (const auto& c : cs) {
           const auto& tk = tables[k];
           if (tk.values.count(c) && tk.values.at(c).count(m) && !tk.values.at(c).at(m).empty()) {
-            const auto sm = stats::summarize(column(tk.values.at(c).at(m)), o.level, o.bootstrap, tk.info.seed);
+            const auto sm = stats::summarize(column(tk.values.at(c).at(m)), o.level);
             row.insert(row.end(), {cell(sm.p50), cell(sm.median_ci.lo), cell(sm.median_ci.hi)});
           } else {
             row.insert(row.end(), {"NaN", "NaN", "NaN"});
@@ -545,7 +545,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     const auto per_group = runs_per_group(stores.front(), gr);
     page.heading("Along " + o.by);
     page.paragraph("Each metric's median per " + std::string(gr.binned ? "bin (of equal counts)" : "value") + " of " +
-                   html_escape(o.by) + ", with its bootstrap " + g4(100 * o.level) +
+                   html_escape(o.by) + ", with its exact order-statistic " + g4(100 * o.level) +
                    "% interval, per controller; and the share of runs that diverged.");
     auto along = [&](const std::string& name, const std::string& title, const std::string& ylabel,
                      const std::function<std::array<double, 3>(const std::string&, std::size_t)>& at) {
@@ -579,7 +579,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
             [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
               const std::vector<double> v = group_values(t, gr, c, m, k);
               if (v.empty()) return {nan, nan, nan};
-              const auto sm = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
+              const auto sm = stats::summarize(v, o.level);
               return {sm.p50, sm.median_ci.lo, sm.median_ci.hi};
             });
     along("by_" + stem(o.by) + "_diverged", "Diverged runs against " + o.by, "share diverged [-]",

@@ -129,12 +129,14 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
                   {"controllers", t.info.controllers},
                   {"parameters", t.info.parameters},
                   {"level", o.level},
-                  {"bootstrap", o.bootstrap}};
+                  {"median_interval", "exact: order statistics with binomial ranks (no resampling)"},
+                  {"bootstrap", o.full ? nlohmann::json{{"statistic", "mean"}, {"resamples", o.bootstrap}} : nlohmann::json()}};
 
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
     out << "\nBy " << o.by << " (" << gr.labels.size() << (gr.binned ? " bins of equal counts" : " values")
-        << "; runs that ran to the end; median with its " << g(100 * o.level) << "% bootstrap interval; diverged: "
+        << "; runs that ran to the end; median with its exact " << g(100 * o.level)
+        << "% order-statistic interval; diverged: "
         << "Clopper-Pearson):\n";
     std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6s %11s %25s %22s\n", "controller", "metric [unit]", o.by.c_str(), "n",
                   "median", "interval", "diverged");
@@ -158,7 +160,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
             std::snprintf(med, sizeof med, "—");
             std::snprintf(iv, sizeof iv, "—");
           } else {
-            const auto s = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
+            const auto s = stats::summarize(v, o.level);
             std::snprintf(med, sizeof med, "%.4g", s.p50);
             std::snprintf(iv, sizeof iv, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
             row["median"] = s.p50;
@@ -177,11 +179,13 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
 
   if (o.full) {
     out << "\nPer controller and metric (runs that ran to the end: ok and failed_limit):\n";
-    std::snprintf(line, sizeof line, "%-12s %-14s %6s %10s %10s %10s %10s %10s %10s %10s  %s\n", "controller", "metric", "n",
-                  "mean", "sd", "p5", "p50", "p95", "p99", "max", "median CI");
+    out << "(median CI: exact order-statistic interval at " << g(100 * o.level) << "%; mean CI: percentile bootstrap, "
+        << o.bootstrap << " resamples, the one statistic without an exact distribution-free interval)\n";
+    std::snprintf(line, sizeof line, "%-12s %-14s %6s %10s %10s %10s %10s %10s %10s %10s  %-22s  %s\n", "controller", "metric", "n",
+                  "mean", "sd", "p5", "p50", "p95", "p99", "max", "median CI", "mean CI");
   } else {
     out << "\nPer controller and metric (runs that ran to the end: ok and failed_limit; median with its "
-        << g(100 * o.level) << "% bootstrap interval):\n";
+        << g(100 * o.level) << "% order-statistic interval, exact binomial ranks):\n";
     std::snprintf(line, sizeof line, "%-12s %-20s %6s %11s %25s %11s %11s\n", "controller", "metric [unit]", "n", "median",
                   "interval", "p95", "max");
   }
@@ -196,16 +200,32 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
     for (const auto& m : o.metrics) {
       auto jt = it->second.find(m);
       if (jt == it->second.end() || jt->second.empty()) continue;
-      const auto s = stats::summarize(column(jt->second), o.level, o.bootstrap, t.info.seed);
+      std::vector<double> col = column(jt->second);
+      const stats::Interval mean_ci =
+          o.full ? stats::bootstrap_mean_interval(col, o.level, o.bootstrap, t.info.seed, "mean/" + c + "/" + m) : stats::Interval{};
+      const auto s = stats::summarize(std::move(col), o.level);
       const std::string label = m + " [" + metric_unit(m) + "]";
-      metrics[c][m] = {{"unit", metric_unit(m)}, {"n", s.n},     {"mean", s.mean}, {"sd", s.sd},
-                       {"p5", s.p5},             {"p50", s.p50}, {"p95", s.p95},   {"p99", s.p99},
-                       {"max", s.max},           {"median_ci", interval(s.median_ci)}};
-      if (o.full)
-        std::snprintf(line, sizeof line, "%-12s %-14s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  [%.4g, %.4g]\n",
-                      c.c_str(), label.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, s.median_ci.lo,
-                      s.median_ci.hi);
-      else {
+      metrics[c][m] = {{"unit", metric_unit(m)},
+                       {"n", s.n},
+                       {"mean", s.mean},
+                       {"sd", s.sd},
+                       {"p5", s.p5},
+                       {"p50", s.p50},
+                       {"p95", s.p95},
+                       {"p99", s.p99},
+                       {"max", s.max},
+                       {"median_ci", interval(s.median_ci)},
+                       {"median_ci_coverage", s.median_ci_coverage},
+                       {"p95_ci", interval(s.p95_ci)},
+                       {"p95_ci_coverage", s.p95_ci_coverage}};
+      if (o.full) metrics[c][m]["mean_ci"] = interval(mean_ci);
+      if (o.full) {
+        char mci[64], mnci[64];
+        std::snprintf(mci, sizeof mci, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
+        std::snprintf(mnci, sizeof mnci, "[%.4g, %.4g]", mean_ci.lo, mean_ci.hi);
+        std::snprintf(line, sizeof line, "%-12s %-14s %6zu %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g  %-22s  %s\n",
+                      c.c_str(), label.c_str(), s.n, s.mean, s.sd, s.p5, s.p50, s.p95, s.p99, s.max, mci, mnci);
+      } else {
         char ci[64];
         std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
         std::snprintf(line, sizeof line, "%-12s %-20s %6zu %11.4g %25s %11.4g %11.4g\n", c.c_str(), label.c_str(), s.n,

@@ -10,8 +10,12 @@
 #include <string>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
@@ -128,18 +132,105 @@ double quantile(std::vector<double> x, double p) {
   return a + (h - fl) * (b - a);
 }
 
-Summary summarize(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed) {
+double binomial_cdf(std::size_t k, std::size_t n, double p) {
+  if (k >= n) return 1.0;
+  return boost::math::cdf(boost::math::binomial_distribution<double>(to_d(n), p), to_d(k));
+}
+
+namespace {
+
+// P(B >= k) = 1 - F(k - 1), as its own tail (no cancellation when it is small).
+double binomial_upper(std::size_t k, std::size_t n, double p) {
+  if (k == 0) return 1.0;
+  if (k > n) return 0.0;
+  return boost::math::cdf(boost::math::complement(boost::math::binomial_distribution<double>(to_d(n), p), to_d(k - 1)));
+}
+
+// The largest x in [lo, hi] with ok(x), given ok(lo) and ok monotone (true, then false).
+template <typename Ok>
+std::size_t last_true(std::size_t lo, std::size_t hi, Ok ok) {
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo + 1) / 2;
+    if (ok(mid)) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+// Reorders v so that v[r] is its r-th order statistic (0-based) for every r in ranks[a, b) (sorted,
+// distinct, inside [first, last)): nth_element on the middle rank, then each side. O(n log k).
+void select_ranks(std::vector<double>& v, std::size_t first, std::size_t last, const std::vector<std::size_t>& ranks,
+                  std::size_t a, std::size_t b) {
+  if (a >= b) return;
+  const std::size_t m = a + (b - a) / 2, r = ranks[m];
+  const auto base = v.begin();
+  std::nth_element(base + static_cast<std::ptrdiff_t>(first), base + static_cast<std::ptrdiff_t>(r),
+                   base + static_cast<std::ptrdiff_t>(last));
+  select_ranks(v, first, r, ranks, a, m);
+  select_ranks(v, r + 1, last, ranks, m + 1, b);
+}
+
+// The 0-based ranks a type-7 p-quantile reads (floor(h) and the next one).
+void type7_ranks(std::size_t n, double p, std::vector<std::size_t>& out) {
+  const double h = to_d(n - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  out.push_back(lo);
+  if (lo + 1 < n) out.push_back(lo + 1);
+}
+
+// Type-7 quantile of v after select_ranks placed its ranks.
+double type7_selected(const std::vector<double>& v, double p) {
+  const double h = to_d(v.size() - 1) * p;
+  const double fl = std::floor(h);
+  const auto lo = static_cast<std::size_t>(fl);
+  if (lo + 1 >= v.size() || h == fl) return v[lo];
+  return v[lo] + (h - fl) * (v[lo + 1] - v[lo]);
+}
+
+// Ranks clamped to the sample, 0-based: (l' - 1, u' - 1).
+std::pair<std::size_t, std::size_t> clamped0(const OrderRanks& r, std::size_t n) {
+  return {std::max<std::size_t>(r.l, 1) - 1, std::min(r.u, n) - 1};
+}
+
+}  // namespace
+
+OrderRanks order_statistic_ranks(std::size_t n, double p, double level) {
+  if (n == 0) throw InputError("n", "0", "a sample of at least one value");
+  if (!(p > 0.0 && p < 1.0)) throw InputError("p", format_value(p), "a probability in (0, 1)");
+  require_level(level);
+  const double half = 0.5 * (1.0 - level);
+  OrderRanks r;
+  // l: the largest in [0, n] with F(l - 1) = P(B < l) <= alpha/2 (l = 0 always qualifies: P(B < 0) = 0).
+  r.l = last_true(0, n, [&](std::size_t l) { return l == 0 || binomial_cdf(l - 1, n, p) <= half; });
+  // u: the smallest in [1, n + 1] with P(B >= u) <= alpha/2 (u = n + 1 always qualifies). With
+  // v = n + 1 - u, that is the largest v in [0, n] with P(B >= n + 1 - v) <= alpha/2.
+  r.u = n + 1 - last_true(0, n, [&](std::size_t v) { return v == 0 || binomial_upper(n + 1 - v, n, p) <= half; });
+  const std::size_t l = std::max<std::size_t>(r.l, 1), u = std::min(r.u, n);
+  // P(l <= B < u) = 1 - P(B < l) - P(B >= u), each tail on its own.
+  r.coverage = u <= l ? 0.0 : std::max(0.0, 1.0 - (l == 0 ? 0.0 : binomial_cdf(l - 1, n, p)) - binomial_upper(u, n, p));
+  return r;
+}
+
+QuantileInterval quantile_interval(std::vector<double> x, double p, double level) {
+  require_nonempty("x", x);
+  require_all_finite("x", x);
+  const OrderRanks r = order_statistic_ranks(x.size(), p, level);
+  const auto [l, u] = clamped0(r, x.size());
+  std::vector<std::size_t> ranks{l};
+  if (u != l) ranks.push_back(u);
+  select_ranks(x, 0, x.size(), ranks, 0, ranks.size());
+  return {{x[l], x[u]}, r.coverage};
+}
+
+Summary summarize(std::vector<double> x, double level) {
   require_nonempty("x", x);
   require_all_finite("x", x);
   require_level(level);
-  if (n_boot < 1) throw InputError("n_boot", std::to_string(n_boot), "an integer >= 1");
 
   Summary s;
   const std::size_t n = x.size();
   s.n = n;
-  std::vector<double> sorted = x;
-  std::sort(sorted.begin(), sorted.end());
-  // Two-pass mean and variance.
+  // Two-pass mean and variance, in the order given.
   double sum = 0.0;
   for (double v : x) sum += v;
   s.mean = sum / to_d(n);
@@ -148,29 +239,51 @@ Summary summarize(const std::vector<double>& x, double level, int n_boot, std::u
     for (double v : x) ss += (v - s.mean) * (v - s.mean);
     s.sd = std::sqrt(ss / to_d(n - 1));
   }
-  s.p5 = quantile_sorted(sorted, 0.05);
-  s.p50 = quantile_sorted(sorted, 0.50);
-  s.p95 = quantile_sorted(sorted, 0.95);
-  s.p99 = quantile_sorted(sorted, 0.99);
-  s.max = sorted.back();
-
-  // Percentile bootstrap of the median: resample b, element i uses draw b·n + i of the stream.
-  const RandomStream rs(seed, 0, "bootstrap");
-  std::vector<double> medians(static_cast<std::size_t>(n_boot));
-  std::vector<double> res(n);
-  const double nd = to_d(n);
-  for (std::size_t b = 0; b < medians.size(); ++b) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double u = rs.uniform(static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(n) + i);
-      const auto j = std::min(static_cast<std::size_t>(u * nd), n - 1);
-      res[i] = sorted[j];
-    }
-    medians[b] = median_inplace(res);
-  }
-  std::sort(medians.begin(), medians.end());
-  const double alpha = 1.0 - level;
-  s.median_ci = {quantile_sorted(medians, 0.5 * alpha), quantile_sorted(medians, 1.0 - 0.5 * alpha)};
+  // Every rank any statistic reads, selected in one pass.
+  const OrderRanks rm = order_statistic_ranks(n, 0.5, level), r95 = order_statistic_ranks(n, 0.95, level);
+  const auto [ml, mu] = clamped0(rm, n);
+  const auto [ql, qu] = clamped0(r95, n);
+  std::vector<std::size_t> ranks{ml, mu, ql, qu, n - 1};
+  for (const double p : {0.05, 0.5, 0.95, 0.99}) type7_ranks(n, p, ranks);
+  std::sort(ranks.begin(), ranks.end());
+  ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+  select_ranks(x, 0, n, ranks, 0, ranks.size());
+  s.p5 = type7_selected(x, 0.05);
+  s.p50 = type7_selected(x, 0.50);
+  s.p95 = type7_selected(x, 0.95);
+  s.p99 = type7_selected(x, 0.99);
+  s.max = x[n - 1];
+  s.median_ci = {x[ml], x[mu]};
+  s.median_ci_coverage = rm.coverage;
+  s.p95_ci = {x[ql], x[qu]};
+  s.p95_ci_coverage = r95.coverage;
   return s;
+}
+
+Interval bootstrap_mean_interval(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed,
+                                 const std::string& statistic) {
+  require_nonempty("x", x);
+  require_all_finite("x", x);
+  require_level(level);
+  if (n_boot < 1) throw InputError("n_boot", std::to_string(n_boot), "an integer >= 1");
+  const RandomStream rs(seed, 0, "bootstrap/" + statistic);
+  const std::size_t n = x.size();
+  const double nd = to_d(n);
+  std::vector<double> means(static_cast<std::size_t>(n_boot));
+  // Each resample is a pure function of b: the partition into tasks does not change a bit.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, means.size()), [&](const tbb::blocked_range<std::size_t>& br) {
+    for (std::size_t b = br.begin(); b != br.end(); ++b) {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double u = rs.uniform(static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(n) + i);
+        sum += x[std::min(static_cast<std::size_t>(u * nd), n - 1)];
+      }
+      means[b] = sum / nd;
+    }
+  });
+  std::sort(means.begin(), means.end());
+  const double alpha = 1.0 - level;
+  return {quantile_sorted(means, 0.5 * alpha), quantile_sorted(means, 1.0 - 0.5 * alpha)};
 }
 
 Interval clopper_pearson(std::size_t k, std::size_t n, double level) {

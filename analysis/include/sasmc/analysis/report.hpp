@@ -91,7 +91,7 @@ struct SweepReportOptions {
   std::vector<std::string> metrics = {"L2_e", "eM[1]", "eM[2]", "Lef[1]", "Lef[2]", "Ldu[1]", "Ldu[2]"};
   double chatter_threshold = 1.0;
   double level = 0.95;
-  int bootstrap = 2000;
+  int bootstrap = 1000;  // resamples of the mean's bootstrap interval (the summary section, SummaryOptions::bootstrap)
   bool allow_different_sweeps = false;  // a trend over stores of different sweeps (refused by default)
   // --by PARAM: each metric's median (with its interval) and the divergence rate against that
   // parameter, per controller (by_parameter.hpp); --bins for a continuous one.

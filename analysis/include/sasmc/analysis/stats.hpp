@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace sasmc::stats {
@@ -17,17 +18,53 @@ struct Interval {
 // default of R and NumPy). p in [0, 1]; x non-empty.
 double quantile(std::vector<double> x, double p);
 
+// Distribution-free interval of the p-quantile xi_p from order statistics (e.g. Conover, Practical
+// Nonparametric Statistics, 3rd ed., 3.2): with B = #{X_i <= xi_p} ~ Binomial(n, p) for a continuous
+// distribution, P(x_(l) <= xi_p < x_(u)) = P(l <= B < u) = F(u - 1) - F(l - 1), F the binomial CDF.
+// The ranks (1-based) are equal-tailed: l the largest with F(l - 1) <= alpha/2, u the smallest with
+// 1 - F(u - 1) <= alpha/2 (alpha = 1 - level), so the coverage is >= level. F is Boost.Math's
+// binomial CDF (the regularized incomplete beta, exact to rounding for n up to 1e7 and beyond), the
+// ranks found by bisection on it. When n is too small for the level, l = 0 or u = n + 1 (an end of
+// the sample is not enough): the interval is then clamped to [x_(1), x_(n)] by
+// quantile_interval, which reports the coverage that the clamped ranks achieve.
+struct OrderRanks {
+  std::size_t l = 0, u = 0;  // 1-based; 0 / n + 1 when no rank of the sample reaches the level
+  double coverage = 0;       // F(u' - 1) - F(l' - 1) of the ranks clamped to [1, n]
+};
+OrderRanks order_statistic_ranks(std::size_t n, double p, double level);
+
+// Binomial(n, p) CDF P(B <= k) (Boost.Math), for the tests and order_statistic_ranks.
+double binomial_cdf(std::size_t k, std::size_t n, double p);
+
+struct QuantileInterval {
+  Interval ci;          // [x_(l), x_(u)], ranks clamped to [1, n]
+  double coverage = 0;  // its exact coverage for a continuous distribution (>= level unless n is too small)
+};
+// The exact interval of the p-quantile of x (any order; reordered), by selection, not a sort.
+QuantileInterval quantile_interval(std::vector<double> x, double p, double level = 0.95);
+
 struct Summary {
   std::size_t n = 0;
   double mean = 0, sd = 0;  // sd with n − 1 (0 when n = 1)
   double p5 = 0, p50 = 0, p95 = 0, p99 = 0, max = 0;
-  Interval median_ci;       // percentile bootstrap CI of the median
+  Interval median_ci;       // exact order-statistic interval of the median (order_statistic_ranks)
+  double median_ci_coverage = 0;
+  Interval p95_ci;          // the same for the 95th percentile
+  double p95_ci_coverage = 0;
 };
-// n_boot bootstrap resamples drawn from a counter-based stream seeded by `seed`.
-// Details: n_boot >= 1; stream RandomStream(seed, 0, "bootstrap"), element i of resample b uses
-// draw b·n + i and indexes the *sorted* sample (so the result does not depend on input order); the
-// interval is the type-7 quantiles (1 ∓ level)/2 of the n_boot resample medians. Cost O(n_boot · n).
-Summary summarize(const std::vector<double>& x, double level = 0.95, int n_boot = 2000, std::uint64_t seed = 1);
+// Sample statistics of x (taken by value and reordered: one copy, no sort). Quantiles are type 7
+// (quantile() above), all read off one multi-selection (nth_element over the needed ranks only,
+// O(n log k)); the intervals are exact (order_statistic_ranks), no resampling. O(n).
+Summary summarize(std::vector<double> x, double level = 0.95);
+
+// Percentile-bootstrap interval of the mean: the one interval of the summary with no exact
+// distribution-free counterpart (a mean has none without bounds on the support). n_boot resamples,
+// in parallel (oneTBB, one task per block of resamples); resample b draws element i from
+// RandomStream(seed, 0, "bootstrap/" + statistic) at counter b·n + i, indexing x in the order given,
+// and sums in index order, so the bits depend on (x, seed, statistic, n_boot) only, not on the thread
+// count. Interval: type-7 quantiles (1 ∓ level)/2 of the n_boot means. Cost O(n_boot · n).
+Interval bootstrap_mean_interval(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed,
+                                 const std::string& statistic);
 
 // Exact (Clopper–Pearson) interval for k successes in n trials; [0, 1] bounds at k = 0 and k = n.
 // n = 0 (no trials) gives [0, 1].

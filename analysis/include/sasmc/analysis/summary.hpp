@@ -19,7 +19,9 @@ struct SummaryOptions {
   bool chatter_given = false;
   bool full = false;  // every statistic, every pair, sensitivity from 10 samples (the pre-issue-15 output)
   double level = 0.95;
-  int bootstrap = 2000;
+  // --full: resamples of the mean's percentile-bootstrap interval (stats::bootstrap_mean_interval), the
+  // only resampled statistic; the median's and p95's intervals are exact (order statistics).
+  int bootstrap = 1000;
   // --by PARAM: each metric's median and interval, and the divergence rate, per value (or bin) of
   // that parameter, instead of over the whole sweep (by_parameter.hpp); --bins for a continuous one.
   std::string by;
