@@ -25,7 +25,11 @@ ParameterGroups group_by(const SweepTable& t, const std::string& parameter, int 
   ParameterGroups g;
   g.parameter = parameter;
   std::set<double> distinct;
-  for (const auto& s : t.samples) distinct.insert(s.params[j]);
+  const std::vector<double>& x_of = t.samples.param[j];
+  const std::size_t n = t.samples.size();
+  g.sample = t.samples.index;
+  g.group.assign(n, 0);
+  for (const double x : x_of) distinct.insert(x);
   char b[96];
   if (distinct.size() <= 12) {
     const std::vector<double> v(distinct.begin(), distinct.end());
@@ -34,13 +38,12 @@ ParameterGroups group_by(const SweepTable& t, const std::string& parameter, int 
       g.labels.push_back(b);
       g.centers.push_back(x);
     }
-    for (const auto& s : t.samples)
-      g.group_of[s.index] = static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), s.params[j]) - v.begin());
+    for (std::size_t k = 0; k < n; ++k)
+      g.group[k] = static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), x_of[k]) - v.begin());
     return g;
   }
   g.binned = true;
-  std::vector<double> all;
-  for (const auto& s : t.samples) all.push_back(s.params[j]);
+  const std::vector<double>& all = x_of;
   std::vector<double> edges;
   for (int k = 0; k <= bins; ++k) edges.push_back(stats::quantile(all, static_cast<double>(k) / bins));
   for (int k = 0; k < bins; ++k) {
@@ -49,11 +52,11 @@ ParameterGroups group_by(const SweepTable& t, const std::string& parameter, int 
     g.labels.push_back(b);
   }
   std::vector<std::vector<double>> members(static_cast<std::size_t>(bins));
-  for (const auto& s : t.samples) {
-    const double x = s.params[j];
+  for (std::size_t kk = 0; kk < n; ++kk) {
+    const double x = x_of[kk];
     std::size_t k = static_cast<std::size_t>(std::upper_bound(edges.begin() + 1, edges.end() - 1, x) - (edges.begin() + 1));
     k = std::min(k, static_cast<std::size_t>(bins - 1));
-    g.group_of[s.index] = k;
+    g.group[kk] = k;
     members[k].push_back(x);
   }
   for (const auto& m : members) g.centers.push_back(m.empty() ? 0.0 : stats::quantile(m, 0.5));
@@ -65,19 +68,22 @@ std::vector<double> group_values(const SweepTable& t, const ParameterGroups& g, 
   std::vector<double> v;
   if (t.values.count(controller) && t.values.at(controller).count(metric))
     for (const auto& [i, x] : t.values.at(controller).at(metric))
-      if (const auto it = g.group_of.find(i); it != g.group_of.end() && it->second == k) v.push_back(x);
+      if (g.group_of(i) == k) v.push_back(x);
   return v;
 }
 
-std::map<std::string, std::vector<GroupRuns>> runs_per_group(const std::string& db, const ParameterGroups& g) {
+std::map<std::string, std::vector<GroupRuns>> runs_per_group(const SweepTable& t, const ParameterGroups& g) {
   std::map<std::string, std::vector<GroupRuns>> out;
-  for (const auto& r : ResultStore::open(db).results()) {
-    const auto it = g.group_of.find(r.sample);
-    if (it == g.group_of.end()) continue;
-    auto& v = out[r.controller];
+  for (const auto& [c, samples] : t.run_samples) {
+    const auto& status = t.run_status.at(c);
+    auto& v = out[c];
     v.resize(g.labels.size());
-    ++v[it->second].runs;
-    v[it->second].diverged += r.status == "diverged";
+    for (std::size_t k = 0; k < samples->size(); ++k) {
+      const std::size_t grp = g.group_of((*samples)[k]);
+      if (grp >= v.size()) continue;
+      ++v[grp].runs;
+      v[grp].diverged += std::string(StoreColumns::kStatus[status[k]]) == "diverged";
+    }
   }
   return out;
 }

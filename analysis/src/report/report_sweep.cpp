@@ -433,10 +433,10 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
           if (t.values.count(c) && t.values.at(c).count(m)) {
             const auto& col = t.values.at(c).at(m);
             std::vector<double> x, y;
-            for (const auto& s : t.samples)
-              if (col.count(s.index)) {
-                x.push_back(s.params[p]);
-                y.push_back(col.at(s.index));
+            for (std::size_t k = 0; k < t.samples.size(); ++k)
+              if (const double v = col.value_of(t.samples.index[k]); !std::isnan(v)) {
+                x.push_back(t.samples.param[p][k]);
+                y.push_back(v);
               }
             if (x.size() >= 10) rho = stats::spearman(x, y);
           }
@@ -474,10 +474,10 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         std::vector<double> x, y;
         if (t.values.count(c) && t.values.at(c).count(m)) {
           const auto& col = t.values.at(c).at(m);
-          for (const auto& smp : t.samples)
-            if (col.count(smp.index)) {
-              x.push_back(smp.params[best_p]);
-              y.push_back(col.at(smp.index));
+          for (std::size_t k = 0; k < t.samples.size(); ++k)
+            if (const double v = col.value_of(t.samples.index[k]); !std::isnan(v)) {
+              x.push_back(t.samples.param[best_p][k]);
+              y.push_back(v);
             }
         }
         sc.push_back(x);
@@ -542,7 +542,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // Sensitivity along a parameter (--by, issue 18, item 5).
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
-    const auto per_group = runs_per_group(stores.front(), gr);
+    const auto per_group = runs_per_group(t, gr);
     page.heading("Along " + o.by);
     page.paragraph("Each metric's median per " + std::string(gr.binned ? "bin (of equal counts)" : "value") + " of " +
                    html_escape(o.by) + ", with its exact order-statistic " + g4(100 * o.level) +

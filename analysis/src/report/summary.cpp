@@ -141,7 +141,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
     std::snprintf(line, sizeof line, "%-12s %-20s %-22s %6s %11s %25s %22s\n", "controller", "metric [unit]", o.by.c_str(), "n",
                   "median", "interval", "diverged");
     out << line;
-    const auto per_group = runs_per_group(db, gr);
+    const auto per_group = runs_per_group(t, gr);
     nlohmann::json& by = res["by"] = {{"parameter", o.by}, {"binned", gr.binned}, {"labels", gr.labels}};
     by["rows"] = nlohmann::json::array();
     for (const auto& c : t.info.controllers) {
@@ -364,17 +364,44 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
     } else {
       out << "\nSensitivity (Spearman rank correlation with its " << g(100 * o.level)
           << "% interval, Fisher z with Fieller's variance 1.06/(n-3); first-order Sobol index by binning):\n";
+      // Ranks computed once: each metric's per (controller, metric), each parameter's per subset of
+      // samples (the same for every metric of a controller whose runs all ran to the end).
       for (const auto& c : cs) {
         if (!t.values.count(c)) continue;
+        std::vector<std::size_t> cached_pos;
+        std::vector<stats::Ranks> cached_rx(t.info.parameters.size());
         for (const auto& m : o.metrics) {
           if (!t.values.at(c).count(m)) continue;
           const auto& col = t.values.at(c).at(m);
+          // The samples (positions in t.samples) of the column's values, and the values: a merge.
+          std::vector<std::size_t> pos;
+          std::vector<double> y;
+          pos.reserve(col.size());
+          y.reserve(col.size());
+          {
+            std::size_t k = 0;
+            const auto& idx = t.samples.index;
+            for (std::size_t r = 0; r < col.runs().size(); ++r) {
+              if (std::isnan(col.aligned()[r])) continue;
+              while (k < idx.size() && idx[k] < col.runs()[r]) ++k;
+              if (k < idx.size() && idx[k] == col.runs()[r]) {
+                pos.push_back(k);
+                y.push_back(col.aligned()[r]);
+              }
+            }
+          }
+          if (pos.size() < n_min) continue;
+          const stats::Ranks ry = stats::rank(y);
+          if (pos != cached_pos) {
+            cached_pos = pos;
+            for (auto& r : cached_rx) r = stats::Ranks{};
+          }
           for (std::size_t p = 0; p < t.info.parameters.size(); ++p) {
-            std::vector<double> x, y;
-            for (const auto& s : t.samples)
-              if (col.count(s.index)) { x.push_back(s.params[p]); y.push_back(col.at(s.index)); }
-            if (x.size() < n_min) continue;
-            const double rho = stats::spearman(x, y);
+            std::vector<double> x(pos.size());
+            for (std::size_t k = 0; k < pos.size(); ++k) x[k] = t.samples.param[p][pos[k]];
+            if (cached_rx[p].rank.empty()) cached_rx[p] = stats::rank(x);
+            const stats::Ranks& rx = cached_rx[p];
+            const double rho = stats::spearman_ranked(rx, ry);
             nlohmann::json sj = {{"controller", c}, {"metric", m}, {"parameter", t.info.parameters[p]}, {"n", x.size()},
                                  {"spearman", nullptr}, {"spearman_ci", nullptr}, {"S1", nullptr}};
             if (!std::isfinite(rho)) {  // a constant column (e.g. an estimate at its bound in every run)
@@ -385,7 +412,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
               continue;
             }
             const auto ci = stats::spearman_interval(rho, x.size(), o.level);
-            const double s1 = stats::sobol_first_order(x, y);
+            const double s1 = stats::sobol_first_order_ranked(x, rx, y);
             sj["spearman"] = rho;
             sj["spearman_ci"] = interval(ci);
             sj["S1"] = s1;
@@ -452,18 +479,19 @@ int compare_paired(const SweepTable& a, const SweepTable& b, const std::vector<s
   if (a.info.parameters != b.info.parameters)
     throw InputError(field, "parameters [" + join_names(a.info.parameters) + "] and [" + join_names(b.info.parameters) + "]",
                      "stores of the same design: the same parameters, seed and samples");
-  std::map<long, const SampleRow*> old_samples;
-  for (const auto& r : a.samples) old_samples[r.index] = &r;
   long common = 0;
-  for (const auto& r : b.samples) {
-    const auto it = old_samples.find(r.index);
-    if (it == old_samples.end()) continue;
+  for (std::size_t kb = 0, ka = 0; kb < b.samples.size(); ++kb) {
+    const long i = b.samples.index[kb];
+    while (ka < a.samples.size() && a.samples.index[ka] < i) ++ka;
+    if (ka == a.samples.size() || a.samples.index[ka] != i) continue;
     ++common;
-    for (std::size_t j = 0; j < r.params.size(); ++j)
-      if (std::memcmp(&r.params[j], &it->second->params[j], sizeof(double)) != 0)
-        throw InputError(field, "sample " + std::to_string(r.index) + ": " + b.info.parameters[j] + " = " + format_value(r.params[j]) +
-                                    " in " + new_db + ", " + format_value(it->second->params[j]) + " in " + old_db,
+    for (std::size_t j = 0; j < b.samples.param.size(); ++j) {
+      const double vb = b.samples.param[j][kb], va = a.samples.param[j][ka];
+      if (std::memcmp(&vb, &va, sizeof(double)) != 0)
+        throw InputError(field, "sample " + std::to_string(i) + ": " + b.info.parameters[j] + " = " + format_value(vb) + " in " +
+                                    new_db + ", " + format_value(va) + " in " + old_db,
                          "the same design points in both stores (one sweep file's design, another base scenario)");
+    }
   }
   if (common == 0) throw InputError(field, "no sample in both stores", "stores that share samples");
   for (const auto& m : o.by_distribution)
@@ -488,10 +516,10 @@ int compare_paired(const SweepTable& a, const SweepTable& b, const std::vector<s
       const auto& y = b.values.at(c).at(m);
       std::vector<double> rel;
       for (const auto& [i, v] : y) {
-        const auto it = x.find(i);
-        if (it == x.end()) continue;
-        const double den = std::max(std::abs(v), std::abs(it->second));
-        rel.push_back(den == 0.0 ? 0.0 : std::abs(v - it->second) / den);
+        const double old_v = x.value_of(i);
+        if (std::isnan(old_v)) continue;
+        const double den = std::max(std::abs(v), std::abs(old_v));
+        rel.push_back(den == 0.0 ? 0.0 : std::abs(v - old_v) / den);
       }
       if (rel.empty()) continue;
       const double med = stats::quantile(rel, 0.5), p90 = stats::quantile(rel, 0.9);

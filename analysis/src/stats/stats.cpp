@@ -76,25 +76,35 @@ double median_inplace(std::vector<double>& v) {
   return a + 0.5 * (b - a);
 }
 
-// Mid-ranks (1-based) of v; `tie_term` receives sum over tie groups of (t^3 - t).
-std::vector<double> midranks(const std::vector<double>& v, double* tie_term = nullptr) {
+// Mid-ranks (1-based) of v and the order that sorts it (ties by index: a stable order); `tie_term`
+// receives sum over tie groups of (t^3 - t). Sorting (value, index) pairs: the stable order, in cache.
+Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr) {
   const std::size_t n = v.size();
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-  std::vector<double> r(n);
+  std::vector<std::pair<double, std::size_t>> byv(n);
+  for (std::size_t i = 0; i < n; ++i) byv[i] = {v[i], i};
+  std::sort(byv.begin(), byv.end());
+  Ranks out;
+  out.order.resize(n);
+  out.rank.resize(n);
   double ties = 0.0;
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i + 1;
-    while (j < n && v[idx[j]] == v[idx[i]]) ++j;
+    while (j < n && byv[j].first == byv[i].first) ++j;
     const double rank = 0.5 * (to_d(i + 1) + to_d(j));  // mean of ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k) r[idx[k]] = rank;
+    for (std::size_t k = i; k < j; ++k) {
+      out.rank[byv[k].second] = rank;
+      out.order[k] = byv[k].second;
+    }
     const double t = to_d(j - i);
     ties += t * t * t - t;
     i = j;
   }
   if (tie_term) *tie_term = ties;
-  return r;
+  return out;
+}
+
+std::vector<double> midranks(const std::vector<double>& v, double* tie_term = nullptr) {
+  return ranks_of(v, tie_term).rank;
 }
 
 // Two-sided p-value of a normal score (already continuity-corrected).
@@ -389,12 +399,25 @@ double median_paired_ratio(const std::vector<double>& x, const std::vector<doubl
   return median_inplace(r);
 }
 
+Ranks rank(const std::vector<double>& x) {
+  require_all_finite("x", x);
+  return ranks_of(x);
+}
+
 double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   require_pairs(x, y);
-  const std::vector<double> rx = midranks(x), ry = midranks(y);
-  const double mean = (to_d(x.size()) + 1.0) / 2.0;  // mid-ranks always average (n + 1) / 2
+  return spearman_ranked(ranks_of(x), ranks_of(y));
+}
+
+double spearman_ranked(const Ranks& x, const Ranks& y) {
+  if (x.rank.size() != y.rank.size() || x.rank.empty())
+    throw InputError("y", "ranks of " + std::to_string(y.rank.size()) + " values",
+                     "ranks of as many values as x (" + std::to_string(x.rank.size()) + "), at least one");
+  const std::vector<double>& rx = x.rank;
+  const std::vector<double>& ry = y.rank;
+  const double mean = (to_d(rx.size()) + 1.0) / 2.0;  // mid-ranks always average (n + 1) / 2
   double sxy = 0.0, sxx = 0.0, syy = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  for (std::size_t i = 0; i < rx.size(); ++i) {
     const double a = rx[i] - mean, b = ry[i] - mean;
     sxy += a * b;
     sxx += a * a;
@@ -406,6 +429,15 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
 
 double sobol_first_order(const std::vector<double>& xi, const std::vector<double>& y, int bins) {
   require_nonempty("xi", xi);
+  require_all_finite("xi", xi);
+  return sobol_first_order_ranked(xi, ranks_of(xi), y, bins);
+}
+
+double sobol_first_order_ranked(const std::vector<double>& xi, const Ranks& rxi, const std::vector<double>& y, int bins) {
+  require_nonempty("xi", xi);
+  if (rxi.order.size() != xi.size())
+    throw InputError("rxi", "the order of " + std::to_string(rxi.order.size()) + " values",
+                     "the order of xi (" + std::to_string(xi.size()) + " values)");
   if (xi.size() != y.size())
     throw InputError("y", "a vector of length " + std::to_string(y.size()),
                      "the length of xi (" + std::to_string(xi.size()) + ")");
@@ -419,9 +451,7 @@ double sobol_first_order(const std::vector<double>& xi, const std::vector<double
   std::size_t B = static_cast<std::size_t>(bins);
   if (B == 0) B = std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(std::sqrt(to_d(n)))), 1, n - 1);
 
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return xi[a] < xi[b]; });
+  const std::vector<std::size_t>& idx = rxi.order;
 
   double ybar = 0.0;
   for (double v : y) ybar += v;

@@ -3,6 +3,7 @@
 // key), else `bins` groups of equal counts between quantiles.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -16,7 +17,13 @@ struct ParameterGroups {
   bool binned = false;
   std::vector<std::string> labels;  // "2", or "[0.5, 1.2)" for a bin
   std::vector<double> centers;      // the value, or the bin's median, for plots
-  std::map<long, std::size_t> group_of;  // sample -> group
+  std::vector<long> sample;         // the store's samples, sorted
+  std::vector<std::size_t> group;   // group[k]: the group of sample[k]
+  // The group of sample i; npos when the store has no such sample.
+  std::size_t group_of(long i) const {
+    const auto it = std::lower_bound(sample.begin(), sample.end(), i);
+    return it == sample.end() || *it != i ? static_cast<std::size_t>(-1) : group[static_cast<std::size_t>(it - sample.begin())];
+  }
 };
 
 // InputError naming the store's parameters when `parameter` is none of them, or bins < 2.
@@ -30,6 +37,6 @@ std::vector<double> group_values(const SweepTable& t, const ParameterGroups& g, 
 struct GroupRuns {
   std::size_t runs = 0, diverged = 0;
 };
-std::map<std::string, std::vector<GroupRuns>> runs_per_group(const std::string& db, const ParameterGroups& g);
+std::map<std::string, std::vector<GroupRuns>> runs_per_group(const SweepTable& t, const ParameterGroups& g);
 
 }  // namespace sasmc

@@ -107,8 +107,19 @@ WinRate win_rate(const std::vector<double>& x, const std::vector<double>& y, dou
 // Median of x_i / y_i over pairs with y_i != 0 (NaN when every y_i is 0).
 double median_paired_ratio(const std::vector<double>& x, const std::vector<double>& y);
 
+// Mid-ranks (1-based, ties averaged) of x and the stable order that sorts it: computed once and
+// reused by spearman_ranked and sobol_first_order_ranked when one column meets many others (the
+// summary's sensitivity table: each parameter against every metric).
+struct Ranks {
+  std::vector<double> rank;
+  std::vector<std::size_t> order;  // order[k]: the index of the k-th smallest (ties by index)
+};
+Ranks rank(const std::vector<double>& x);
+
 // Spearman rank correlation (Pearson correlation of mid-ranks). NaN when either side is constant.
 double spearman(const std::vector<double>& x, const std::vector<double>& y);
+// The same from the ranks of x and y (the same bits as spearman(x, y)).
+double spearman_ranked(const Ranks& x, const Ranks& y);
 
 // First-order Sobol index S_i = Var(E[Y | X_i]) / Var(Y) of one input, estimated from any
 // design with independent inputs by binning X_i into `bins` equal-count bins (correlation ratio),
@@ -117,6 +128,8 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y);
 // splits a run of tied x_i (a discrete input gets one group per level at most); with G groups,
 // S = (SSB − (G − 1) SSW / (n − G)) / SST. NaN when y is constant.
 double sobol_first_order(const std::vector<double>& xi, const std::vector<double>& y, int bins = 0 /* 0: sqrt(n) */);
+// The same with the ranks of xi given (rank(xi); the same bits as sobol_first_order).
+double sobol_first_order_ranked(const std::vector<double>& xi, const Ranks& rxi, const std::vector<double>& y, int bins = 0);
 
 // Two-sample comparison of independent samples a (old) and b (new): Mann–Whitney U, two-sided,
 // normal approximation with tie correction (exact when both n <= 20 and no ties); effect size

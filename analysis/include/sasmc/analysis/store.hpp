@@ -88,6 +88,22 @@ struct ResultRow {
   std::vector<std::pair<std::string, double>> metrics;  // NaN stored as NULL
 };
 
+// A store read column by column for statistics (summary, report, compare: sweep_table.hpp), in one
+// snapshot and one pass over each table, keeping no text per row: 8 bytes per value, so a store of
+// 1e6 samples x 13 metrics reads into about 13 x 8 MB.
+struct StoreColumns {
+  std::vector<long> sample;                // the samples table, sorted
+  std::vector<std::vector<double>> param;  // param[j][k]: parameter j (RunInfo::parameters) of sample[k]
+  static constexpr const char* kStatus[] = {"ok", "diverged", "failed", "failed_limit"};
+  struct Controller {
+    std::vector<long> sample;                 // its runs' samples, sorted
+    std::vector<unsigned char> status;        // per run, an index into kStatus
+    std::vector<std::string> metric_names;    // in the order first met
+    std::vector<std::vector<double>> metric;  // metric[m][k]: metric_names[m] of run k (NaN: NULL or absent)
+  };
+  std::vector<Controller> controllers;  // in RunInfo::controllers order
+};
+
 class ResultStore {
  public:
   // A new store, open for writing (it holds the writer lock); throws InputError naming the path if
@@ -139,6 +155,10 @@ class ResultStore {
   void set_meta(const std::string& key, const std::string& value);
   std::string meta(const std::string& key) const;      // "" when absent
   std::vector<ResultRow> results() const;       // by (sample, controller order of RunInfo)
+  // The samples, results and metrics as columns (StoreColumns), with the checks results() makes
+  // (sample range, statuses, a metric without its result); rows of a controller the store does not
+  // list are left out, as results() leaves them.
+  StoreColumns columns() const;
 
   // Exports: CSV with one row per (sample, controller): sample, the parameters, controller,
   // status, t_end, reason, then one column per metric name (sorted); JSON {run: {...},

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <memory>
 #include <cmath>
 #include <map>
 #include <string>
@@ -12,14 +15,73 @@
 
 namespace sasmc {
 
+// One metric of one controller: its finite values of the runs that ran to the end (ok,
+// failed_limit), by sample. Stored as a column aligned with the controller's runs (NaN where a run did
+// not run to the end or the value is not finite), the runs' samples shared by the controller's
+// columns: 8 bytes per run and metric. Iterates as (sample, value) pairs in sample order.
+class MetricColumn {
+ public:
+  MetricColumn(std::shared_ptr<const std::vector<long>> sample, std::vector<double> value)
+      : sample_(std::move(sample)), value_(std::move(value)) {
+    for (const double v : value_) n_ += !std::isnan(v);
+  }
+  struct const_iterator {
+    const MetricColumn* c;
+    std::size_t k;
+    std::pair<long, double> operator*() const { return {(*c->sample_)[k], c->value_[k]}; }
+    const_iterator& operator++() {
+      ++k;
+      skip();
+      return *this;
+    }
+    bool operator==(const const_iterator& o) const { return k == o.k; }
+    void skip() {
+      while (k < c->value_.size() && std::isnan(c->value_[k])) ++k;
+    }
+  };
+  const_iterator begin() const {
+    const_iterator it{this, 0};
+    it.skip();
+    return it;
+  }
+  const_iterator end() const { return {this, value_.size()}; }
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  // The value of sample i, or NaN when it has none.
+  double value_of(long i) const {
+    const auto it = std::lower_bound(sample_->begin(), sample_->end(), i);
+    return it == sample_->end() || *it != i ? std::nan("") : value_[static_cast<std::size_t>(it - sample_->begin())];
+  }
+  std::size_t count(long i) const { return !std::isnan(value_of(i)); }
+  double at(long i) const { return value_of(i); }
+  // Aligned access: the controller's runs (runs_of) and the value of run k (NaN: none).
+  const std::vector<long>& runs() const { return *sample_; }
+  const std::vector<double>& aligned() const { return value_; }
+
+ private:
+  std::shared_ptr<const std::vector<long>> sample_;
+  std::vector<double> value_;
+  std::size_t n_ = 0;
+};
+
+// The samples of the store with their parameter values, as columns.
+struct SampleColumns {
+  std::vector<long> index;                 // sorted
+  std::vector<std::vector<double>> param;  // param[j][k]: parameter j of sample index[k]
+  std::size_t size() const { return index.size(); }
+};
+
 // controller → metric → (sample → value) of the runs that ran to the end (ok, failed_limit); plus
-// status counts.
+// status counts. Read with ResultStore::columns(): the store's metrics column by column, once.
 struct SweepTable {
   RunInfo info;
-  std::vector<SampleRow> samples;
-  std::map<std::string, std::map<std::string, std::map<long, double>>> values;
+  SampleColumns samples;
+  std::map<std::string, std::map<std::string, MetricColumn>> values;
   std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
   std::map<std::string, long> runs;
+  // Per controller its runs' samples (sorted) and their status codes (StoreColumns::kStatus).
+  std::map<std::string, std::shared_ptr<const std::vector<long>>> run_samples;
+  std::map<std::string, std::vector<unsigned char>> run_status;
   // Theorem checks (sweep.checks), from every run whatever its status:
   // controller → check → per sample (verdict code, tightness, margin).
   struct CheckObs {
@@ -33,26 +95,51 @@ inline SweepTable load_sweep_table(const std::string& db) {
   const ResultStore st = ResultStore::open(db);
   SweepTable t;
   t.info = st.run_info();
-  t.samples = st.samples();
-  for (const auto& r : st.results()) {
-    ++t.runs[r.controller];
-    ++t.status[r.controller][r.status];
-    std::map<std::string, SweepTable::CheckObs> ck;
-    for (const auto& [k, v] : r.metrics) {
+  StoreColumns cols = st.columns();
+  t.samples.index = std::move(cols.sample);
+  t.samples.param = std::move(cols.param);
+  for (std::size_t c = 0; c < cols.controllers.size(); ++c) {
+    auto& cc = cols.controllers[c];
+    const std::string& name = t.info.controllers[c];
+    if (cc.sample.empty()) continue;
+    t.runs[name] = static_cast<long>(cc.sample.size());
+    for (const unsigned char code : cc.status) ++t.status[name][StoreColumns::kStatus[code]];
+    const auto runs = std::make_shared<const std::vector<long>>(std::move(cc.sample));
+    t.run_samples[name] = runs;
+    // Checks: check.NAME.verdict|tightness|margin of every run that has the check.
+    std::map<std::string, std::array<const std::vector<double>*, 3>> ck;
+    for (std::size_t m = 0; m < cc.metric_names.size(); ++m) {
+      const std::string& k = cc.metric_names[m];
       if (k.rfind("check.", 0) != 0) continue;
       const auto dot = k.rfind('.');
-      const std::string name = k.substr(6, dot - 6), field = k.substr(dot + 1);
-      auto& c = ck.try_emplace(name, SweepTable::CheckObs{-1, std::nan(""), std::nan("")}).first->second;
-      if (field == "verdict") c.verdict = std::isfinite(v) ? static_cast<int>(v) : -1;
-      else if (field == "tightness") c.tightness = v;
-      else if (field == "margin") c.margin = v;
+      const std::string check = k.substr(6, dot - 6), field = k.substr(dot + 1);
+      const int f = field == "verdict" ? 0 : field == "tightness" ? 1 : field == "margin" ? 2 : -1;
+      if (f >= 0) ck[check][static_cast<std::size_t>(f)] = &cc.metric[m];
     }
-    for (const auto& [name, c] : ck) t.checks[r.controller][name].push_back(c);
+    for (const auto& [check, fields] : ck) {
+      auto& obs = t.checks[name][check];
+      for (std::size_t k = 0; k < runs->size(); ++k) {
+        SweepTable::CheckObs o{-1, std::nan(""), std::nan("")};
+        bool present = false;
+        for (std::size_t f = 0; f < 3; ++f)
+          if (fields[f]) present = present || !std::isnan((*fields[f])[k]);
+        if (!present) continue;
+        if (fields[0] && std::isfinite((*fields[0])[k])) o.verdict = static_cast<int>((*fields[0])[k]);
+        if (fields[1]) o.tightness = (*fields[1])[k];
+        if (fields[2]) o.margin = (*fields[2])[k];
+        obs.push_back(o);
+      }
+    }
     // Metrics of the runs that ran to the end: ok, and failed_limit (finite indices above a
     // [limits] threshold; leaving them out would bias every distribution low).
-    if (r.status != "ok" && r.status != "failed_limit") continue;
-    for (const auto& [k, v] : r.metrics)
-      if (std::isfinite(v)) t.values[r.controller][k][r.sample] = v;
+    for (std::size_t m = 0; m < cc.metric_names.size(); ++m) {
+      std::vector<double>& v = cc.metric[m];
+      for (std::size_t k = 0; k < v.size(); ++k)
+        if (!(cc.status[k] == 0 || cc.status[k] == 3) || !std::isfinite(v[k])) v[k] = std::nan("");
+      MetricColumn col(runs, std::move(v));
+      if (!col.empty()) t.values[name].emplace(cc.metric_names[m], std::move(col));
+    }
+    t.run_status[name] = std::move(cc.status);
   }
   return t;
 }
@@ -69,12 +156,16 @@ inline long status_count(const SweepTable& t, const std::string& controller, con
 inline long chatter_count(const SweepTable& t, const std::string& controller, double threshold) {
   if (!t.values.count(controller)) return 0;
   const auto& mm = t.values.at(controller);
-  std::map<long, double> worst;
+  std::vector<double> worst;
   for (const char* k : {"Ldu[1]", "Ldu[2]"})
-    if (mm.count(k))
-      for (const auto& [i, v] : mm.at(k)) worst[i] = std::max(worst[i], v);
+    if (mm.count(k)) {
+      const auto& v = mm.at(k).aligned();
+      worst.resize(v.size(), -std::numeric_limits<double>::infinity());
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!std::isnan(v[i])) worst[i] = std::max(worst[i], v[i]);
+    }
   long chatter = 0;
-  for (const auto& [i, v] : worst) chatter += v > threshold;
+  for (const double v : worst) chatter += v > threshold;
   return chatter;
 }
 
@@ -112,9 +203,12 @@ inline std::string parameter_unit(const std::string& name) {
   return "the scenario file's unit";
 }
 
-inline std::vector<double> column(const std::map<long, double>& m) {
+// The finite values of a column, in sample order.
+inline std::vector<double> column(const MetricColumn& m) {
   std::vector<double> v;
-  for (const auto& [i, x] : m) v.push_back(x);
+  v.reserve(m.size());
+  for (const double x : m.aligned())
+    if (!std::isnan(x)) v.push_back(x);
   return v;
 }
 
