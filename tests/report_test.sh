@@ -28,6 +28,19 @@ grep -q "yes: [0-9]* of the seeded faults" "$work/checks/index.html" || { echo "
 "$check" "$work/trend" --min-figures 30
 [ -f "$work/trend/trend_L2_e.png" ] || { echo "no trend figure"; exit 1; }
 grep -q "Per controller and metric" "$work/trend/index.html"   # the summary's tables
+# The report's summary section is `sasmc summary` of the newest store (one function, one chatter
+# threshold): its JSON beside the page equals summary --json's, the page holds the summary's text,
+# and the rate figure's caption states the same threshold.
+"$sasmc" summary "$work/b.db" --json "$work/b_summary.json" > "$work/b_summary.txt"
+python3 - "$work/b_summary.json" "$work/trend/summary.json" "$work/b_summary.txt" "$work/trend/index.html" <<'PY'
+import html, json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert a == b, "the report's summary.json differs from summary --json"
+page = html.unescape(open(sys.argv[4]).read())
+text = open(sys.argv[3]).read()
+assert text.strip() in page, "the page's summary section is not the text of sasmc summary"
+assert a["chatter_threshold"]["how"] in page.split("fraction of runs that diverged, failed, or chatter")[1], "the rate figure's threshold is another"
+PY
 # Issue 15, item 5: the sweep's definition heads the page; axes carry units; the palette is
 # colour-blind safe with distinct markers; an empty box says why.
 grep -q 'Sweep &quot;ci-small-worse&quot;\|Sweep "ci-small-worse"' "$work/trend/index.html" || { echo "no sweep name in the header"; exit 1; }

@@ -109,10 +109,36 @@ done
 grep -Eq "SASMC II +vs SSMC II " "$work/sum.txt" || fail "no SASMC II vs SSMC II pair"
 ! grep -Eq "^SSMC II +vs " "$work/sum.txt" || fail "pairs other than the SASMC/SSMC counterparts by default"
 grep -q "Sensitivity: omitted below 100 samples (8 here)" "$work/sum.txt" || fail "sensitivity on 8 samples without a word"
-grep -q "chatter: max_i L\[du_i\] > 5 x the nominal run's" "$work/sum.txt" || fail "the chatter threshold is not the nominal run's"
+grep -q "chatter: max_i L\[du_i\] > 5 x the max_i L\[du_i\] of each controller's run on the sweep's median plant (the base scenario with m_p_hat0 = 5.5" "$work/sum.txt" || fail "the chatter threshold is not the median plant's, with its origin"
+# The paired table compares costs only: no "win" on mp_hat_final, whose SSMC II value is its initial
+# estimate (SSMC II does not adapt), and the table says so.
+! grep -Eq "SASMC II +vs SSMC II +mp_hat_final" "$work/sum.txt" || { cat "$work/sum.txt"; fail "mp_hat_final paired against a law that does not adapt"; }
+grep -q "(not paired: mp_hat_final: an estimate of an adapted parameter, not a cost" "$work/sum.txt" || fail "the paired table does not say why mp_hat_final is left out"
+grep -Eq "^SSMC II +mp_hat_final \[kg\] .*\(not adapted: the initial estimate\)" "$work/sum.txt" || fail "SSMC II's mp_hat_final is not marked as not adapted"
+grep -Eq "^SASMC II +mp_hat_final \[kg\] .*not adapted" "$work/sum.txt" && fail "SASMC II's mp_hat_final marked as not adapted"
 [ "$(wc -l < "$work/sum.txt")" -le 60 ] || fail "summary of 8 samples x 2 controllers has $(wc -l < "$work/sum.txt") lines (compact: 2 x 12 metric rows, 12 paired rows, 6 rates and headings: <= 60)"
 expect_rc 2 "$work/chat.txt" "^sasmc: error: --chatter-threshold = -1: expected a threshold > 0" \
   "$sasmc" summary "$work/base.db" --chatter-threshold -1
+
+# The chatter count with sensor noise (noise_std U[1e-5, 1e-4] rad on the noise-free paper-sim
+# plant; SASMC II and SSMC II do not chatter on it) is not the noise's: at 5 x the noise-free
+# nominal run's max_i L[du_i] (the threshold before) every run "chatters"; at the default (5 x the
+# sweep's median plant's, with its noise) none does.
+"$sasmc" sweep "$dir/noise_chatter.toml" --db "$work/noise.db" --quiet >/dev/null || fail "sweep noise_chatter"
+"$sasmc" run "$dir/../../scenarios/paper-sim.toml" --json "$work/nominal.json" >/dev/null 2>&1
+old_thr=$(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(5*max(j['SASMC II']['Ldu']))" "$work/nominal.json") || fail "nominal run"
+expect_rc 0 "$work/noise_old.txt" "^SASMC II +chatter > [0-9.e-]+ +16/16 " "$sasmc" summary "$work/noise.db" --chatter-threshold "$old_thr"
+expect_rc 0 "$work/noise_sum.txt" "^SASMC II +chatter > [0-9.]+ +0/16 " "$sasmc" summary "$work/noise.db" --json "$work/noise.json"
+grep -Eq "^SSMC II +chatter > [0-9.]+ +0/16 " "$work/noise_sum.txt" || { cat "$work/noise_sum.txt"; fail "SSMC II chatters by the noise"; }
+grep -q "median plant (the base scenario with noise_std = 5.5e-05" "$work/noise_sum.txt" || fail "the threshold does not say it has the sweep's noise"
+python3 - "$work/noise.json" <<'PY' || fail "summary --json does not carry the threshold and its origin"
+import json, sys
+j = json.load(open(sys.argv[1]))
+c = j["chatter_threshold"]
+assert c["origin"] == "median plant" and c["factor"] == 5, c
+assert abs(c["per_controller"]["SASMC II"] - j["rates"]["SASMC II"]["chatter_threshold"]) == 0, c
+assert j["rates"]["SASMC II"]["chatter"]["k"] == 0, j["rates"]
+PY
 
 # Item 9 is tests/test_log_csv.cpp (LogReader.RejectedLogsLeakNoDescriptor).
 echo "nightly gate: ok"

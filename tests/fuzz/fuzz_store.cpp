@@ -71,6 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)s.completed_samples();
     (void)s.samples();
     (void)s.results();
+    (void)s.columns();
     (void)s.estimate_points();
     (void)s.meta("estimate");
   } catch (const sasmc::InputError&) {

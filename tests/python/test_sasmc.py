@@ -154,6 +154,17 @@ def test_sweep_200_equals_cli_export(tmp_path):
     ok = ok["L2_e"][np.array(ok["status"]) != "diverged"]
     assert m["n"] == ok.size and m["p50"] == np.median(ok)
     assert m["median_ci"]["lo"] <= m["p50"] <= m["median_ci"]["hi"] < m["max"]
+    # the median's interval is exact (no resampling): the order statistics x_(l), x_(u) at the binomial
+    # ranks of Conover 3.2, computed here on their own from exact integer binomial sums
+    srt, n = np.sort(ok), ok.size
+    cdf = [0] * (n + 1)  # cdf[k] = 2^n P(B <= k - 1), B ~ Binomial(n, 1/2)
+    for k in range(1, n + 1):
+        cdf[k] = cdf[k - 1] + math.comb(n, k - 1)
+    l = max(l for l in range(0, n + 1) if 40 * cdf[l] <= 2**n)               # P(B < l) <= 0.025
+    u = n + 1 - l  # symmetric at p = 1/2: P(B >= u) = P(B <= n - u)
+    assert 40 * cdf[n + 1 - u] <= 2**n < 40 * cdf[n + 2 - u]                 # P(B >= u) <= 0.025 < P(B >= u - 1)
+    assert m["median_ci"]["lo"] == srt[l - 1] and m["median_ci"]["hi"] == srt[u - 1]
+    assert abs(m["median_ci_coverage"] - (cdf[u] - cdf[l]) / 2**n) < 1e-12
     assert f"{m['p50']:.4g}" in p.stdout and f"[{m['median_ci']['lo']:.4g}, {m['median_ci']['hi']:.4g}]" in p.stdout
     r = s["rates"]["SASMC II"]
     assert r["runs"] == 200 and 0 <= r["diverged"]["ci"]["lo"] <= r["diverged"]["rate"] <= r["diverged"]["ci"]["hi"]

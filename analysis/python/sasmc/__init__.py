@@ -82,19 +82,24 @@ class Store:
 
     def summary(self, metrics: Optional[List[str]] = None, by: Optional[str] = None, bins: int = 5,
                 chatter_threshold: Optional[float] = None, full: bool = False) -> Dict[str, Any]:
-        """The statistics of ``sasmc summary`` (the same code, the same bootstrap streams), as dicts at
+        """The statistics of ``sasmc summary`` (the same code, the same function), as dicts at
         full precision (those of ``sasmc summary --json``; intervals as ``{"lo", "hi"}``):
 
         - ``store``: sweep hash, seed, samples, status, base scenario, controllers, parameters, level;
         - ``metrics``: per controller and metric, ``unit``, ``n`` (runs that ran to the end), ``mean``,
-          ``sd``, ``p5``, ``p50``, ``p95``, ``p99``, ``max`` and ``median_ci`` (95 % percentile
-          bootstrap interval of the median);
+          ``sd``, ``p5``, ``p50``, ``p95``, ``p99``, ``max``, ``median_ci`` and ``p95_ci`` (exact
+          distribution-free intervals from order statistics at binomial ranks, with their coverage
+          ``median_ci_coverage``, ``p95_ci_coverage``), ``mean_ci`` with ``full`` (percentile
+          bootstrap, the one resampled statistic), ``adapted`` for an estimate;
+        - ``chatter_threshold``: ``origin`` (``given``, ``median plant``, ``fallback``), ``factor``,
+          ``how`` and ``per_controller`` [N*m] (the one definition of summary, report and compare);
         - ``rates``: per controller ``runs``, ``chatter_threshold`` and ``diverged``, ``failed``,
           ``above_limit``, ``chatter``, each ``{k, rate, ci}`` (Clopper-Pearson);
         - ``checks``: per controller and theorem check, the verdict counts, their intervals and the
           tightness quantiles;
         - ``pairs``: each SASMC against its SSMC counterpart (every pair with ``full``): win rate with
-          its interval, median ratio, Wilcoxon p;
+          its interval, median ratio, Wilcoxon p, for the costs only (``pairs_skipped`` names the
+          estimates left out and why);
         - ``sensitivity``: Spearman's rho with its interval and S1 per controller, metric, parameter
           (from 100 samples; 10 with ``full``);
         - ``text``: the report ``sasmc summary`` prints.
@@ -102,7 +107,8 @@ class Store:
         With ``by`` (a parameter of the sweep): ``store`` and ``by`` (``parameter``, ``binned``,
         ``labels``, ``rows``: per controller, metric and group the median, its interval and the
         divergence rate) instead. ``metrics`` default to the paper's indices of 6-2 and the final
-        estimates; ``chatter_threshold`` [N*m] to 5 x the nominal run's."""
+        estimates; ``chatter_threshold`` [N*m] to 5 x the max_i L[du_i] of the sweep's median plant
+        (the base scenario with every parameter at its median, its noise included)."""
         text, res = _sasmc.summary(self.db, list(metrics or []), by or "", int(bins), chatter_threshold, bool(full))
         res["text"] = text
         return res

@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
   sum->add_option("db", sum_db, "Results store")->required();
   sum->add_option("--metrics", sumo.metrics, "Metrics to report")->delimiter(',');
   auto* sum_chatter = sum->add_option("--chatter-threshold", sumo.chatter_threshold,
-                                      "max_i L[du_i] above which a run chatters [N*m] (default: 5 x the nominal run's)");
+                                      "max_i L[du_i] above which a run chatters [N*m] (default: 5 x the sweep's median plant's)");
   sum->add_option("--by", sumo.by, "A parameter of the sweep (e.g. actuator.delay): the metrics per value or bin of it");
   sum->add_option("--bins", sumo.bins, "Bins of equal counts for --by on a parameter with more than 12 values")
       ->capture_default_str();
@@ -217,8 +217,8 @@ int main(int argc, char** argv) {
   rpt->add_option("--db", rpt_dbs, "Results store; repeat for older runs (the nightly trend), newest first")->required();
   rpt->add_option("--out", rpt_out, "Report directory")->required();
   rpt->add_option("--metrics", rpto.metrics, "Metrics to plot")->delimiter(',');
-  rpt->add_option("--chatter-threshold", rpto.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
-      ->capture_default_str();
+  auto* rpt_chatter = rpt->add_option("--chatter-threshold", rpto.chatter_threshold,
+                                      "max_i L[du_i] above which a run chatters [N*m] (default: 5 x the sweep's median plant's)");
   rpt->add_flag("--allow-different-sweeps", rpto.allow_different_sweeps, "A trend over stores of different sweeps");
   rpt->add_option("--by", rpto.by, "A parameter of the sweep: each metric and the divergence rate against it");
   rpt->add_option("--bins", rpto.bins, "Bins of equal counts for --by on a parameter with more than 12 values")->capture_default_str();
@@ -476,6 +476,7 @@ int main(int argc, char** argv) {
       return sasmc::summary_command(sum_db, sumo, std::cout);
     }
     if (rpt->parsed()) {
+      rpto.chatter_given = rpt_chatter->count() > 0;
       std::cout << "report: " << sasmc::report::sweep_report(rpt_dbs, rpt_out, rpto) << "\n";
       return 0;
     }

@@ -4,6 +4,7 @@
 // the page's tables mirror `sasmc summary`.
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <functional>
 #include <filesystem>
 #include <array>
@@ -17,6 +18,7 @@
 #include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/chatter.hpp"
 #include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
@@ -165,21 +167,23 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   page.paragraph("The " + html_escape(what) + ", status " + html_escape(t.info.status) + ", controllers " +
                  std::to_string(cs.size()) + ". Distributions are over the runs that ran to the end (ok, failed_limit); rates over every run.");
 
-  // Rates with Clopper–Pearson intervals.
+  // Rates with Clopper–Pearson intervals; chatter by the one definition (chatter.hpp), as summary.
+  const ChatterThreshold chatter =
+      chatter_threshold(t, o.chatter_given ? std::optional<double>(o.chatter_threshold) : std::nullopt);
   {
     Figure f;
     f.enhanced = false;  // metric and check names carry _
     f.name = "rates";
     f.title = "Divergence, failure and chattering rates";
     f.ylabel = "rate [fraction of runs]";
-    f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " +
-                g4(o.chatter_threshold) + " N m), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
+    f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " + chatter.how +
+                "), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
     f.columns = {"controller", "diverged", "lo", "hi", "failed", "lo", "hi", "chatter", "lo", "hi", "runs"};
     std::vector<std::vector<std::string>> table;
     for (const auto& c : cs) {
       const long n = t.runs.count(c) ? t.runs.at(c) : 0;
       std::vector<std::string> row{text_cell(c)}, trow{c};
-      for (const long k : {status_count(t, c, "diverged"), status_count(t, c, "failed"), chatter_count(t, c, o.chatter_threshold)}) {
+      for (const long k : {status_count(t, c, "diverged"), status_count(t, c, "failed"), chatter_count(t, c, chatter.per_controller.at(c))}) {
         const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), static_cast<std::size_t>(n), o.level);
         const double rate = n ? static_cast<double>(k) / static_cast<double>(n) : std::nan("");
         row.insert(row.end(), {cell(rate), cell(ci.lo), cell(ci.hi)});
@@ -652,16 +656,21 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     }
   }
 
-  page.heading("Summary (the numbers of `sasmc summary`)");
-  std::ostringstream sum;
+  // The numbers of `sasmc summary DB` (its default options, the report's --chatter-threshold and
+  // level): the same function, and its --json beside the page (summary.json).
   SummaryOptions so;
-  so.metrics = metrics;
   so.chatter_threshold = o.chatter_threshold;
-  so.chatter_given = true;  // the report's threshold, as its rate figure uses it
-  so.full = true;
+  so.chatter_given = o.chatter_given;
   so.level = o.level;
-  so.bootstrap = o.bootstrap;
+  so.json_path = (std::filesystem::path(dir) / "summary.json").string();
+  const std::string command = "sasmc summary " + stores.front() + (o.chatter_given ? " --chatter-threshold " + g4(o.chatter_threshold) : "") +
+                              " --json summary.json";
+  page.heading("Summary (the numbers of " + command + ")");
+  std::ostringstream sum;
+  std::filesystem::create_directories(dir);
   summary_command(stores.front(), so, sum);
+  page.paragraph("The text of " + html_escape(command) + "; its figures at full precision are in summary.json. Chatter: max_i L[du_i] > " +
+                 html_escape(chatter.how) + ".");
   page.preformatted(sum.str());
   return page.write();
 }

@@ -5,12 +5,15 @@
 #include <cstring>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/chatter.hpp"
+#include "sasmc/analysis/metric_traits.hpp"
 #include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
@@ -26,6 +29,7 @@ void check_metrics(const SweepTable& t, const std::vector<std::string>& metrics,
   std::set<std::string> known;
   for (const auto& [c, mm] : t.values)
     for (const auto& [k, v] : mm) known.insert(k);
+  if (!known.empty()) known.insert(t.metrics_left_out.begin(), t.metrics_left_out.end());
   for (const auto& m : metrics)
     if (!known.empty() && !known.count(m)) {
       std::string all;
@@ -53,39 +57,6 @@ bool is_counterpart(const std::string& a, const std::string& b) {
   return b == "SSMC " + rest || b == "SSMC " + rest + "(i)";
 }
 
-struct ChatterThresholds {
-  std::map<std::string, double> per_controller;
-  std::string how;
-};
-
-// --chatter-threshold when given; else 5 x max_i L[du_i] of each controller's nominal run (the base
-// scenario kept in the store, run unchanged); else (a store without its base) 1 N*m, said so.
-ChatterThresholds chatter_thresholds(const SweepTable& t, const SummaryOptions& o) {
-  ChatterThresholds r;
-  if (o.chatter_given) {
-    r.how = g(o.chatter_threshold) + " N*m (--chatter-threshold)";
-    for (const auto& c : t.info.controllers) r.per_controller[c] = o.chatter_threshold;
-    return r;
-  }
-  try {
-    if (t.info.base_text.empty()) throw InputError("base scenario", "(not in the store)", "a store written by this sasmc");
-    for (const FlatRun& run : run_flat(parse_scenario(t.info.base_text, t.info.base_path), t.info.controllers)) {
-      double ldu = -1.0;
-      for (const auto& [k, v] : run.indices)
-        if (k.rfind("Ldu[", 0) == 0) ldu = std::max(ldu, v);
-      if (run.status == RunStatus::ok && std::isfinite(ldu) && ldu > 0.0) r.per_controller[run.name] = 5.0 * ldu;
-    }
-    r.how = "5 x the nominal run's (the base scenario, per controller)";
-  } catch (const std::exception& e) {
-    r.per_controller.clear();
-    r.how = g(o.chatter_threshold > 0 ? o.chatter_threshold : 1.0) + " N*m (no nominal run: " + e.what() + ")";
-  }
-  for (const auto& c : t.info.controllers)
-    if (!r.per_controller.count(c)) r.per_controller[c] = o.chatter_threshold > 0 ? o.chatter_threshold : 1.0;
-  return r;
-}
-
-
 nlohmann::json interval(const stats::Interval& i) { return {{"lo", i.lo}, {"hi", i.hi}}; }
 
 int summary_report(const std::string& db, const SummaryOptions& given, std::ostream& out, nlohmann::json& res);
@@ -104,8 +75,8 @@ namespace {
 
 int summary_report(const std::string& db, const SummaryOptions& given, std::ostream& out, nlohmann::json& res) {
   if (given.chatter_threshold < 0.0 || !std::isfinite(given.chatter_threshold) || (given.chatter_threshold == 0.0 && given.chatter_given))
-    throw InputError("--chatter-threshold", format_value(given.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the nominal run's)");
-  const SweepTable t = load_sweep_table(db);
+    throw InputError("--chatter-threshold", format_value(given.chatter_threshold), "a threshold > 0 [N*m] (default: 5 x the sweep's median plant's)");
+  const SweepTable t = load_sweep_table(db, given.metrics);
   SummaryOptions o = given;
   // The default list names the SCARA's estimate; a DFKI store has six of its own (flatten, reproduce.hpp).
   if (o.metrics == SummaryOptions{}.metrics && !has_metric(t, "mp_hat_final") && has_metric(t, "a_hat_final")) {
@@ -191,6 +162,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
   }
   out << line;
   nlohmann::json& metrics = res["metrics"] = nlohmann::json::object();
+  const std::map<std::string, bool> adapts = controllers_adapt(t.info);
   for (const auto& c : t.info.controllers) {
     auto it = t.values.find(c);
     if (it == t.values.end()) {
@@ -219,6 +191,9 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
                        {"p95_ci", interval(s.p95_ci)},
                        {"p95_ci_coverage", s.p95_ci_coverage}};
       if (o.full) metrics[c][m]["mean_ci"] = interval(mean_ci);
+      // An estimate of a law that does not adapt is its initial value: said, not hidden.
+      const bool constant_estimate = metric_traits(m).estimate && adapts.count(c) && !adapts.at(c);
+      if (metric_traits(m).estimate && adapts.count(c)) metrics[c][m]["adapted"] = adapts.at(c);
       if (o.full) {
         char mci[64], mnci[64];
         std::snprintf(mci, sizeof mci, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
@@ -228,25 +203,25 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
       } else {
         char ci[64];
         std::snprintf(ci, sizeof ci, "[%.4g, %.4g]", s.median_ci.lo, s.median_ci.hi);
-        std::snprintf(line, sizeof line, "%-12s %-20s %6zu %11.4g %25s %11.4g %11.4g\n", c.c_str(), label.c_str(), s.n,
-                      s.p50, ci, s.p95, s.max);
+        std::snprintf(line, sizeof line, "%-12s %-20s %6zu %11.4g %25s %11.4g %11.4g%s\n", c.c_str(), label.c_str(), s.n,
+                      s.p50, ci, s.p95, s.max, constant_estimate ? "  (not adapted: the initial estimate)" : "");
       }
       out << line;
     }
   }
 
-  // Chatter: max_i L[du_i] above a threshold; by default 5 x the nominal run's (the base scenario,
-  // per controller), since a fixed 1 N*m calls every run of a realistic plant chattering.
-  const auto thresholds = chatter_thresholds(t, o);
+  // Chatter: max_i L[du_i] above the threshold of chatter.hpp (the one definition).
+  const ChatterThreshold thresholds =
+      chatter_threshold(t, o.chatter_given ? std::optional<double>(o.chatter_threshold) : std::nullopt);
   out << "\nRates (Clopper-Pearson " << g(100 * o.level) << "% intervals; chatter: max_i L[du_i] > " << thresholds.how
       << "):\n";
   nlohmann::json& rates = res["rates"] = nlohmann::json::object();
-  res["chatter_threshold"] = thresholds.how;
+  res["chatter_threshold"] = chatter_json(thresholds);
   for (const auto& c : t.info.controllers) {
     const long n = t.runs.count(c) ? t.runs.at(c) : 0;
     if (n == 0) continue;
     auto count = [&](const char* st) { return status_count(t, c, st); };
-    const double thr = thresholds.per_controller.count(c) ? thresholds.per_controller.at(c) : o.chatter_threshold;
+    const double thr = thresholds.per_controller.at(c);
     const long chatter = chatter_count(t, c, thr);
     const auto un = static_cast<std::size_t>(n);
     std::vector<std::pair<std::string, long>> rows = {{"diverged", count("diverged")}, {"failed", count("failed")}};
@@ -331,8 +306,22 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
       << "; win: smaller; Wilcoxon signed-rank, two-sided):\n";
   nlohmann::json& pairs_json = res["pairs"] = nlohmann::json::array();
   if (pairs.empty()) out << "(no pair" << (o.full ? "" : ": no SASMC with its SSMC counterpart in the store; --full for every pair") << ")\n";
+  // Only costs are paired (metric_traits): an estimate of an adapted parameter is not better when
+  // smaller, and a law without adaptation has none of its own.
+  std::vector<std::string> not_paired;
+  for (const auto& m : o.metrics)
+    if (!metric_traits(m).smaller_is_better) not_paired.push_back(m);
+  res["pairs_skipped"] = nlohmann::json::array();
+  for (const auto& m : not_paired)
+    res["pairs_skipped"].push_back({{"metric", m}, {"reason", "an estimate of an adapted parameter, not a cost (smaller is not better)"}});
+  if (!pairs.empty() && !not_paired.empty()) {
+    std::string names;
+    for (const auto& m : not_paired) names += (names.empty() ? "" : ", ") + m;
+    out << "(not paired: " << names << ": an estimate of an adapted parameter, not a cost; smaller is not better)\n";
+  }
   for (const auto& [a, b] : pairs)
       for (const auto& m : o.metrics) {
+        if (!metric_traits(m).smaller_is_better) continue;
         if (!t.values.count(cs[a]) || !t.values.count(cs[b])) continue;
         const auto& A = t.values.at(cs[a]);
         const auto& B = t.values.at(cs[b]);
@@ -374,7 +363,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
           if (!t.values.at(c).count(m)) continue;
           const auto& col = t.values.at(c).at(m);
           // The samples (positions in t.samples) of the column's values, and the values: a merge.
-          std::vector<std::size_t> pos;
+          std::vector<std::uint32_t> pos;  // < kMaxSweepSamples
           std::vector<double> y;
           pos.reserve(col.size());
           y.reserve(col.size());
@@ -385,13 +374,13 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
               if (std::isnan(col.aligned()[r])) continue;
               while (k < idx.size() && idx[k] < col.runs()[r]) ++k;
               if (k < idx.size() && idx[k] == col.runs()[r]) {
-                pos.push_back(k);
+                pos.push_back(static_cast<std::uint32_t>(k));
                 y.push_back(col.aligned()[r]);
               }
             }
           }
           if (pos.size() < n_min) continue;
-          const stats::Ranks ry = stats::rank(y);
+          const stats::Ranks ry = stats::rank(y, false);
           if (pos != cached_pos) {
             cached_pos = pos;
             for (auto& r : cached_rx) r = stats::Ranks{};
@@ -602,6 +591,8 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
   out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
   std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
   out << line;
+  const ChatterThreshold chatter = chatter_threshold(a, std::nullopt);
+  out << "chatter: max_i L[du_i] > " << chatter.how << " of " << old_db << ", for both stores\n";
   auto count_of = [](const SweepTable& t, const std::string& c) {
     auto it = t.runs.find(c);
     return it == t.runs.end() ? 0L : it->second;
@@ -630,6 +621,23 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
                     regression ? "REGRESSION" : "same");
       out << line;
     }
+    // Chatter (chatter.hpp), both stores at the old store's threshold: the same rule on both sides.
+    {
+      const double thr = chatter.per_controller.at(c);
+      const long k_old = chatter_count(a, c, thr), k_new = chatter_count(b, c, thr);
+      if (k_old > 0 || k_new > 0) {
+        const double p = stats::fisher_exact_greater(static_cast<std::size_t>(k_old), static_cast<std::size_t>(n_old),
+                                                     static_cast<std::size_t>(k_new), static_cast<std::size_t>(n_new));
+        const bool regression = p < o.alpha;
+        regressions += regression;
+        char ko[32], kn[32];
+        std::snprintf(ko, sizeof ko, "%ld/%ld", k_old, n_old);
+        std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
+        std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), ("chatter > " + g(thr)).c_str(), ko, kn,
+                      p, regression ? "REGRESSION" : "same");
+        out << line;
+      }
+    }
     if (status_count(b, c, "ok") == 0) {
       ++regressions;
       out << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
@@ -655,13 +663,16 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
         continue;
       }
       const auto r = stats::mann_whitney(x, y);
-      const bool regression = r.p_value < o.alpha && r.relative_shift > o.threshold;
-      const bool improvement = r.p_value < o.alpha && r.relative_shift < -o.threshold;
+      // A regression or an improvement only for a cost (metric_traits); an estimate just differs.
+      const bool cost = metric_traits(m).smaller_is_better;
+      const bool moved = r.p_value < o.alpha && std::abs(r.relative_shift) > o.threshold;
+      const bool regression = cost && moved && r.relative_shift > 0.0;
+      const bool improvement = cost && moved && r.relative_shift < 0.0;
       regressions += regression;
       std::snprintf(line, sizeof line, "%-12s %-8s %7zu %7zu %11.4g %11.4g %+8.1f%% %+8.3f %10.3g  %s\n", c.c_str(),
                     m.c_str(), x.size(), y.size(), stats::quantile(x, 0.5), stats::quantile(y, 0.5),
                     100 * r.relative_shift, r.cliffs_delta, r.p_value,
-                    regression ? "REGRESSION" : improvement ? "improved" : "same");
+                    regression ? "REGRESSION" : improvement ? "improved" : moved ? "differs (not a cost)" : "same");
       out << line;
     }
   }

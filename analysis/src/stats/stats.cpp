@@ -78,13 +78,14 @@ double median_inplace(std::vector<double>& v) {
 
 // Mid-ranks (1-based) of v and the order that sorts it (ties by index: a stable order); `tie_term`
 // receives sum over tie groups of (t^3 - t). Sorting (value, index) pairs: the stable order, in cache.
-Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr) {
+Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr, bool with_order = true) {
   const std::size_t n = v.size();
-  std::vector<std::pair<double, std::size_t>> byv(n);
-  for (std::size_t i = 0; i < n; ++i) byv[i] = {v[i], i};
+  if (n >= (std::size_t{1} << 32)) throw InputError("x", std::to_string(n) + " values", "fewer than 2^32 values to rank");
+  std::vector<std::pair<double, std::uint32_t>> byv(n);
+  for (std::size_t i = 0; i < n; ++i) byv[i] = {v[i], static_cast<std::uint32_t>(i)};
   std::sort(byv.begin(), byv.end());
   Ranks out;
-  out.order.resize(n);
+  if (with_order) out.order.resize(n);
   out.rank.resize(n);
   double ties = 0.0;
   for (std::size_t i = 0; i < n;) {
@@ -93,7 +94,7 @@ Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr) {
     const double rank = 0.5 * (to_d(i + 1) + to_d(j));  // mean of ranks i+1 .. j
     for (std::size_t k = i; k < j; ++k) {
       out.rank[byv[k].second] = rank;
-      out.order[k] = byv[k].second;
+      if (with_order) out.order[k] = byv[k].second;
     }
     const double t = to_d(j - i);
     ties += t * t * t - t;
@@ -399,9 +400,9 @@ double median_paired_ratio(const std::vector<double>& x, const std::vector<doubl
   return median_inplace(r);
 }
 
-Ranks rank(const std::vector<double>& x) {
+Ranks rank(const std::vector<double>& x, bool order) {
   require_all_finite("x", x);
-  return ranks_of(x);
+  return ranks_of(x, nullptr, order);
 }
 
 double spearman(const std::vector<double>& x, const std::vector<double>& y) {
@@ -451,7 +452,7 @@ double sobol_first_order_ranked(const std::vector<double>& xi, const Ranks& rxi,
   std::size_t B = static_cast<std::size_t>(bins);
   if (B == 0) B = std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(std::sqrt(to_d(n)))), 1, n - 1);
 
-  const std::vector<std::size_t>& idx = rxi.order;
+  const std::vector<std::uint32_t>& idx = rxi.order;
 
   double ybar = 0.0;
   for (double v : y) ybar += v;

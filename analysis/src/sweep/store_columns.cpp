@@ -27,7 +27,7 @@ std::size_t position(const std::vector<long>& v, long key, std::size_t& hint) {
 
 }  // namespace
 
-StoreColumns ResultStore::columns() const {
+StoreColumns ResultStore::columns(const std::function<bool(const std::string&)>& keep) const {
   using store_detail::in_quotes;
   Impl& s = live(impl_);
   Impl::Txn txn(s, "BEGIN");  // one snapshot for every query
@@ -128,6 +128,9 @@ StoreColumns ResultStore::columns() const {
         const auto it = metric_of[c].find(name);
         if (it != metric_of[c].end()) {
           m = it->second;
+        } else if (keep && !keep(std::string(name))) {
+          metric_of[c].emplace(std::string(name), std::string::npos);  // left out, asked once
+          if (std::find(out.left_out.begin(), out.left_out.end(), name) == out.left_out.end()) out.left_out.emplace_back(name);
         } else {
           m = cc.metric_names.size();
           cc.metric_names.emplace_back(name);
@@ -135,6 +138,7 @@ StoreColumns ResultStore::columns() const {
           cc.metric.emplace_back(cc.sample.size(), std::numeric_limits<double>::quiet_NaN());
         }
       }
+      if (m == std::string::npos) continue;
       next[c] = m + 1 == cc.metric_names.size() ? 0 : m + 1;
       cc.metric[m][k] = store_detail::column_double(q.get(), 3);
     }

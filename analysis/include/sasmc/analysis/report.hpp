@@ -89,9 +89,11 @@ class Page {
 // The sweep report: `stores` newest first (the first is tonight's; the others make the trend).
 struct SweepReportOptions {
   std::vector<std::string> metrics = {"L2_e", "eM[1]", "eM[2]", "Lef[1]", "Lef[2]", "Ldu[1]", "Ldu[2]"};
+  // A run chatters when max_i L[Δu_i] exceeds this [N*m] when chatter_given, else the default of
+  // chatter.hpp (5 x the sweep's median plant's), as in `sasmc summary`.
   double chatter_threshold = 1.0;
+  bool chatter_given = false;
   double level = 0.95;
-  int bootstrap = 1000;  // resamples of the mean's bootstrap interval (the summary section, SummaryOptions::bootstrap)
   bool allow_different_sweeps = false;  // a trend over stores of different sweeps (refused by default)
   // --by PARAM: each metric's median (with its interval) and the divergence rate against that
   // parameter, per controller (by_parameter.hpp); --bins for a continuous one.

@@ -112,9 +112,10 @@ double median_paired_ratio(const std::vector<double>& x, const std::vector<doubl
 // summary's sensitivity table: each parameter against every metric).
 struct Ranks {
   std::vector<double> rank;
-  std::vector<std::size_t> order;  // order[k]: the index of the k-th smallest (ties by index)
+  std::vector<std::uint32_t> order;  // order[k]: the index of the k-th smallest (ties by index); empty without `order`
 };
-Ranks rank(const std::vector<double>& x);
+// x of fewer than 2^32 values; `order` false: the ranks alone (all spearman_ranked needs).
+Ranks rank(const std::vector<double>& x, bool order = true);
 
 // Spearman rank correlation (Pearson correlation of mid-ranks). NaN when either side is constant.
 double spearman(const std::vector<double>& x, const std::vector<double>& y);

@@ -38,6 +38,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -102,6 +103,7 @@ struct StoreColumns {
     std::vector<std::vector<double>> metric;  // metric[m][k]: metric_names[m] of run k (NaN: NULL or absent)
   };
   std::vector<Controller> controllers;  // in RunInfo::controllers order
+  std::vector<std::string> left_out;    // the metric names `keep` left out
 };
 
 class ResultStore {
@@ -157,8 +159,8 @@ class ResultStore {
   std::vector<ResultRow> results() const;       // by (sample, controller order of RunInfo)
   // The samples, results and metrics as columns (StoreColumns), with the checks results() makes
   // (sample range, statuses, a metric without its result); rows of a controller the store does not
-  // list are left out, as results() leaves them.
-  StoreColumns columns() const;
+  // list are left out, as results() leaves them. With `keep`, only the metrics it keeps (by name).
+  StoreColumns columns(const std::function<bool(const std::string&)>& keep = {}) const;
 
   // Exports: CSV with one row per (sample, controller): sample, the parameters, controller,
   // status, t_end, reason, then one column per metric name (sorted); JSON {run: {...},

@@ -13,8 +13,8 @@ struct SummaryOptions {
   // The paper's six indices of 6-2 per joint and the final payload estimate (issue 15, item 4).
   std::vector<std::string> metrics = {"L2_e",  "eM[1]", "eM[2]", "eF[1]",  "eF[2]",  "Lef[1]",      "Lef[2]",
                                       "Lu[1]", "Lu[2]", "Ldu[1]", "Ldu[2]", "mp_hat_final"};
-  // N·m: a run chatters when max_i L[Δu_i] exceeds it. Unless given (chatter_given), 5 x the nominal
-  // run's per controller (the base scenario kept in the store); this value is the fallback.
+  // N·m: a run chatters when max_i L[Δu_i] exceeds it, when given (chatter_given); else the default of
+  // chatter.hpp (5 x that of the controller's run on the sweep's median plant).
   double chatter_threshold = 1.0;
   bool chatter_given = false;
   bool full = false;  // every statistic, every pair, sensitivity from 10 samples (the pre-issue-15 output)

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -77,6 +78,7 @@ struct SweepTable {
   RunInfo info;
   SampleColumns samples;
   std::map<std::string, std::map<std::string, MetricColumn>> values;
+  std::vector<std::string> metrics_left_out;  // in the store, not read (load_sweep_table's `metrics`)
   std::map<std::string, std::map<std::string, long>> status;  // controller → status → count
   std::map<std::string, long> runs;
   // Per controller its runs' samples (sorted) and their status codes (StoreColumns::kStatus).
@@ -91,11 +93,20 @@ struct SweepTable {
   std::map<std::string, std::map<std::string, std::vector<CheckObs>>> checks;
 };
 
-inline SweepTable load_sweep_table(const std::string& db) {
+// `metrics` non-empty: only those, and what the chatter rate, the checks and the DFKI arm's estimates
+// need (Ldu[i], check.*, *_hat_final), are read.
+inline SweepTable load_sweep_table(const std::string& db, const std::vector<std::string>& metrics = {}) {
   const ResultStore st = ResultStore::open(db);
   SweepTable t;
   t.info = st.run_info();
-  StoreColumns cols = st.columns();
+  std::function<bool(const std::string&)> keep;
+  if (!metrics.empty())
+    keep = [&](const std::string& m) {
+      return std::find(metrics.begin(), metrics.end(), m) != metrics.end() || m.rfind("Ldu[", 0) == 0 || m.rfind("check.", 0) == 0 ||
+             m.find("_hat_final") != std::string::npos;
+    };
+  StoreColumns cols = st.columns(keep);
+  t.metrics_left_out = std::move(cols.left_out);
   t.samples.index = std::move(cols.sample);
   t.samples.param = std::move(cols.param);
   for (std::size_t c = 0; c < cols.controllers.size(); ++c) {
