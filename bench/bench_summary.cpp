@@ -41,6 +41,21 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+// The sweep the store claims to be (so that summary's chatter threshold runs the median plant, as on
+// a real store): payload U[0, 3] kg and noise_std U[0, 1e-4] rad on paper-sim, SASMC II.
+sasmc::RunInfo synthetic_info(long n) {
+  sasmc::RunInfo info;
+  info.base_path = sasmc::test::source_dir() + "/scenarios/paper-sim.toml";
+  info.base_text = read_text(info.base_path);
+  info.sweep_text = "# the synthetic store of bench/bench_summary.cpp (rows written by it, not simulated)\n"
+                    "[sweep]\nname = \"bench-summary\"\nbase = \"" + info.base_path + "\"\nsamples = " + std::to_string(n) +
+                    "\ndesign = \"random\"\nseed = 33\ncontrollers = [\"SASMC II\"]\n\n"
+                    "[[parameter]]\nname = \"payload\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 3.0\n\n"
+                    "[[parameter]]\nname = \"noise_std\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0e-4\n";
+  info.sweep_hash = sasmc::digest_hex(info.sweep_text + info.base_text);
+  return info;
+}
+
 // The store: sample i has payload U[0, 3] kg and noise_std U[0, 1e-4] rad; SASMC II's 13 indices are
 // smooth functions of them with lognormal scatter, 0.3 % of the runs diverged (no metrics).
 const std::string& synthetic_store() {
@@ -51,16 +66,12 @@ const std::string& synthetic_store() {
     if (std::filesystem::exists(p, ec)) {
       try {
         const sasmc::RunInfo info = sasmc::ResultStore::open(p).run_info();
-        if (info.n_samples == n && info.status == "complete") return p;
+        if (info.n_samples == n && info.status == "complete" && info.sweep_text == synthetic_info(n).sweep_text) return p;
       } catch (const std::exception&) {
       }
       std::filesystem::remove(p, ec);
     }
-    sasmc::RunInfo info;
-    info.sweep_text = "# synthetic store of bench/bench_summary.cpp\n";
-    info.sweep_hash = sasmc::digest_hex(info.sweep_text);
-    info.base_path = sasmc::test::source_dir() + "/scenarios/paper-sim.toml";
-    info.base_text = read_text(info.base_path);
+    sasmc::RunInfo info = synthetic_info(n);
     info.seed = 33;
     info.n_samples = n;
     info.controllers = {"SASMC II"};
@@ -75,7 +86,7 @@ const std::string& synthetic_store() {
       std::vector<sasmc::ResultRow> results;
       for (long i = b0; i < std::min(n, b0 + batch); ++i) {
         const sasmc::RandomStream rs(info.seed, static_cast<std::uint64_t>(i), "bench-summary");
-        const double payload = 3.0 * rs.uniform(0), noise = 1e-4 * rs.uniform(1);
+        const double payload = 3.0 * rs.uniform(0), noise = 1e-4 * rs.uniform(1);  // as the sweep text says
         samples.push_back({i, {payload, noise}});
         sasmc::ResultRow r{i, "SASMC II", "ok", 10.0, "", {}};
         if (rs.uniform(2) < 0.003) {

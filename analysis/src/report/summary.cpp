@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <cstdio>
 #include <map>
@@ -357,7 +358,7 @@ int summary_report(const std::string& db, const SummaryOptions& given, std::ostr
       // samples (the same for every metric of a controller whose runs all ran to the end).
       for (const auto& c : cs) {
         if (!t.values.count(c)) continue;
-        std::vector<std::size_t> cached_pos;
+        std::vector<std::uint32_t> cached_pos;
         std::vector<stats::Ranks> cached_rx(t.info.parameters.size());
         for (const auto& m : o.metrics) {
           if (!t.values.at(c).count(m)) continue;
