@@ -11,6 +11,7 @@ declare -A owner=(
   [stats]=stats
   [sweep]=sweep [store]=sweep [merge]=sweep [mpi_sweep]=sweep [estimate]=sweep [sample_cmd]=sweep
   [report]=report [summary]=report [sweep_table]=report [by_parameter]=report [mutation_table]=report
+  [chatter]=report [metric_traits]=report
   [reproduce_cmd]=cli [check_cmd]=cli [falsify_cmd]=cli [replay_cmd]=cli [latency_cmd]=cli
 )
 fail=0

@@ -77,30 +77,29 @@ double median_inplace(std::vector<double>& v) {
 }
 
 // Mid-ranks (1-based) of v and the order that sorts it (ties by index: a stable order); `tie_term`
-// receives sum over tie groups of (t^3 - t). Sorting (value, index) pairs: the stable order, in cache.
+// receives sum over tie groups of (t^3 - t). The order is 4 bytes per value (the summary's
+// sensitivity ranks 1e6-value columns: its peak memory is these vectors).
 Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr, bool with_order = true) {
   const std::size_t n = v.size();
   if (n >= (std::size_t{1} << 32)) throw InputError("x", std::to_string(n) + " values", "fewer than 2^32 values to rank");
-  std::vector<std::pair<double, std::uint32_t>> byv(n);
-  for (std::size_t i = 0; i < n; ++i) byv[i] = {v[i], static_cast<std::uint32_t>(i)};
-  std::sort(byv.begin(), byv.end());
   Ranks out;
-  if (with_order) out.order.resize(n);
+  out.order.resize(n);
+  std::iota(out.order.begin(), out.order.end(), std::uint32_t{0});
+  std::sort(out.order.begin(), out.order.end(), [&](std::uint32_t a, std::uint32_t b) { return v[a] < v[b] || (v[a] == v[b] && a < b); });
+  const std::vector<std::uint32_t>& byv = out.order;
   out.rank.resize(n);
   double ties = 0.0;
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i + 1;
-    while (j < n && byv[j].first == byv[i].first) ++j;
+    while (j < n && v[byv[j]] == v[byv[i]]) ++j;
     const double rank = 0.5 * (to_d(i + 1) + to_d(j));  // mean of ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k) {
-      out.rank[byv[k].second] = rank;
-      if (with_order) out.order[k] = byv[k].second;
-    }
+    for (std::size_t k = i; k < j; ++k) out.rank[byv[k]] = rank;
     const double t = to_d(j - i);
     ties += t * t * t - t;
     i = j;
   }
   if (tie_term) *tie_term = ties;
+  if (!with_order) std::vector<std::uint32_t>().swap(out.order);
   return out;
 }
 
