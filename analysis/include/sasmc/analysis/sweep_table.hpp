@@ -9,10 +9,12 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "sasmc/analysis/store.hpp"
+#include "sasmc/core/errors.hpp"
 
 namespace sasmc {
 
@@ -153,6 +155,20 @@ inline SweepTable load_sweep_table(const std::string& db, const std::vector<std:
     t.run_status[name] = std::move(cc.status);
   }
   return t;
+}
+
+// InputError naming --metrics and the store's metrics when one of `metrics` is not in the store.
+inline void check_metrics(const SweepTable& t, const std::vector<std::string>& metrics, const std::string& db) {
+  std::set<std::string> known;
+  for (const auto& [c, mm] : t.values)
+    for (const auto& [k, v] : mm) known.insert(k);
+  if (!known.empty()) known.insert(t.metrics_left_out.begin(), t.metrics_left_out.end());
+  for (const auto& m : metrics)
+    if (!known.empty() && !known.count(m)) {
+      std::string all;
+      for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+      throw InputError("--metrics", "\"" + m + "\"", "a metric of " + db + ": " + all);
+    }
 }
 
 // Runs of a controller with the given status.
