@@ -4,6 +4,7 @@
 // the page's tables mirror `sasmc summary`.
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <functional>
 #include <filesystem>
 #include <array>
@@ -17,6 +18,7 @@
 #include "sasmc/analysis/mutation_table.hpp"
 #include "sasmc/analysis/report.hpp"
 #include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/chatter.hpp"
 #include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/stats.hpp"
@@ -165,20 +167,22 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   page.paragraph("The " + html_escape(what) + ", status " + html_escape(t.info.status) + ", controllers " +
                  std::to_string(cs.size()) + ". Distributions are over the runs that ran to the end (ok, failed_limit); rates over every run.");
 
-  // Rates with Clopper–Pearson intervals.
+  // Rates with Clopper–Pearson intervals; chatter by the one definition (chatter.hpp), as summary.
+  const ChatterThreshold chatter =
+      chatter_threshold(t, o.chatter_given ? std::optional<double>(o.chatter_threshold) : std::nullopt);
   {
     Figure f;
     f.name = "rates";
     f.title = "Divergence, failure and chattering rates";
     f.ylabel = "rate [fraction of runs]";
-    f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " +
-                g4(o.chatter_threshold) + " N m), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
+    f.caption = "Per controller the fraction of runs that diverged, failed, or chatter (max_i L[du_i] > " + chatter.how +
+                "), with Clopper-Pearson " + g4(100 * o.level) + "% intervals; " + what + ".";
     f.columns = {"controller", "diverged", "lo", "hi", "failed", "lo", "hi", "chatter", "lo", "hi", "runs"};
     std::vector<std::vector<std::string>> table;
     for (const auto& c : cs) {
       const long n = t.runs.count(c) ? t.runs.at(c) : 0;
       std::vector<std::string> row{text_cell(c)}, trow{c};
-      for (const long k : {status_count(t, c, "diverged"), status_count(t, c, "failed"), chatter_count(t, c, o.chatter_threshold)}) {
+      for (const long k : {status_count(t, c, "diverged"), status_count(t, c, "failed"), chatter_count(t, c, chatter.per_controller.at(c))}) {
         const auto ci = stats::clopper_pearson(static_cast<std::size_t>(k), static_cast<std::size_t>(n), o.level);
         const double rate = n ? static_cast<double>(k) / static_cast<double>(n) : std::nan("");
         row.insert(row.end(), {cell(rate), cell(ci.lo), cell(ci.hi)});
@@ -425,10 +429,10 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
           if (t.values.count(c) && t.values.at(c).count(m)) {
             const auto& col = t.values.at(c).at(m);
             std::vector<double> x, y;
-            for (const auto& s : t.samples)
-              if (col.count(s.index)) {
-                x.push_back(s.params[p]);
-                y.push_back(col.at(s.index));
+            for (std::size_t k = 0; k < t.samples.size(); ++k)
+              if (const double v = col.value_of(t.samples.index[k]); !std::isnan(v)) {
+                x.push_back(t.samples.param[p][k]);
+                y.push_back(v);
               }
             if (x.size() >= 10) rho = stats::spearman(x, y);
           }
@@ -465,10 +469,10 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         std::vector<double> x, y;
         if (t.values.count(c) && t.values.at(c).count(m)) {
           const auto& col = t.values.at(c).at(m);
-          for (const auto& smp : t.samples)
-            if (col.count(smp.index)) {
-              x.push_back(smp.params[best_p]);
-              y.push_back(col.at(smp.index));
+          for (std::size_t k = 0; k < t.samples.size(); ++k)
+            if (const double v = col.value_of(t.samples.index[k]); !std::isnan(v)) {
+              x.push_back(t.samples.param[best_p][k]);
+              y.push_back(v);
             }
         }
         sc.push_back(x);
@@ -499,7 +503,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       f.title = "Median of " + m + " across runs";
       f.xlabel = "run (oldest first) [index]";
       f.ylabel = "median " + m + " [" + metric_unit(m) + "]";
-      f.caption = "Per controller the median of " + m + " in each run, with its bootstrap " + g4(100 * o.level) +
+      f.caption = "Per controller the median of " + m + " in each run, with its exact order-statistic " + g4(100 * o.level) +
                   "% interval, oldest run first (the table above names them); newest: " + what + ".";
       f.columns = {"run"};
       for (const auto& c : cs) {
@@ -512,7 +516,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         for (const auto& c : cs) {
           const auto& tk = tables[k];
           if (tk.values.count(c) && tk.values.at(c).count(m) && !tk.values.at(c).at(m).empty()) {
-            const auto sm = stats::summarize(column(tk.values.at(c).at(m)), o.level, o.bootstrap, tk.info.seed);
+            const auto sm = stats::summarize(column(tk.values.at(c).at(m)), o.level);
             row.insert(row.end(), {cell(sm.p50), cell(sm.median_ci.lo), cell(sm.median_ci.hi)});
           } else {
             row.insert(row.end(), {"NaN", "NaN", "NaN"});
@@ -532,10 +536,10 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // Sensitivity along a parameter (--by, issue 18, item 5).
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
-    const auto per_group = runs_per_group(stores.front(), gr);
+    const auto per_group = runs_per_group(t, gr);
     page.heading("Along " + o.by);
     page.paragraph("Each metric's median per " + std::string(gr.binned ? "bin (of equal counts)" : "value") + " of " +
-                   html_escape(o.by) + ", with its bootstrap " + g4(100 * o.level) +
+                   html_escape(o.by) + ", with its exact order-statistic " + g4(100 * o.level) +
                    "% interval, per controller; and the share of runs that diverged.");
     auto along = [&](const std::string& name, const std::string& title, const std::string& ylabel,
                      const std::function<std::array<double, 3>(const std::string&, std::size_t)>& at) {
@@ -568,7 +572,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
             [&](const std::string& c, std::size_t k) -> std::array<double, 3> {
               const std::vector<double> v = group_values(t, gr, c, m, k);
               if (v.empty()) return {nan, nan, nan};
-              const auto sm = stats::summarize(v, o.level, o.bootstrap, t.info.seed);
+              const auto sm = stats::summarize(v, o.level);
               return {sm.p50, sm.median_ci.lo, sm.median_ci.hi};
             });
     along("by_" + stem(o.by) + "_diverged", "Diverged runs against " + o.by, "share diverged [-]",
@@ -641,16 +645,21 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     }
   }
 
-  page.heading("Summary (the numbers of `sasmc summary`)");
-  std::ostringstream sum;
+  // The numbers of `sasmc summary DB` (its default options, the report's --chatter-threshold and
+  // level): the same function, and its --json beside the page (summary.json).
   SummaryOptions so;
-  so.metrics = metrics;
   so.chatter_threshold = o.chatter_threshold;
-  so.chatter_given = true;  // the report's threshold, as its rate figure uses it
-  so.full = true;
+  so.chatter_given = o.chatter_given;
   so.level = o.level;
-  so.bootstrap = o.bootstrap;
+  so.json_path = (std::filesystem::path(dir) / "summary.json").string();
+  const std::string command = "sasmc summary " + stores.front() + (o.chatter_given ? " --chatter-threshold " + g4(o.chatter_threshold) : "") +
+                              " --json summary.json";
+  page.heading("Summary (the numbers of " + command + ")");
+  std::ostringstream sum;
+  std::filesystem::create_directories(dir);
   summary_command(stores.front(), so, sum);
+  page.paragraph("The text of " + html_escape(command) + "; its figures at full precision are in summary.json. Chatter: max_i L[du_i] > " +
+                 html_escape(chatter.how) + ".");
   page.preformatted(sum.str());
   return page.write();
 }

@@ -10,8 +10,12 @@
 #include <string>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
@@ -72,25 +76,35 @@ double median_inplace(std::vector<double>& v) {
   return a + 0.5 * (b - a);
 }
 
-// Mid-ranks (1-based) of v; `tie_term` receives sum over tie groups of (t^3 - t).
-std::vector<double> midranks(const std::vector<double>& v, double* tie_term = nullptr) {
+// Mid-ranks (1-based) of v and the order that sorts it (ties by index: a stable order); `tie_term`
+// receives sum over tie groups of (t^3 - t). The order is 4 bytes per value (the summary's
+// sensitivity ranks 1e6-value columns: its peak memory is these vectors).
+Ranks ranks_of(const std::vector<double>& v, double* tie_term = nullptr, bool with_order = true) {
   const std::size_t n = v.size();
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-  std::vector<double> r(n);
+  if (n >= (std::size_t{1} << 32)) throw InputError("x", std::to_string(n) + " values", "fewer than 2^32 values to rank");
+  Ranks out;
+  out.order.resize(n);
+  std::iota(out.order.begin(), out.order.end(), std::uint32_t{0});
+  std::sort(out.order.begin(), out.order.end(), [&](std::uint32_t a, std::uint32_t b) { return v[a] < v[b] || (v[a] == v[b] && a < b); });
+  const std::vector<std::uint32_t>& byv = out.order;
+  out.rank.resize(n);
   double ties = 0.0;
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i + 1;
-    while (j < n && v[idx[j]] == v[idx[i]]) ++j;
+    while (j < n && v[byv[j]] == v[byv[i]]) ++j;
     const double rank = 0.5 * (to_d(i + 1) + to_d(j));  // mean of ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k) r[idx[k]] = rank;
+    for (std::size_t k = i; k < j; ++k) out.rank[byv[k]] = rank;
     const double t = to_d(j - i);
     ties += t * t * t - t;
     i = j;
   }
   if (tie_term) *tie_term = ties;
-  return r;
+  if (!with_order) std::vector<std::uint32_t>().swap(out.order);
+  return out;
+}
+
+std::vector<double> midranks(const std::vector<double>& v, double* tie_term = nullptr) {
+  return ranks_of(v, tie_term).rank;
 }
 
 // Two-sided p-value of a normal score (already continuity-corrected).
@@ -128,18 +142,105 @@ double quantile(std::vector<double> x, double p) {
   return a + (h - fl) * (b - a);
 }
 
-Summary summarize(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed) {
+double binomial_cdf(std::size_t k, std::size_t n, double p) {
+  if (k >= n) return 1.0;
+  return boost::math::cdf(boost::math::binomial_distribution<double>(to_d(n), p), to_d(k));
+}
+
+namespace {
+
+// P(B >= k) = 1 - F(k - 1), as its own tail (no cancellation when it is small).
+double binomial_upper(std::size_t k, std::size_t n, double p) {
+  if (k == 0) return 1.0;
+  if (k > n) return 0.0;
+  return boost::math::cdf(boost::math::complement(boost::math::binomial_distribution<double>(to_d(n), p), to_d(k - 1)));
+}
+
+// The largest x in [lo, hi] with ok(x), given ok(lo) and ok monotone (true, then false).
+template <typename Ok>
+std::size_t last_true(std::size_t lo, std::size_t hi, Ok ok) {
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo + 1) / 2;
+    if (ok(mid)) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+// Reorders v so that v[r] is its r-th order statistic (0-based) for every r in ranks[a, b) (sorted,
+// distinct, inside [first, last)): nth_element on the middle rank, then each side. O(n log k).
+void select_ranks(std::vector<double>& v, std::size_t first, std::size_t last, const std::vector<std::size_t>& ranks,
+                  std::size_t a, std::size_t b) {
+  if (a >= b) return;
+  const std::size_t m = a + (b - a) / 2, r = ranks[m];
+  const auto base = v.begin();
+  std::nth_element(base + static_cast<std::ptrdiff_t>(first), base + static_cast<std::ptrdiff_t>(r),
+                   base + static_cast<std::ptrdiff_t>(last));
+  select_ranks(v, first, r, ranks, a, m);
+  select_ranks(v, r + 1, last, ranks, m + 1, b);
+}
+
+// The 0-based ranks a type-7 p-quantile reads (floor(h) and the next one).
+void type7_ranks(std::size_t n, double p, std::vector<std::size_t>& out) {
+  const double h = to_d(n - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  out.push_back(lo);
+  if (lo + 1 < n) out.push_back(lo + 1);
+}
+
+// Type-7 quantile of v after select_ranks placed its ranks.
+double type7_selected(const std::vector<double>& v, double p) {
+  const double h = to_d(v.size() - 1) * p;
+  const double fl = std::floor(h);
+  const auto lo = static_cast<std::size_t>(fl);
+  if (lo + 1 >= v.size() || h == fl) return v[lo];
+  return v[lo] + (h - fl) * (v[lo + 1] - v[lo]);
+}
+
+// Ranks clamped to the sample, 0-based: (l' - 1, u' - 1).
+std::pair<std::size_t, std::size_t> clamped0(const OrderRanks& r, std::size_t n) {
+  return {std::max<std::size_t>(r.l, 1) - 1, std::min(r.u, n) - 1};
+}
+
+}  // namespace
+
+OrderRanks order_statistic_ranks(std::size_t n, double p, double level) {
+  if (n == 0) throw InputError("n", "0", "a sample of at least one value");
+  if (!(p > 0.0 && p < 1.0)) throw InputError("p", format_value(p), "a probability in (0, 1)");
+  require_level(level);
+  const double half = 0.5 * (1.0 - level);
+  OrderRanks r;
+  // l: the largest in [0, n] with F(l - 1) = P(B < l) <= alpha/2 (l = 0 always qualifies: P(B < 0) = 0).
+  r.l = last_true(0, n, [&](std::size_t l) { return l == 0 || binomial_cdf(l - 1, n, p) <= half; });
+  // u: the smallest in [1, n + 1] with P(B >= u) <= alpha/2 (u = n + 1 always qualifies). With
+  // v = n + 1 - u, that is the largest v in [0, n] with P(B >= n + 1 - v) <= alpha/2.
+  r.u = n + 1 - last_true(0, n, [&](std::size_t v) { return v == 0 || binomial_upper(n + 1 - v, n, p) <= half; });
+  const std::size_t l = std::max<std::size_t>(r.l, 1), u = std::min(r.u, n);
+  // P(l <= B < u) = 1 - P(B < l) - P(B >= u), each tail on its own.
+  r.coverage = u <= l ? 0.0 : std::max(0.0, 1.0 - (l == 0 ? 0.0 : binomial_cdf(l - 1, n, p)) - binomial_upper(u, n, p));
+  return r;
+}
+
+QuantileInterval quantile_interval(std::vector<double> x, double p, double level) {
+  require_nonempty("x", x);
+  require_all_finite("x", x);
+  const OrderRanks r = order_statistic_ranks(x.size(), p, level);
+  const auto [l, u] = clamped0(r, x.size());
+  std::vector<std::size_t> ranks{l};
+  if (u != l) ranks.push_back(u);
+  select_ranks(x, 0, x.size(), ranks, 0, ranks.size());
+  return {{x[l], x[u]}, r.coverage};
+}
+
+Summary summarize(std::vector<double> x, double level) {
   require_nonempty("x", x);
   require_all_finite("x", x);
   require_level(level);
-  if (n_boot < 1) throw InputError("n_boot", std::to_string(n_boot), "an integer >= 1");
 
   Summary s;
   const std::size_t n = x.size();
   s.n = n;
-  std::vector<double> sorted = x;
-  std::sort(sorted.begin(), sorted.end());
-  // Two-pass mean and variance.
+  // Two-pass mean and variance, in the order given.
   double sum = 0.0;
   for (double v : x) sum += v;
   s.mean = sum / to_d(n);
@@ -148,29 +249,51 @@ Summary summarize(const std::vector<double>& x, double level, int n_boot, std::u
     for (double v : x) ss += (v - s.mean) * (v - s.mean);
     s.sd = std::sqrt(ss / to_d(n - 1));
   }
-  s.p5 = quantile_sorted(sorted, 0.05);
-  s.p50 = quantile_sorted(sorted, 0.50);
-  s.p95 = quantile_sorted(sorted, 0.95);
-  s.p99 = quantile_sorted(sorted, 0.99);
-  s.max = sorted.back();
-
-  // Percentile bootstrap of the median: resample b, element i uses draw b·n + i of the stream.
-  const RandomStream rs(seed, 0, "bootstrap");
-  std::vector<double> medians(static_cast<std::size_t>(n_boot));
-  std::vector<double> res(n);
-  const double nd = to_d(n);
-  for (std::size_t b = 0; b < medians.size(); ++b) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double u = rs.uniform(static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(n) + i);
-      const auto j = std::min(static_cast<std::size_t>(u * nd), n - 1);
-      res[i] = sorted[j];
-    }
-    medians[b] = median_inplace(res);
-  }
-  std::sort(medians.begin(), medians.end());
-  const double alpha = 1.0 - level;
-  s.median_ci = {quantile_sorted(medians, 0.5 * alpha), quantile_sorted(medians, 1.0 - 0.5 * alpha)};
+  // Every rank any statistic reads, selected in one pass.
+  const OrderRanks rm = order_statistic_ranks(n, 0.5, level), r95 = order_statistic_ranks(n, 0.95, level);
+  const auto [ml, mu] = clamped0(rm, n);
+  const auto [ql, qu] = clamped0(r95, n);
+  std::vector<std::size_t> ranks{ml, mu, ql, qu, n - 1};
+  for (const double p : {0.05, 0.5, 0.95, 0.99}) type7_ranks(n, p, ranks);
+  std::sort(ranks.begin(), ranks.end());
+  ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+  select_ranks(x, 0, n, ranks, 0, ranks.size());
+  s.p5 = type7_selected(x, 0.05);
+  s.p50 = type7_selected(x, 0.50);
+  s.p95 = type7_selected(x, 0.95);
+  s.p99 = type7_selected(x, 0.99);
+  s.max = x[n - 1];
+  s.median_ci = {x[ml], x[mu]};
+  s.median_ci_coverage = rm.coverage;
+  s.p95_ci = {x[ql], x[qu]};
+  s.p95_ci_coverage = r95.coverage;
   return s;
+}
+
+Interval bootstrap_mean_interval(const std::vector<double>& x, double level, int n_boot, std::uint64_t seed,
+                                 const std::string& statistic) {
+  require_nonempty("x", x);
+  require_all_finite("x", x);
+  require_level(level);
+  if (n_boot < 1) throw InputError("n_boot", std::to_string(n_boot), "an integer >= 1");
+  const RandomStream rs(seed, 0, "bootstrap/" + statistic);
+  const std::size_t n = x.size();
+  const double nd = to_d(n);
+  std::vector<double> means(static_cast<std::size_t>(n_boot));
+  // Each resample is a pure function of b: the partition into tasks does not change a bit.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, means.size()), [&](const tbb::blocked_range<std::size_t>& br) {
+    for (std::size_t b = br.begin(); b != br.end(); ++b) {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double u = rs.uniform(static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(n) + i);
+        sum += x[std::min(static_cast<std::size_t>(u * nd), n - 1)];
+      }
+      means[b] = sum / nd;
+    }
+  });
+  std::sort(means.begin(), means.end());
+  const double alpha = 1.0 - level;
+  return {quantile_sorted(means, 0.5 * alpha), quantile_sorted(means, 1.0 - 0.5 * alpha)};
 }
 
 Interval clopper_pearson(std::size_t k, std::size_t n, double level) {
@@ -276,12 +399,25 @@ double median_paired_ratio(const std::vector<double>& x, const std::vector<doubl
   return median_inplace(r);
 }
 
+Ranks rank(const std::vector<double>& x, bool order) {
+  require_all_finite("x", x);
+  return ranks_of(x, nullptr, order);
+}
+
 double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   require_pairs(x, y);
-  const std::vector<double> rx = midranks(x), ry = midranks(y);
-  const double mean = (to_d(x.size()) + 1.0) / 2.0;  // mid-ranks always average (n + 1) / 2
+  return spearman_ranked(ranks_of(x), ranks_of(y));
+}
+
+double spearman_ranked(const Ranks& x, const Ranks& y) {
+  if (x.rank.size() != y.rank.size() || x.rank.empty())
+    throw InputError("y", "ranks of " + std::to_string(y.rank.size()) + " values",
+                     "ranks of as many values as x (" + std::to_string(x.rank.size()) + "), at least one");
+  const std::vector<double>& rx = x.rank;
+  const std::vector<double>& ry = y.rank;
+  const double mean = (to_d(rx.size()) + 1.0) / 2.0;  // mid-ranks always average (n + 1) / 2
   double sxy = 0.0, sxx = 0.0, syy = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  for (std::size_t i = 0; i < rx.size(); ++i) {
     const double a = rx[i] - mean, b = ry[i] - mean;
     sxy += a * b;
     sxx += a * a;
@@ -293,6 +429,15 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
 
 double sobol_first_order(const std::vector<double>& xi, const std::vector<double>& y, int bins) {
   require_nonempty("xi", xi);
+  require_all_finite("xi", xi);
+  return sobol_first_order_ranked(xi, ranks_of(xi), y, bins);
+}
+
+double sobol_first_order_ranked(const std::vector<double>& xi, const Ranks& rxi, const std::vector<double>& y, int bins) {
+  require_nonempty("xi", xi);
+  if (rxi.order.size() != xi.size())
+    throw InputError("rxi", "the order of " + std::to_string(rxi.order.size()) + " values",
+                     "the order of xi (" + std::to_string(xi.size()) + " values)");
   if (xi.size() != y.size())
     throw InputError("y", "a vector of length " + std::to_string(y.size()),
                      "the length of xi (" + std::to_string(xi.size()) + ")");
@@ -306,9 +451,7 @@ double sobol_first_order(const std::vector<double>& xi, const std::vector<double
   std::size_t B = static_cast<std::size_t>(bins);
   if (B == 0) B = std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(std::sqrt(to_d(n)))), 1, n - 1);
 
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return xi[a] < xi[b]; });
+  const std::vector<std::uint32_t>& idx = rxi.order;
 
   double ybar = 0.0;
   for (double v : y) ybar += v;
