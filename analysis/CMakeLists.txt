@@ -32,7 +32,13 @@ if(SASMC_PYTHON)
   add_subdirectory(python)
 endif()
 
-add_executable(sasmc src/cli/main.cpp src/cli/alloc_counter.cpp src/sweep/mpi_sweep.cpp)
+# The command line (src/cli/command.hpp): main, the usage errors and one file per command in
+# src/cli/commands/, registered in the table of src/cli/commands.cpp.
+set(sasmc_cli_sources src/cli/main.cpp src/cli/usage.cpp src/cli/commands.cpp src/cli/alloc_counter.cpp)
+foreach(c reproduce run sweep merge summary report compare estimate sample export check falsify convert replay latency help)
+  list(APPEND sasmc_cli_sources src/cli/commands/${c}.cpp)
+endforeach()
+add_executable(sasmc ${sasmc_cli_sources} src/sweep/mpi_sweep.cpp)
 target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)
 

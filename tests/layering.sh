@@ -30,7 +30,7 @@ check() {  # FILE ROOM
   done < <(grep -o '#include "sasmc/analysis/[a-z_]*\.hpp"' "$f" | sed 's/.*analysis\///; s/\.hpp"//')
 }
 for room in cli report sweep stats run; do
-  for f in "$root"/analysis/src/"$room"/*.cpp; do check "$f" "$room"; done
+  while read -r f; do check "$f" "$room"; done < <(find "$root/analysis/src/$room" -name '*.cpp' -o -name '*.hpp')
 done
 for h in "$root"/analysis/include/sasmc/analysis/*.hpp; do
   n="$(basename "$h" .hpp)"

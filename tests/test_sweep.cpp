@@ -383,8 +383,7 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
     so.db = o.db_path;
     so.index = sr.index;
     so.out = (d / ("sample" + std::to_string(sr.index) + ".toml")).string();
-    std::ostringstream msg;
-    ASSERT_EQ(sample_command(so, msg), 0);
+    ASSERT_NO_THROW(write_sample(so));
     const RunSetup setup = make_setup(load_scenario(so.out));
     ASSERT_EQ(setup.cases.size(), s.controllers.size());
     for (const auto& c : setup.cases) {
@@ -407,9 +406,8 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
   bad.db = o.db_path;
   bad.index = 6;
   bad.out = (d / "x.toml").string();
-  std::ostringstream msg;
   try {
-    sample_command(bad, msg);
+    write_sample(bad);
     ADD_FAILURE() << "sample 6 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("it holds 6 of the sweep's 6 samples, indices 0 to 5"), std::string::npos) << e.what();
@@ -417,7 +415,7 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
   EXPECT_FALSE(fs::exists(bad.out));
   bad.index = 0;
   bad.out = (d / "sample0.toml").string();  // exists
-  EXPECT_THROW(sample_command(bad, msg), InputError);
+  EXPECT_THROW(write_sample(bad), InputError);
 }
 
 // ---- The DFKI arm in scenarios and sweeps (issue 18, item 2) -----------------------------------
@@ -537,8 +535,7 @@ TEST(DfkiSweep, RowsIndependentOfThreadsAndSampleFilesReproduceThem) {
     so.index = i;
     so.out = (d / "elsewhere" / ("sample" + std::to_string(i) + ".toml")).string();
     fs::create_directories(d / "elsewhere");
-    std::ostringstream msg;
-    ASSERT_EQ(sample_command(so, msg), 0);
+    ASSERT_NO_THROW(write_sample(so));
     for (const FlatRun& run : run_flat(load_scenario(so.out))) {
       const auto it = std::find_if(rows.begin(), rows.end(), [&](const ResultRow& x) { return x.sample == i && x.controller == run.name; });
       ASSERT_NE(it, rows.end()) << run.name;

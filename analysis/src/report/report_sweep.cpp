@@ -611,9 +611,8 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
           so.index = i;
           so.out = (std::filesystem::path(dir) / file).string();
           so.force = true;
-          std::ostringstream quiet;
           try {
-            sample_command(so, quiet);
+            write_sample(so);
             written.insert(i);
           } catch (const std::exception& e) {
             page.paragraph("Sample " + std::to_string(i) + " could not be written: " + html_escape(e.what()));

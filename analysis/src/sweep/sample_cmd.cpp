@@ -1,4 +1,4 @@
-// sasmc sample (sample_cmd.hpp): the store's copy of the sweep file and of its base scenario, the
+// One sample as a scenario file (sample_cmd.hpp; the command is cli/commands/sample.cpp): the store's copy of the sweep file and of its base scenario, the
 // sample's stored parameter values, and sample_scenario_text() (sweep.hpp).
 #include "sasmc/analysis/sample_cmd.hpp"
 #include "sasmc/core/atomic_file.hpp"
@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <ostream>
 
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -15,7 +14,7 @@
 
 namespace sasmc {
 
-int sample_command(const SampleCommandOptions& o, std::ostream& out) {
+void write_sample(const SampleCommandOptions& o) {
   const ResultStore store = ResultStore::open(o.db);
   const RunInfo info = store.run_info();
   if (info.base_text.empty())
@@ -34,9 +33,6 @@ int sample_command(const SampleCommandOptions& o, std::ostream& out) {
   if (!o.force && std::filesystem::exists(o.out, ec))
     throw InputError("--out", "\"" + o.out + "\"", "a file that does not exist yet (or --force to replace it)");
   write_file_atomic(o.out, text, "--out");
-  out << "sample " << o.index << " of " << o.db << " -> " << o.out << " (sasmc run " << o.out
-      << " reproduces its rows)\n";
-  return 0;
 }
 
 }  // namespace sasmc

@@ -130,8 +130,5 @@ void parse_sprt(const std::string& text, EstimateOptions& o);
 EstimateMethod parse_estimate_method(const std::string& field, const std::string& text);
 
 EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& progress);
-// The command: prints the estimate; returns the exit code (0 an estimate, 1 none: not reached,
-// flat or degenerate weights, with what to do instead).
-int estimate_command(const std::string& sweep_file, const EstimateOptions& o, std::ostream& out, std::ostream& progress);
 
 }  // namespace sasmc

@@ -2,7 +2,6 @@
 // standalone scenario file whose `sasmc run` reproduces that sample's rows bit for bit.
 #pragma once
 
-#include <iosfwd>
 #include <string>
 
 namespace sasmc {
@@ -14,9 +13,9 @@ struct SampleCommandOptions {
   bool force = false;
 };
 
-// Writes the file (whole, or not at all) and prints what it wrote; returns the exit code. Throws
+// Writes the file (whole, or not at all); prints nothing. Throws
 // InputError for a store that cannot be read, a sample not in it (naming the store's range) or an
 // output that exists or cannot be written.
-int sample_command(const SampleCommandOptions& o, std::ostream& out);
+void write_sample(const SampleCommandOptions& o);
 
 }  // namespace sasmc

@@ -1,0 +1,41 @@
+// sasmc report --db DB... --out DIR: the HTML report of sweep stores (report.hpp).
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include "../command.hpp"
+#include "sasmc/analysis/report.hpp"
+
+namespace sasmc::cli {
+
+namespace {
+struct Options {
+  std::vector<std::string> dbs;
+  std::string out;
+  report::SweepReportOptions o;
+};
+}  // namespace
+
+Action setup_report(CLI::App& rpt) {
+  auto p = std::make_shared<Options>();
+  report::SweepReportOptions& o = p->o;
+  rpt.add_option("--db", p->dbs, "Results store; repeat for older runs (the nightly trend), newest first")->required();
+  rpt.add_option("--out", p->out, "Report directory")->required();
+  rpt.add_option("--metrics", o.metrics, "Metrics to plot")->delimiter(',');
+  rpt.add_option("--chatter-threshold", o.chatter_threshold, "max_i L[du_i] above which a run chatters [N*m]")
+      ->capture_default_str();
+  rpt.add_flag("--allow-different-sweeps", o.allow_different_sweeps, "A trend over stores of different sweeps");
+  rpt.add_option("--by", o.by, "A parameter of the sweep: each metric and the divergence rate against it");
+  rpt.add_option("--bins", o.bins, "Bins of equal counts for --by on a parameter with more than 12 values")->capture_default_str();
+  rpt.add_option("--worst-samples", o.worst_samples,
+                 "Per controller this many samples of largest L2_e as scenario files (sasmc sample) linked from the page")
+      ->capture_default_str();
+  return [p] {
+    const std::string index = report::sweep_report(p->dbs, p->out, p->o);  // before anything is printed
+    std::cout << "report: " << index << "\n";
+    return exit_ok;
+  };
+}
+
+}  // namespace sasmc::cli
