@@ -99,6 +99,7 @@ add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(proofs_checks)
 add_subdirectory(hw_replay)
+add_subdirectory(bench/latency)  # the latency harness `sasmc latency` calls
 add_subdirectory(analysis)
 
 include(cmake/install.cmake)  # cmake --install: bin/sasmc, the libraries, headers, sasmcConfig.cmake

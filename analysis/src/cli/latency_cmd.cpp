@@ -1,10 +1,10 @@
 #include "sasmc/analysis/latency_cmd.hpp"
 #include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/bench/latency_harness.hpp"
 
 #include <sched.h>
 #include <sys/mman.h>
-#include <x86intrin.h>
 
 #include <algorithm>
 #include <array>
@@ -33,15 +33,15 @@ constinit std::atomic<long> g_heap_allocations{0};
 
 namespace {
 
+using bench::Stream;
+using bench::TscClock;
+using bench::SteadyClock;
+using bench::LoopResult;
+using bench::calibrate_tsc;
+using bench::timed_loop;
+using bench::timer_overhead;
+using bench::clock_resolution;
 
-// The measurements the controller sees, step by step (and the reference at those times).
-struct Stream {
-  std::vector<double> t, dt;
-  std::vector<Vec<2>> q, q_dot;
-  std::vector<Desired<2>> d;
-  std::vector<Vec<2>> tau;  // simulated stream: the torque the run computed from each sample
-  std::string what;
-};
 
 template <typename Run, typename Traj>
 Stream stream_from_run(const Run& r, const Traj& traj, double dt, std::string what) {
@@ -87,114 +87,6 @@ Stream stream_from_log(const std::string& path, const Traj& traj) {
   for (std::size_t i = 0; i + 1 < s.t.size(); ++i) s.dt.push_back(s.t[i + 1] - s.t[i]);
   s.dt.push_back(s.dt.back());
   return s;
-}
-
-struct TscClock {
-  static std::uint64_t begin() noexcept {
-    _mm_lfence();
-    const std::uint64_t c = __rdtsc();
-    _mm_lfence();
-    return c;
-  }
-  static std::uint64_t end() noexcept {
-    unsigned aux;
-    const std::uint64_t c = __rdtscp(&aux);
-    _mm_lfence();
-    return c;
-  }
-};
-struct SteadyClock {
-  static std::uint64_t now() noexcept {
-    return static_cast<std::uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
-  }
-  static std::uint64_t begin() noexcept { return now(); }
-  static std::uint64_t end() noexcept { return now(); }
-};
-
-// TSC ticks per ns, measured against steady_clock over ~50 ms.
-double calibrate_tsc() {
-  using sc = std::chrono::steady_clock;
-  const auto s0 = sc::now();
-  const std::uint64_t c0 = __rdtsc();
-  while (sc::now() - s0 < std::chrono::milliseconds(50)) {
-  }
-  const auto s1 = sc::now();
-  const std::uint64_t c1 = __rdtsc();
-  return static_cast<double>(c1 - c0) / static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(s1 - s0).count());
-}
-
-template <typename T>
-inline void escape(const T& x) noexcept {
-  asm volatile("" : : "r"(&x) : "memory");
-}
-
-struct LoopResult {
-  long allocations = 0;
-  bool finite = true;
-  long compared = 0, mismatched = 0;  // first pass against the recorded torques
-  double sink = 0.0;
-};
-
-// Every step of [−warmup, steps) runs the same code; from step 0 on its ticks are stored.
-template <typename Clock, bool EvalRef, RobotModel Model, typename Traj>
-LoopResult timed_loop(const Controller<Model>& ctrl, const Traj& traj, const Stream& s, long warmup, long steps,
-                      std::vector<std::uint64_t>& ticks) {
-  LoopResult r;
-  const std::size_t len = s.t.size();
-  std::size_t i = 0;
-  bool first_pass = true;
-  auto cs = ctrl.initial_state(s.q[0], s.q_dot[0], s.d[0]);  // (17)
-  const long before = g_heap_allocations.load(std::memory_order_relaxed);
-  for (long k = -warmup; k < steps; ++k) {
-    const double t = s.t[i];
-    const std::uint64_t c0 = Clock::begin();
-    const Desired<2> d = EvalRef ? traj(t) : s.d[i];
-    const auto out = ctrl.evaluate(t, cs, s.q[i], s.q_dot[i], d);
-    ctrl.advance_euler(cs, out, s.dt[i]);
-    escape(out);
-    escape(cs);
-    const std::uint64_t c1 = Clock::end();
-    if (k >= 0) ticks[static_cast<std::size_t>(k)] = c1 - c0;
-    if (!out.tau.allFinite()) r.finite = false;
-    if (first_pass && !s.tau.empty()) {
-      ++r.compared;
-      if (out.tau[0] != s.tau[i][0] || out.tau[1] != s.tau[i][1]) ++r.mismatched;
-    }
-    r.sink += out.tau[0];
-    if (++i == len) {  // restart the stream and the controller (not timed)
-      i = 0;
-      first_pass = false;
-      cs = ctrl.initial_state(s.q[0], s.q_dot[0], s.d[0]);
-    }
-  }
-  r.allocations = g_heap_allocations.load(std::memory_order_relaxed) - before;
-  return r;
-}
-
-// Median ticks of an empty timed interval: what the clock itself adds to every figure.
-template <typename Clock>
-std::uint64_t timer_overhead() {
-  std::vector<std::uint64_t> v(100000);
-  for (auto& x : v) {
-    const std::uint64_t c0 = Clock::begin();
-    const std::uint64_t c1 = Clock::end();
-    x = c1 - c0;
-  }
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-// The smallest step between two consecutive reads: the clock's resolution (a VM may coarsen the TSC).
-template <typename Clock>
-std::uint64_t clock_resolution() {
-  std::uint64_t best = ~std::uint64_t{0}, prev = Clock::begin();
-  for (int i = 0; i < 100000; ++i) {
-    const std::uint64_t c = Clock::begin();
-    if (c > prev) best = std::min(best, c - prev);
-    prev = c;
-  }
-  return best;
 }
 
 std::string errno_text(int e) { return std::string(std::strerror(e)); }
@@ -244,10 +136,10 @@ int run_latency(const LatencyOptions& o, const Controller<Model>& ctrl, const Tr
 
   const bool eval = o.reference == "evaluate";
   LoopResult r;
-  if (tsc) r = eval ? timed_loop<TscClock, true>(ctrl, traj, s, o.warmup, o.steps, ticks)
-                    : timed_loop<TscClock, false>(ctrl, traj, s, o.warmup, o.steps, ticks);
-  else r = eval ? timed_loop<SteadyClock, true>(ctrl, traj, s, o.warmup, o.steps, ticks)
-                : timed_loop<SteadyClock, false>(ctrl, traj, s, o.warmup, o.steps, ticks);
+  if (tsc) r = eval ? timed_loop<TscClock, true>(ctrl, traj, s, o.warmup, o.steps, ticks, g_heap_allocations)
+                    : timed_loop<TscClock, false>(ctrl, traj, s, o.warmup, o.steps, ticks, g_heap_allocations);
+  else r = eval ? timed_loop<SteadyClock, true>(ctrl, traj, s, o.warmup, o.steps, ticks, g_heap_allocations)
+                : timed_loop<SteadyClock, false>(ctrl, traj, s, o.warmup, o.steps, ticks, g_heap_allocations);
 
   if (fifo) {
     sched_param sp{};
