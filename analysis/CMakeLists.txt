@@ -19,7 +19,7 @@ target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(SQLite3 REQUIRED)
 target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_checks sasmc::hw_replay
-                      PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb sasmc::toml sasmc::warnings)
+                      PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb sasmc::toml sasmc::latency_harness sasmc::warnings)
 target_compile_definitions(sasmc_analysis PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 
 # The source tree's folders the command line falls back to (the DFKI model file, the shipped
@@ -33,21 +33,28 @@ if(SASMC_PYTHON)
 endif()
 
 # The command line (src/cli/command.hpp): main, the usage errors and one file per command in
-# src/cli/commands/, registered in the table of src/cli/commands.cpp.
+# src/cli/commands/, registered in the table of src/cli/commands.cpp; compiled once for both
+# executables (sasmc and, with MPI, sasmc-mpi). alloc_counter.cpp: the counting global operator new
+# that `sasmc latency` reads (these binaries only).
 set(sasmc_cli_sources src/cli/main.cpp src/cli/usage.cpp src/cli/commands.cpp src/cli/alloc_counter.cpp)
 foreach(c reproduce run sweep merge summary report compare estimate sample export check falsify convert replay latency help)
   list(APPEND sasmc_cli_sources src/cli/commands/${c}.cpp)
 endforeach()
-add_executable(sasmc ${sasmc_cli_sources} src/sweep/mpi_sweep.cpp)
-target_compile_definitions(sasmc PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sasmc PRIVATE sasmc::analysis CLI11::CLI11 sasmc::warnings)
+add_library(sasmc_cli OBJECT ${sasmc_cli_sources})
+target_compile_definitions(sasmc_cli PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sasmc_cli PUBLIC sasmc::analysis CLI11::CLI11 PRIVATE sasmc::warnings)
 
-# MPI sweeps (mpirun -np N sasmc sweep, src/sweep/mpi_sweep.cpp; only the executable links MPI).
-# AUTO: when OpenMPI (libopenmpi-dev) is found; ON: required; OFF: never (mpirun then gets an error
-# that names --shard and sasmc merge).
+# sasmc loads no MPI library: every command starts without MPI's dozen shared objects and their
+# initialisers. Under an MPI launcher its sweep says to run sasmc-mpi instead (src/sweep/mpi_sweep.cpp).
+add_executable(sasmc src/sweep/mpi_sweep.cpp)
+target_link_libraries(sasmc PRIVATE sasmc_cli sasmc::warnings)
+
+# MPI sweeps (mpirun -np N sasmc-mpi sweep, src/sweep/mpi_sweep.cpp): the same commands in a second
+# executable that links MPI. AUTO: when OpenMPI (libopenmpi-dev) is found; ON: required; OFF: never
+# (sasmc under mpirun then gets an error that names --shard and sasmc merge).
 set(SASMC_MPI AUTO CACHE STRING "MPI sweeps: AUTO (when MPI is found), ON (required) or OFF")
 set_property(CACHE SASMC_MPI PROPERTY STRINGS AUTO ON OFF)
-set(SASMC_HAVE_MPI OFF CACHE INTERNAL "sasmc is built with MPI")
+set(SASMC_HAVE_MPI OFF CACHE INTERNAL "sasmc-mpi is built")
 if(NOT SASMC_MPI STREQUAL "OFF")
   # The C API from C++ (the project enables CXX only; no deprecated C++ bindings).
   set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "" FORCE)
@@ -57,9 +64,11 @@ if(NOT SASMC_MPI STREQUAL "OFF")
     find_package(MPI COMPONENTS CXX)
   endif()
   if(MPI_CXX_FOUND)
-    target_link_libraries(sasmc PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(sasmc PRIVATE SASMC_HAVE_MPI)
-    set(SASMC_HAVE_MPI ON CACHE INTERNAL "sasmc is built with MPI")
+    add_executable(sasmc-mpi src/sweep/mpi_sweep.cpp)
+    target_link_libraries(sasmc-mpi PRIVATE sasmc_cli MPI::MPI_CXX sasmc::warnings)
+    target_compile_definitions(sasmc-mpi PRIVATE SASMC_HAVE_MPI)
+    target_compile_definitions(sasmc PRIVATE SASMC_MPI_EXECUTABLE)
+    set(SASMC_HAVE_MPI ON CACHE INTERNAL "sasmc-mpi is built")
   else()
     message(STATUS "sasmc: MPI not found, building without MPI sweeps (install libopenmpi-dev for them)")
   endif()

@@ -10,7 +10,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$(cd "$1" && pwd)"; samples="${2:-200}"; reps="${3:-3}"
-sasmc="$build/analysis/sasmc"
+sasmc="$build/analysis/sasmc"; sasmc_mpi="$build/analysis/sasmc-mpi"
 mpirun="$(command -v mpirun)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -38,7 +38,7 @@ add() {  # add KEY "wall cpu"
 }
 for ((r = 1; r <= reps; r++)); do
   add r1t1 "$(run r1t1 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t1.db" --threads 1 --quiet)"
-  add r2t1 "$(run r2t1 "$mpirun" --allow-run-as-root -np 2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r2t1.db" --threads 1 --quiet)"
+  add r2t1 "$(run r2t1 "$mpirun" --allow-run-as-root -np 2 "$sasmc_mpi" sweep "$work/sweep.toml" --db "$work/r2t1.db" --threads 1 --quiet)"
   add r1t2 "$(run r1t2 "$sasmc" sweep "$work/sweep.toml" --db "$work/r1t2.db" --threads 2 --quiet)"
   echo "rep $r: ${t[r1t1]} / ${t[r2t1]} / ${t[r1t2]}" >&2
 done

@@ -13,6 +13,9 @@ install(TARGETS sasmc_core sasmc_scenarios sasmc_proofs_checks sasmc_hw_replay s
         LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
         INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 install(TARGETS sasmc RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+if(TARGET sasmc-mpi)
+  install(TARGETS sasmc-mpi RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
 install(DIRECTORY core/include/ scenarios/include/ proofs_checks/include/ hw_replay/include/
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}" FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT sasmcTargets NAMESPACE sasmc:: DESTINATION "${SASMC_CMAKE_DIR}")

@@ -151,7 +151,8 @@ add_test(NAME sweep.shard_merge
 set_tests_properties(sweep.shard_merge PROPERTIES LABELS cli TIMEOUT 300)
 if(SASMC_HAVE_MPI)
   add_test(NAME sweep.mpi
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps ${MPIEXEC_EXECUTABLE})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh $<TARGET_FILE:sasmc-mpi> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:sasmc>)
   # Two ranks on this 2-core machine: not alongside other tests' processes for the kill timing.
   set_tests_properties(sweep.mpi PROPERTIES LABELS "cli;mpi" TIMEOUT 600 PROCESSORS 2)
 endif()

@@ -1,14 +1,24 @@
 #!/usr/bin/env bash
 # MPI sweeps (cluster issue): mpirun -np 2 gives the single-process rows byte for byte; after one
 # rank is killed (SIGKILL, mpirun then ends the job) a --resume with the same -np completes the
-# sweep with the same rows; bad uses exit non-zero with a message.
+# sweep with the same rows; bad uses exit non-zero with a message. $1 is sasmc-mpi (the executable
+# that links MPI), $4 the plain sasmc, which loads no MPI and under mpirun names sasmc-mpi.
 set -euo pipefail
-sasmc="$1"; dir="$2"; mpirun="${3:-mpirun}"; work="$(mktemp -d)"
+sasmc="$1"; dir="$2"; mpirun="${3:-mpirun}"; plain="${4:-$1}"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mpi=("$mpirun" --allow-run-as-root --oversubscribe)
 
-"$sasmc" sweep "$dir/small.toml" --db "$work/whole.db" --quiet --threads 2 >/dev/null
-"$sasmc" export "$work/whole.db" --csv "$work/whole.csv"
+"$plain" sweep "$dir/small.toml" --db "$work/whole.db" --quiet --threads 2 >/dev/null
+"$plain" export "$work/whole.db" --csv "$work/whole.csv"
+if [ "$plain" != "$sasmc" ]; then
+  set +e
+  "${mpi[@]}" -np 2 "$plain" sweep "$dir/small.toml" --db "$work/plain.db" --quiet >/dev/null 2>"$work/err.txt"; rc=$?
+  set -e
+  [ "$rc" -ne 0 ] || { echo "plain sasmc under mpirun exited 0"; exit 1; }
+  grep -q "expected sasmc-mpi under the launcher" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+  [ ! -e "$work/plain.db" ] || { echo "plain sasmc under mpirun wrote a store"; exit 1; }
+  echo "sasmc under mpirun: refused, naming sasmc-mpi"
+fi
 "${mpi[@]}" -np 2 "$sasmc" sweep "$dir/small.toml" --db "$work/mpi.db" --quiet --threads 1 > "$work/out.txt"
 grep -q "(2 MPI ranks): 24 samples run" "$work/out.txt" || { cat "$work/out.txt"; exit 1; }
 "$sasmc" export "$work/mpi.db" --csv "$work/mpi.csv"

@@ -53,12 +53,21 @@ std::string rank_store_path(const std::string& db, int rank, int size) {
 
 #ifndef SASMC_HAVE_MPI
 
+#ifdef SASMC_MPI_EXECUTABLE
+// sasmc itself, in a build that has sasmc-mpi beside it.
+int mpi_sweep_command(const std::string&, const SweepOptions&, std::ostream&) {
+  throw InputError("mpirun (this process is one of several started by an MPI launcher)", "sasmc, which loads no MPI",
+                   "sasmc-mpi under the launcher (mpirun -np N sasmc-mpi sweep FILE --db DB), or shards without MPI: "
+                   "sasmc sweep FILE --shard i/N --db shard_i.db, then sasmc merge OUT.db shard_*.db");
+}
+#else
 int mpi_sweep_command(const std::string&, const SweepOptions&, std::ostream&) {
   throw InputError("mpirun (this process is one of several started by an MPI launcher)",
                    "a sasmc built without MPI",
                    "a build with MPI (install libopenmpi-dev, cmake -DSASMC_MPI=ON), or shards without MPI: "
                    "sasmc sweep FILE --shard i/N --db shard_i.db, then sasmc merge OUT.db shard_*.db");
 }
+#endif
 
 #else
 
