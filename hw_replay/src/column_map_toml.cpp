@@ -76,4 +76,23 @@ ColumnMap load_column_map(const std::string& path) {
   return m;
 }
 
+std::string identity_column_map(const std::vector<std::string>& columns, const std::string& comment) {
+  std::string text;
+  std::size_t from = 0;
+  while (from <= comment.size() && !comment.empty()) {
+    const std::size_t nl = std::min(comment.find('\n', from), comment.size());
+    std::string line = comment.substr(from, nl - from);
+    for (char& ch : line)  // TOML comments take no control characters but tab
+      if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t') || ch == 0x7f) ch = '?';
+    text += "# " + line + "\n";
+    from = nl + 1;
+  }
+  text += "[columns]\n";
+  for (const auto& c : columns) {
+    if (!logical_name(c)) throw InputError("column map", "\"" + c + "\"", "a logical column name (q1, q_dot1, tau1, ...)");
+    text += c + " = \"" + c + "\"\n";
+  }
+  return text;
+}
+
 }  // namespace sasmc

@@ -76,6 +76,16 @@ replay() {  # replay LOG MAP NAME
   # The report without its first lines (the log's name and map, the bag's alignment).
   grep -v '^sasmc replay \|^  bag: ' "$work/$3.txt" > "$work/$3.body"
 }
+# The CSV that `sasmc convert` wrote replays, with the column map it wrote beside it, to the
+# numbers of the bag's own replay: the report line for line, the series byte for byte.
+replayed_equals() {  # CONVERTED_NAME BAG_NAME
+  [ -f "$work/$1.map.toml" ] || { echo "$1.csv: convert wrote no column map beside it"; exit 1; }
+  replay "$work/$1.csv" "$work/$1.map.toml" "$1"
+  diff "$work/$2.body" "$work/$1.body" > "$work/diff.txt" || { echo "$1: the replay differs from the bag's"; cat "$work/diff.txt"; exit 1; }
+  for s in controller residual; do
+    cmp -s "$work/$2.$s.csv" "$work/$1.$s.csv" || { echo "$1: the $s series differs from the bag's"; exit 1; }
+  done
+}
 replay "$work/ref.csv" dfki ref
 n=0
 for bag in dfki_00.mcap dfki_00_zstd.mcap dfki_00_lz4.mcap dfki_00_v2.db3 dfki_00_v3 dfki_00_v4.db3; do
@@ -87,6 +97,7 @@ for bag in dfki_00.mcap dfki_00_zstd.mcap dfki_00_lz4.mcap dfki_00_v2.db3 dfki_0
   done
   "$sasmc" convert "$dir/$bag" --map "$dir/dfki.toml" --out "$work/$bag.converted.csv" > /dev/null
   converted_equals "$work/ref.csv" "$work/$bag.converted.csv"
+  replayed_equals "$bag.converted" "$bag"
   n=$((n + 1))
 done
 replay "$work/ref_qd.csv" "$work/ref_qd.toml" ref_qd
@@ -105,6 +116,7 @@ for bag in "dfki_00_split dfki_ref.toml" "dfki_00_split_db3 dfki_ref_def.toml"; 
   done
   "$sasmc" convert "$dir/$1" --map "$dir/$2" --out "$work/$1.converted.csv" > /dev/null
   converted_equals "$work/ref_qd.csv" "$work/$1.converted.csv" all
+  replayed_equals "$1.converted" "$1"
   n=$((n + 1))
 done
 # A conversion that fails (a joint the bag does not name) exits 2 and leaves no file, half-written or not.
@@ -120,6 +132,19 @@ set +e
 "$sasmc" convert "$dir/dfki_00.mcap" --map "$dir/dfki.toml" --out "$work/ref.csv" 2> /dev/null; rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "convert over an existing file exited $rc, expected 2"; exit 1; }
+# An existing output is refused with a located message; --force replaces the CSV and its map.
+cp "$work/dfki_00.mcap.converted.csv" "$work/again.csv"
+set +e
+"$sasmc" convert "$dir/dfki_00.mcap" --map "$dir/dfki.toml" --out "$work/again.csv" > /dev/null 2> "$work/again.err"; rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "convert over an existing file exited $rc, expected 2"; exit 1; }
+grep -q "^sasmc: error: --out = \"$work/again.csv\" (exists): expected a path where no file exists yet (or --force to replace it)" "$work/again.err" \
+  || { cat "$work/again.err"; exit 1; }
+printf 'stale\n' > "$work/again.csv"
+"$sasmc" convert "$dir/dfki_00.mcap" --map "$dir/dfki.toml" --out "$work/again.csv" --force > /dev/null
+cmp -s "$work/dfki_00.mcap.converted.csv" "$work/again.csv" || { echo "convert --force: the CSV differs"; exit 1; }
+cmp -s <(grep -v '^#' "$work/dfki_00.mcap.converted.map.toml") <(grep -v '^#' "$work/again.map.toml") \
+  || { echo "convert --force: the column map differs"; exit 1; }
 # A bag from elsewhere that is broken is an input error (exit 2, "sasmc: error: FILE: ..."), never an
 # internal one (exit 3): an MCAP summary whose first Schema record's name runs past the record (it
 # was an McapError outside InputError), and a controller state typed by string[999999999] (it was a

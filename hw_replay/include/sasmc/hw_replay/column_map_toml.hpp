@@ -10,11 +10,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "sasmc/hw_replay/log_csv.hpp"
 
 namespace sasmc {
 
 ColumnMap load_column_map(const std::string& path);
+
+// The text of a column map that reads a log whose headers are the logical names themselves (what
+// `sasmc convert` writes): `name = "name"` for each of columns, after `comment` as # lines.
+std::string identity_column_map(const std::vector<std::string>& columns, const std::string& comment);
 
 }  // namespace sasmc
