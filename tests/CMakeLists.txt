@@ -222,6 +222,9 @@ sasmc_cli_test(replay_bad_map_name 2 "--map = \"dfky\": expected sasmc, dfki or 
 # Issue 15, item 8: where the controller's q_d comes from, said next to the torques.
 sasmc_cli_test(replay_dfki_says_q_d_zero 0 "controller replay through SASMC I \\(DFKI\\) \\(q_d = 0: the log has no q_d columns"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
+# The indices line says q_d as the controller line does (it said "of the scenario" with no scenario).
+sasmc_cli_test(replay_dfki_indices_say_q_d_zero 0 "u from tau1.., q_d = 0: the log has no q_d columns\\) over"
+               "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|indices")
 sasmc_cli_test(replay_dfki_reference_log_needs_q_d 2 "--reference = \"log\": expected a log with columns q_d1, q_d2"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--reference|log")
 sasmc_cli_test(replay_bad_reference 2 "--reference = \"sine\": expected auto, log, scenario or zero"
@@ -248,6 +251,11 @@ add_test(NAME report.reproduce_and_sweeps
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:sasmc> $<TARGET_FILE:report_check>
                  ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(report.reproduce_and_sweeps PROPERTIES LABELS cli TIMEOUT 600)
+
+# A store cut in half is said to be damaged, with what to do; compare prints no empty table.
+add_test(NAME cli.store_messages
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/store_messages.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/small.toml)
+set_tests_properties(cli.store_messages PROPERTIES LABELS cli)
 
 # A failed command leaves no output file (falsify --out, sample --out; replay's in run_log_replay.sh).
 add_test(NAME cli.failed_outputs

@@ -79,7 +79,8 @@ std::string vec_str(const std::vector<double>& v, const char* fmt = "%.6g") {
 template <RobotModel Model, int Nc, typename Trajectory>
 int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::set<std::string>& modes,
               const ColumnMap& map, const LogColumns& cols, const Model& model, const Controller<Model, Nc>& ctrl,
-              const std::string& ctrl_name, const Trajectory& traj, std::ostream& out, nlohmann::json& res) {
+              const std::string& ctrl_name, const std::string& q_d_text, const Trajectory& traj, std::ostream& out,
+              nlohmann::json& res) {
   constexpr int n = Model::n, kE = Model::kE;
   int rc = 0;
   res["through"] = ctrl_name;
@@ -137,8 +138,9 @@ int run_modes(const std::string& log, const ReplayCommandOptions& o, const std::
     const bool q_d_log = cols.has("q_d1");
     const auto li = log_indices<n>(log, map, traj, 3.0, o.skip_bad_rows, so.torque, q_d_log);
     const auto& x = li.indices;
+      // q_d as the controller line says it (q_d_text), unless the log's own q_d columns give it.
     std::snprintf(b, sizeof b, "indices (6-2) from the log (q from q1.., u from %s1.., q_d %s) over [%.6g, %.6g] s:\n",
-                  so.torque.c_str(), q_d_log ? "from the log" : "of the scenario", li.t0, li.t_end);
+                  so.torque.c_str(), q_d_log ? "from the log" : q_d_text.c_str(), li.t0, li.t_end);
     out << b;
     auto v2 = [](const Vec<n>& v) { return std::vector<double>(v.data(), v.data() + n); };
     std::snprintf(b, sizeof b, "  L2[e] %.4e  eM %s  eF %s  Lef %s\n  Lu %s  Ldu %s\n", x.L2_e,
@@ -311,10 +313,11 @@ int replay_modes(const std::string& log, const ReplayCommandOptions& o, std::ost
     const std::string name = (c ? c->name : "") + " of " + o.scenario;
     if (ref == "log") {
       const auto tr = load_log_reference();
-      return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + describe(tr) + ")", tr, out, res);
+      return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + describe(tr) + ")", describe(tr), tr, out, res);
     }
-    if (ref == "zero") return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d = 0: --reference zero)", DfkiHanging{}, out, res);
-    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d of the scenario)", s.trajectory, out, res);
+    const std::string q_d = ref == "zero" ? "= 0: --reference zero" : "of the scenario";
+    if (ref == "zero") return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + q_d + ")", q_d, DfkiHanging{}, out, res);
+    return run_modes(log, o, modes, map, cols, s.plant.model, ctrl, name + " (q_d " + q_d + ")", q_d, s.trajectory, out, res);
   }
   if (o.model == "dfki") {
     if (o.params.empty())
@@ -333,11 +336,10 @@ int replay_modes(const std::string& log, const ReplayCommandOptions& o, std::ost
     const std::string of = ", parameters of " + o.params + ")";
     if (ref == "log" || (ref == "auto" && log_has_q_d)) {
       const auto tr = load_log_reference();
-      return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + describe(tr) + of, tr, out, res);
+      return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + describe(tr) + of, describe(tr), tr, out, res);
     }
-    return run_modes(log, o, modes, map, cols, arm, ctrl,
-                     p.name + " (q_d = 0: " + (ref == "zero" ? std::string("--reference zero") : std::string("the log has no q_d columns")) + of,
-                     DfkiHanging{}, out, res);
+    const std::string q_d = std::string("= 0: ") + (ref == "zero" ? "--reference zero" : "the log has no q_d columns");
+    return run_modes(log, o, modes, map, cols, arm, ctrl, p.name + " (q_d " + q_d + of, q_d, DfkiHanging{}, out, res);
   }
   throw InputError("--model", "\"" + o.model + "\"", "scara2 or dfki");
 }

@@ -7,6 +7,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -551,9 +552,8 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
   // 1. Status rates: every status other than ok (diverged, step_budget, failed, inadmissible,
   // failed_limit), one-sided Fisher exact test that the new rate is higher; no ok run left in the
   // new store is a regression by itself.
-  out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
-  std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
-  out << line;
+  // The table only when a status other than ok occurs (its rows are collected first).
+  std::ostringstream rates;
   auto count_of = [](const SweepTable& t, const std::string& c) {
     auto it = t.runs.find(c);
     return it == t.runs.end() ? 0L : it->second;
@@ -561,7 +561,7 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
   for (const auto& c : controllers) {
     const long n_old = count_of(a, c), n_new = count_of(b, c);
     if (n_old == 0 || n_new == 0) {
-      out << c << ": no runs in " << (n_old == 0 ? old_db : new_db) << "\n";
+      rates << c << ": no runs in " << (n_old == 0 ? old_db : new_db) << "\n";
       continue;
     }
     std::set<std::string> statuses;
@@ -580,13 +580,20 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
       std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
       std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), st.c_str(), ko, kn, p,
                     regression ? "REGRESSION" : "same");
-      out << line;
+      rates << line;
     }
     if (status_count(b, c, "ok") == 0) {
       ++regressions;
-      out << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
+      rates << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
           << status_count(a, c, "ok") << "/" << n_old << ")\n";
     }
+  }
+  if (rates.tellp() > 0) {
+    out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
+    std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
+    out << line << rates.str();
+  } else {
+    out << "status rates: every run ok in both stores\n";
   }
   // 2. The metrics of the runs that ran to the end (ok, failed_limit).
   out << "metrics of the runs that ran to the end (ok, failed_limit; Mann-Whitney two-sided, alpha " << g(o.alpha) << "; regression: median up by > "

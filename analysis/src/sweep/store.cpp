@@ -203,6 +203,7 @@ ResultStore ResultStore::open_store(const std::string& path, WriterLock lock) {
   }
   if (rc != SQLITE_OK) {
     if (!impl->db.p) impl->fail_sqlite("opening");
+    if ((rc & 0xff) == SQLITE_CORRUPT) impl->fail_damaged();
     impl->fail("not a sasmc results store (SQLite: " + std::string(sqlite3_errmsg(impl->db.p)) + ")",
                "a results store written by sasmc");
   }

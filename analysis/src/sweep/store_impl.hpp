@@ -332,7 +332,18 @@ struct ResultStore::Impl {
   [[noreturn]] void fail(const std::string& problem, const std::string& expected) const {
     throw InputError(store_field(path), problem, expected);
   }
+  // A store SQLite finds malformed (cut short, overwritten in part): the file is damaged, and what
+  // can be done about it.
+  [[noreturn]] void fail_damaged() const {
+    fail("damaged: SQLite finds the database file malformed (cut short or overwritten in part; SQLite: " +
+             in_quotes(db.p ? sqlite3_errmsg(db.p) : "malformed") + ")",
+         "an intact results store. If " + path + "-wal lies beside it, copy both files together (SQLite recovers the "
+         "last commits from the WAL when the store is next opened where it was written); or run the sweep again into a "
+         "new store (an interrupted one continues with sasmc sweep FILE --db DB --resume, from an intact copy); or "
+         "salvage its rows with: sqlite3 " + path + " .recover | sqlite3 recovered.db");
+  }
   [[noreturn]] void fail_sqlite(const std::string& what) const {
+    if (db.p && (sqlite3_errcode(db.p) & 0xff) == SQLITE_CORRUPT) fail_damaged();
     fail(what + " failed: SQLite error " + in_quotes(db.p ? sqlite3_errmsg(db.p) : "out of memory"),
          writable ? "a readable and writable sasmc results store" : "a readable sasmc results store");
   }
