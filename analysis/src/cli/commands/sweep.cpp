@@ -94,7 +94,7 @@ Action setup_sweep(CLI::App& sw) {
       ->capture_default_str();
   sw.add_option("--shard", p->shard,
                 "Run only shard i of N (0 <= i < N): the samples k with k mod N = i, into a store of its own; "
-                "join the shards with sasmc merge. Under mpirun the ranks split the sweep instead");
+                "join the shards with sasmc merge. Under mpirun, sasmc-mpi splits the sweep over the ranks instead");
   return [p] { return run(*p); };
 }
 
