@@ -8,6 +8,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "sasmc/analysis/chatter.hpp"
 #include "sasmc/analysis/metric_traits.hpp"
@@ -199,11 +200,9 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
   // 1. Status rates: every status other than ok (diverged, step_budget, failed, inadmissible,
   // failed_limit), one-sided Fisher exact test that the new rate is higher; no ok run left in the
   // new store is a regression by itself.
-  out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
-  std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
-  out << line;
+  // The table only when a status other than ok or a chatter count occurs (its rows are collected first).
   const ChatterThreshold chatter = chatter_threshold(a, std::nullopt);
-  out << "chatter: max_i L[du_i] > " << chatter.how << " of " << old_db << ", for both stores\n";
+  std::ostringstream rates;
   auto count_of = [](const SweepTable& t, const std::string& c) {
     auto it = t.runs.find(c);
     return it == t.runs.end() ? 0L : it->second;
@@ -211,7 +210,7 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
   for (const auto& c : controllers) {
     const long n_old = count_of(a, c), n_new = count_of(b, c);
     if (n_old == 0 || n_new == 0) {
-      out << c << ": no runs in " << (n_old == 0 ? old_db : new_db) << "\n";
+      rates << c << ": no runs in " << (n_old == 0 ? old_db : new_db) << "\n";
       continue;
     }
     std::set<std::string> statuses;
@@ -230,7 +229,7 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
       std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
       std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), st.c_str(), ko, kn, p,
                     regression ? "REGRESSION" : "same");
-      out << line;
+      rates << line;
     }
     // Chatter (chatter.hpp), both stores at the old store's threshold: the same rule on both sides.
     {
@@ -246,14 +245,22 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
         std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
         std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), ("chatter > " + g(thr)).c_str(), ko, kn,
                       p, regression ? "REGRESSION" : "same");
-        out << line;
+        rates << line;
       }
     }
     if (status_count(b, c, "ok") == 0) {
       ++regressions;
-      out << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
+      rates << c << ": REGRESSION: no run with status ok in " << new_db << " (0/" << n_new << "; " << old_db << ": "
           << status_count(a, c, "ok") << "/" << n_old << ")\n";
     }
+  }
+  if (rates.tellp() > 0) {
+    out << "status rates (one-sided Fisher exact test, alpha " << g(o.alpha) << "; regression: a rate that rises significantly)\n";
+    out << "chatter: max_i L[du_i] > " << chatter.how << " of " << old_db << ", for both stores\n";
+    std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10s  %s\n", "controller", "status", "old", "new", "p", "verdict");
+    out << line << rates.str();
+  } else {
+    out << "status rates: every run ok in both stores, none above the chatter threshold (" << chatter.how << " of " << old_db << ")\n";
   }
   // 2. The metrics of the runs that ran to the end (ok, failed_limit).
   out << "metrics of the runs that ran to the end (ok, failed_limit; Mann-Whitney two-sided, alpha " << g(o.alpha) << "; regression: median up by > "
