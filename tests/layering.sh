@@ -9,7 +9,7 @@ declare -A rank=([run]=0 [stats]=0 [sweep]=1 [report]=2 [cli]=3)
 declare -A owner=(
   [reproduce]=run [claims]=run [output]=run [source_paths]=run [json_file]=run
   [stats]=stats
-  [sweep]=sweep [store]=sweep [merge]=sweep [mpi_sweep]=sweep [estimate]=sweep [sample_cmd]=sweep
+  [sweep]=sweep [sweep_schema]=sweep [store]=sweep [merge]=sweep [mpi_sweep]=sweep [estimate]=sweep [sample_cmd]=sweep
   [report]=report [summary]=report [sweep_table]=report [by_parameter]=report [mutation_table]=report
   [chatter]=report [metric_traits]=report
   [reproduce_cmd]=cli [check_cmd]=cli [falsify_cmd]=cli [replay_cmd]=cli [latency_cmd]=cli

@@ -33,4 +33,23 @@ sed -i "s#^base = \"../scenarios/paper-sim.toml\"#base = \"$root/scenarios/paper
 rc=$?
 [ "$rc" -eq 2 ] || { cat "$work/typo.txt"; fail "a misspelt key exited $rc, expected 2"; }
 grep -Eq "typo.toml:[0-9]+: .*desing" "$work/typo.txt" || { cat "$work/typo.txt"; fail "the misspelt key is not located"; }
+# `sasmc help sweep-file` prints the parser's own schema: every key the example uses is listed there,
+# in its table, and a name outside the schema is not.
+"$sasmc" help sweep-file > "$work/help.txt" 2>&1 || { cat "$work/help.txt"; fail "help sweep-file exited non-zero"; }
+table=""
+while IFS= read -r line; do
+  case "$line" in
+    "[[parameter]]"*) table="[[parameter]]" ;;
+    "[[failure]]"*) table="[[failure]]" ;;
+    "[sweep]"*) table="[sweep]" ;;
+    "[limits]"*) table="[limits]"; continue ;;
+  esac
+  [ "$table" = "[limits]" ] && continue   # index = limit: any index name
+  key="$(printf '%s\n' "$line" | sed -n 's/^\([a-z_]*\) *=.*/\1/p')"
+  [ -n "$key" ] || continue
+  awk -v t="$table" -v k="  $key (" 'index($0, t) == 1 {on = 1; next} /^\[/ || /^The file/ {on = 0} on && index($0, k) == 1 {found = 1} END {exit !found}' \
+    "$work/help.txt" || { cat "$work/help.txt"; fail "help sweep-file does not list $table $key"; }
+done < "$example"
+grep -q "^  desing (" "$work/help.txt" && fail "help sweep-file lists a key the parser refuses"
+grep -q "^\[\[failure\]\]" "$work/help.txt" || fail "help sweep-file has no [[failure]] table"
 echo "readme sweep example: ok"

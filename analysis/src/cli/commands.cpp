@@ -25,7 +25,7 @@ constexpr Command kCommands[] = {
      "Replay a robot log through the same kernels: controller, indices, model residual, open-loop re-simulation",
      setup_replay},
     {"latency", "Time every control step of a preset (percentiles, histogram, heap allocations)", setup_latency},
-    {"help", "Print the help of sasmc or of one command: sasmc help [COMMAND]", setup_help},
+    {"help", "Print the help of sasmc or of one command: sasmc help [COMMAND]; sasmc help sweep-file: the keys of a sweep file", setup_help},
 };
 }  // namespace
 

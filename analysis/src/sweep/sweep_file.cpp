@@ -19,6 +19,7 @@
 #include "sasmc/analysis/reproduce.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep_schema.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
@@ -124,7 +125,7 @@ bool is_key_path(const std::string& name) { return name.find_first_of(".[") != s
 SweepParameter parse_parameter(const Located& L, const toml::table& t, int index, int table_line,
                                const ScenarioTree& tree) {
   const std::string where = "parameter[" + std::to_string(index) + "].";
-  check_keys(L, t, where, {"name", "distribution", "value", "low", "high", "mean", "sd", "values", "same_as"});
+  check_keys(L, t, where, sweep_file_keys("parameter"));
   SweepParameter p;
   p.line = table_line;
   const auto* name = t.get("name");
@@ -240,12 +241,12 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(text)",
                      std::string(e.description()));
   }
-  check_keys(L, root, "", {"sweep", "parameter", "limits", "failure"});
+  check_keys(L, root, "", sweep_file_keys(""));
   const auto* sw = root.get("sweep");
   if (!sw || !sw->is_table()) throw L.error(1, "sweep", "(missing)", "a [sweep] table");
   const auto& t = *sw->as_table();
   const int tl = line_of(*sw);
-  check_keys(L, t, "sweep.", {"name", "base", "samples", "design", "seed", "controllers", "checks", "failure"});
+  check_keys(L, t, "sweep.", sweep_file_keys("sweep"));
   Sweep s;
   s.path = path;
   s.text = text;
@@ -478,7 +479,7 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
       const std::string where = "failure[" + std::to_string(fi) + "].";
       if (!e.is_table()) throw L.error(line_of(e), "failure[" + std::to_string(fi) + "]", show(e), "a table");
       const auto& ft = *e.as_table();
-      check_keys(L, ft, where, {"index", "above", "status", "check", "parameter", "controller"});
+      check_keys(L, ft, where, sweep_file_keys("failure"));
       Sweep::Failure c;
       c.line = line_of(e);
       int kinds = 0;

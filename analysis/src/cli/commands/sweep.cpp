@@ -82,7 +82,8 @@ int run(Options& p) {
 Action setup_sweep(CLI::App& sw) {
   auto p = std::make_shared<Options>();
   SweepOptions& so = p->so;
-  sw.add_option("sweep", p->sweep_file, "Sweep file (TOML), see scenarios/README.md")->required();
+  sw.add_option("sweep", p->sweep_file, "Sweep file (TOML): sasmc help sweep-file lists its keys, scenarios/README.md explains them")
+      ->required();
   sw.add_option("--db", so.db_path, "Results store (SQLite) to create, or to continue with --resume")->required();
   sw.add_flag("--resume", so.resume, "Continue an interrupted sweep in --db (same sweep file and seed)");
   sw.add_option("--threads", so.threads, "Worker threads (0: all cores)")->capture_default_str();
