@@ -23,6 +23,17 @@ for cmd in report summary; do
 done
 echo "a store cut in half: damaged, and what to do"
 "$sasmc" compare "$work/s.db" "$work/s.db" > "$work/cmp.txt"
-grep -q "^status rates: every run ok in both stores$" "$work/cmp.txt" || { cat "$work/cmp.txt"; exit 1; }
-if grep -Eq "^controller +status" "$work/cmp.txt"; then echo "compare printed an empty status-rates table"; cat "$work/cmp.txt"; exit 1; fi
-echo "compare without a status other than ok: no status-rates table"
+# The status-rates table is printed only with rows (a status other than ok, or runs above the chatter
+# threshold); without any, one line says so. Never a header without rows.
+rows="$(awk '/^controller +status/ {on = 1; next} /^metrics of the runs/ {on = 0} on' "$work/cmp.txt" | wc -l)"
+if grep -Eq "^controller +status" "$work/cmp.txt"; then
+  [ "$rows" -ge 1 ] || { echo "compare printed an empty status-rates table"; cat "$work/cmp.txt"; exit 1; }
+else
+  grep -q "^status rates: every run ok in both stores, none above the chatter threshold" "$work/cmp.txt" || { cat "$work/cmp.txt"; exit 1; }
+fi
+# A sweep whose runs are all ok and none chatters: the one line, no table.
+"$sasmc" sweep "$(dirname "$sweep")/gate_base.toml" --db "$work/g.db" --quiet > /dev/null
+"$sasmc" compare "$work/g.db" "$work/g.db" > "$work/cmp2.txt"
+grep -q "^status rates: every run ok in both stores, none above the chatter threshold" "$work/cmp2.txt" || { cat "$work/cmp2.txt"; exit 1; }
+if grep -Eq "^controller +status" "$work/cmp2.txt"; then echo "compare printed an empty status-rates table"; cat "$work/cmp2.txt"; exit 1; fi
+echo "compare: no status-rates table without rows"
