@@ -218,8 +218,8 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
       if (t->status.count(c))
         for (const auto& [st, k] : t->status.at(c))
           if (st != "ok") statuses.insert(st);
-    for (const auto& st : statuses) {
-      const long k_old = status_count(a, c, st), k_new = status_count(b, c, st);
+    // One row: k of n runs in each store, one-sided Fisher exact test that the new rate is higher.
+    auto rate_row = [&](const std::string& what, long k_old, long k_new) {
       const double p = stats::fisher_exact_greater(static_cast<std::size_t>(k_old), static_cast<std::size_t>(n_old),
                                                    static_cast<std::size_t>(k_new), static_cast<std::size_t>(n_new));
       const bool regression = p < o.alpha;
@@ -227,26 +227,16 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
       char ko[32], kn[32];
       std::snprintf(ko, sizeof ko, "%ld/%ld", k_old, n_old);
       std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
-      std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), st.c_str(), ko, kn, p,
+      std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), what.c_str(), ko, kn, p,
                     regression ? "REGRESSION" : "same");
       rates << line;
-    }
+    };
+    for (const auto& st : statuses) rate_row(st, status_count(a, c, st), status_count(b, c, st));
     // Chatter (chatter.hpp), both stores at the old store's threshold: the same rule on both sides.
     {
       const double thr = chatter.per_controller.at(c);
       const long k_old = chatter_count(a, c, thr), k_new = chatter_count(b, c, thr);
-      if (k_old > 0 || k_new > 0) {
-        const double p = stats::fisher_exact_greater(static_cast<std::size_t>(k_old), static_cast<std::size_t>(n_old),
-                                                     static_cast<std::size_t>(k_new), static_cast<std::size_t>(n_new));
-        const bool regression = p < o.alpha;
-        regressions += regression;
-        char ko[32], kn[32];
-        std::snprintf(ko, sizeof ko, "%ld/%ld", k_old, n_old);
-        std::snprintf(kn, sizeof kn, "%ld/%ld", k_new, n_new);
-        std::snprintf(line, sizeof line, "%-12s %-14s %11s %11s %10.3g  %s\n", c.c_str(), ("chatter > " + g(thr)).c_str(), ko, kn,
-                      p, regression ? "REGRESSION" : "same");
-        rates << line;
-      }
+      if (k_old > 0 || k_new > 0) rate_row("chatter > " + g(thr), k_old, k_new);
     }
     if (status_count(b, c, "ok") == 0) {
       ++regressions;

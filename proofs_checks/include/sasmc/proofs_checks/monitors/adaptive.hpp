@@ -17,11 +17,7 @@ void MonitorRun<Model, Nc>::adaptive_checks() {
     structural("theorem4_31", "the law is " + law_name + ", not (26) with (27)");
     structural("theorem4_Va", "the law is " + law_name + ", not (26) with (27)");
   } else {
-    double scale = 0.0;
-    for (const auto& o : obs)
-      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm()) +
-                                  std::abs(o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot)));
-    auto tr = track(1e-9 * scale + 1e-15);
+    auto tr = track(1e-9 * V_a_dot_scale() + 1e-15);
     if (continuous)
       for (const auto& o : obs) tr.add(o.t, -std::abs(V_a_dot(o) + o.xi.dot(P.K_xi * o.xi)));
     const std::string need_cont = sampled_why.empty() ? "" : sampled_why + ": V̇_a of (31) needs the continuous law";
@@ -170,11 +166,7 @@ void MonitorRun<Model, Nc>::adaptive_checks() {
   if (!((sm1 || sm2) && modified)) {
     structural("theorem5_44", "the law is " + law_name + ", not (32)/(22) with (34)");
   } else {
-    double scale = 0.0;
-    for (const auto& o : obs)
-      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm()) +
-                                  std::abs(o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot)));
-    auto tr = track(1e-9 * scale + 1e-15);
+    auto tr = track(1e-9 * V_a_dot_scale() + 1e-15);
     if (continuous)
       for (const auto& o : obs) tr.add(o.t, -o.xi.dot(P.K_xi * o.xi) - V_a_dot(o));
     const std::string need_cont = sampled_why.empty() ? "" : sampled_why + ": V̇_a of (44) needs the continuous law";

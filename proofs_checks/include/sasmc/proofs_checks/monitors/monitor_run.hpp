@@ -80,6 +80,14 @@ struct MonitorRun {
   // V_a of Theorem 4 and its derivative.
   double V_a(const Obs& o) const { return o.V_s + 0.5 * o.beta_tilde_E.dot(Gamma_inv * o.beta_tilde_E); }
   double V_a_dot(const Obs& o) const { return o.V_s_dot + o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot); }
+  // The size of the terms of V̇_a over the run, the scale of the tolerance of (31) and (44).
+  double V_a_dot_scale() const {
+    double scale = 0.0;
+    for (const auto& o : obs)
+      scale = std::max(scale, o.xi.norm() * (o.tau_law.norm() + o.f.norm()) +
+                                  std::abs(o.beta_tilde_E.dot(Gamma_inv * o.beta_hat_E_dot)));
+    return scale;
+  }
 
   // The groups of checks, each in its own file; each appends its results.
   void properties_and_assumptions();  // Properties 1-3, Corollary 1, (3), (9), q_d's derivatives
