@@ -68,7 +68,7 @@ RC_GTEST_PROP(ReportEnvelope, EverySampleInsideItsColumnAndEveryExtremeASample, 
     t[k] = static_cast<double>(k) * dt;
     v[k] = std::sin(3.0 * t[k]) + (k % 2 ? 1e-3 : -1e-3) * noise[k];  // a chattering signal
   }
-  const double t0 = log_time ? dt : 0.0, t1 = std::max(t0 * 2, t.back());
+  const double t0 = log_time ? dt : 0.0, t1 = std::max(t0 + dt, t.back());  // t1 > t0 even for n = 1
   check_envelope(t, v, t0, t1, bins, log_time);
 }
 
