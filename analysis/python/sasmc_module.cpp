@@ -17,6 +17,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -27,6 +28,8 @@
 
 #include "sasmc/analysis/replay_cmd.hpp"
 #include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/reproduce_cmd.hpp"
+#include "sasmc/analysis/source_paths.hpp"
 #include "sasmc/analysis/store.hpp"
 #include "sasmc/analysis/summary.hpp"
 #include "sasmc/analysis/sweep.hpp"
@@ -504,6 +507,82 @@ py::tuple summary(const std::string& db, const std::vector<std::string>& metrics
   return py::make_tuple(text.str(), from_json(results));
 }
 
+// -- reproductions --------------------------------------------------------------------------------
+
+// `sasmc reproduce CASE` (reproduce_cmd.hpp): the same function makes the runs, the claims, the text
+// and the report. The conventions of 6-4 are the CLI's (reproduce_conventions()), by keyword.
+py::dict reproduce(const std::string& which, bool claims, const py::object& report, const py::object& json_path,
+                   const py::object& csv_dir, bool verify_convergence, bool record, const py::object& scenario,
+                   const py::dict& conventions) {
+  if (which != "paper-sim" && which != "paper-experiment")
+    throw InputError("case", "\"" + which + "\"", "paper-sim (section 6-4) or paper-experiment (6-5)");
+  ReproduceOptions o;
+  auto path = [](const py::object& x) { return x.is_none() ? std::string() : std::string(py::str(x)); };
+  o.report_dir = path(report);
+  o.json_path = path(json_path);
+  o.csv_dir = path(csv_dir);
+  o.verify_convergence = verify_convergence;
+  o.record = record;
+  o.check_claims = claims;
+  std::string keys;
+  for (const Convention& c : reproduce_conventions()) keys += std::string(keys.empty() ? "" : ", ") + c.key;
+  for (const auto& [k, v] : conventions) {
+    const std::string key = py::str(k);
+    const Convention* c = nullptr;
+    for (const Convention& x : reproduce_conventions())
+      if (key == x.key) c = &x;
+    if (!c) throw py::type_error("reproduce(): no convention '" + key + "'; the conventions of 6-4 are " + keys);
+    const bool is_int = py::isinstance<py::int_>(v) && !py::isinstance<py::bool_>(v);
+    if (c->real) {
+      if (!is_int && !py::isinstance<py::float_>(v)) throw py::type_error("reproduce(" + key + "=...): expected a number");
+      c->real(o) = v.cast<double>();
+    } else if (c->integer || c->long_integer) {
+      if (!is_int) throw py::type_error("reproduce(" + key + "=...): expected an int");
+      const long long x = v.cast<long long>();
+      if (c->integer) {
+        if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
+          throw InputError(key, std::to_string(x), "an integer in the range of int");
+        c->integer(o) = static_cast<int>(x);
+      } else {
+        c->long_integer(o) = static_cast<long>(x);
+      }
+    } else {
+      if (!py::isinstance<py::str>(v)) throw py::type_error("reproduce(" + key + "=...): expected a str");
+      c->set_text(o, v.cast<std::string>());
+    }
+  }
+  if (which == "paper-experiment" && !conventions.empty())
+    throw InputError("reproduce paper-experiment", "a paper-sim convention (" + keys + ")",
+                     "none (edit the scenario file instead)");
+  if (which == "paper-sim" && !scenario.is_none())
+    throw InputError("reproduce paper-sim", "scenario=" + std::string(py::str(scenario)), "no scenario (paper-sim is section 6-4 as data)");
+  const std::string experiment = scenario.is_none() ? default_scenario_dir() + "/paper-experiment.toml" : path(scenario);
+  Reproduction r;
+  {
+    py::gil_scoped_release nogil;  // no Python object from here to the end of the block
+    r = which == "paper-sim" ? reproduce_paper_sim(o) : reproduce_paper_experiment(experiment, o);
+  }
+  py::dict runs;
+  for (const auto& [name, run] : r.runs)
+    runs[py::str(name)] = run_dict<1>(to_string(run.status), run.t_end, run.reason, flatten(run.indices), record ? &run.series : nullptr);
+  py::list cl;
+  for (const ClaimResult& c : r.claims) {
+    py::dict d;
+    d["id"] = c.id;
+    d["statement"] = c.statement;
+    d["passed"] = c.pass;
+    d["details"] = c.details;
+    cl.append(d);
+  }
+  py::dict out;
+  out["code"] = r.code;
+  out["runs"] = runs;
+  out["claims"] = cl;
+  out["text"] = r.text;
+  out["report"] = r.report.empty() ? py::object(py::none()) : py::object(py::str(r.report));
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_sasmc, m) {
@@ -542,10 +621,13 @@ PYBIND11_MODULE(_sasmc, m) {
     }
   }, py::arg("d"));
   m.def("run", &run_scenario, py::arg("scenario"), py::arg("record") = true);
-  m.def("reproduce", [](const std::string& which, bool record) {
-    if (which != "paper-sim") throw InputError("case", "\"" + which + "\"", "paper-sim (paper-experiment: sasmc.run(sasmc.load_scenario(\"scenarios/paper-experiment.toml\")))");
-    return scara_runs(paper_sim(), record);
-  }, py::arg("case") = "paper-sim", py::arg("record") = false);
+  m.def("reproduce", &reproduce, py::arg("case"), py::arg("claims"), py::arg("report"), py::arg("json"), py::arg("csv"),
+        py::arg("verify_convergence"), py::arg("record"), py::arg("scenario"), py::arg("conventions"));
+  m.def("conventions", [] {
+    py::list l;
+    for (const Convention& c : reproduce_conventions()) l.append(py::make_tuple(c.key, c.flag, c.help));
+    return l;
+  });
   m.def("check", &check, py::arg("scenario"), py::arg("mode") = "both");
   m.def("sweep", &sweep, py::arg("sweep"), py::arg("db") = py::none(), py::arg("threads") = 0,
         py::arg("progress") = py::none(), py::arg("lanes") = 0, py::arg("resume") = false);

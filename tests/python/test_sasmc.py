@@ -99,6 +99,73 @@ def test_reproduce_equals_cli(tmp_path):
         assert "t" not in r  # record=False by default
 
 
+def claims_of(text):
+    """The PASS/FAIL lines of the CLI's printed claims: {id: passed}."""
+    return {int(m.group(2)): m.group(1) == "PASS" for m in re.finditer(r"^(PASS|FAIL)  claim (\d+):", text, re.M)}
+
+
+def test_reproduce_claims_and_report_as_the_cli(tmp_path):
+    # reproduce() with a report: the CLI's numbers (taken without a report) bit for bit, the CLI's
+    # claims and exit code, and the report's page written.
+    p = cli("reproduce", "paper-sim", "--json", tmp_path / "p.json", ok=(0, 1))
+    ref = json.load(open(tmp_path / "p.json"))
+    got = sasmc.reproduce("paper-sim", report=tmp_path / "rep")
+    assert isinstance(got, sasmc.Reproduction)
+    for name, r in got.items():
+        want = flat(ref[name])
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k)
+    assert {c["id"]: c["passed"] for c in got.claims} == claims_of(p.stdout) and len(got.claims) == 4
+    assert all(c["statement"] and c["details"] for c in got.claims)
+    assert got.code == p.returncode and got.passed == (p.returncode == 0)
+    assert got.report == str(tmp_path / "rep" / "index.html") and os.path.getsize(got.report) > 0
+    assert "claim 1" in got.text and got.text.endswith("report: " + got.report + "\n")
+    assert sasmc.reproduce("paper-sim", claims=False).claims == []
+
+
+def test_reproduce_conventions_are_the_clis_options(tmp_path):
+    # The same list makes both: every keyword of conventions() is an option of the CLI's
+    # "paper-sim conventions" group and nothing else is.
+    help_text = cli("reproduce", "--help").stdout
+    group = help_text[help_text.index("[Option Group: paper-sim conventions]"):]
+    cli_flags = set(re.findall(r"^\s+(--[a-z0-9-]+)", group, re.M))
+    flags = {v.split(":")[0] for v in sasmc.conventions().values()}
+    assert flags == cli_flags, (flags, cli_flags)
+    cli("reproduce", "paper-sim", "--dt", "0.002", "--delay", "0", "--stepper", "dopri5", "--payload", "1.5",
+        "--json", tmp_path / "c.json", ok=(0, 1))
+    ref = json.load(open(tmp_path / "c.json"))
+    got = sasmc.reproduce(dt=0.002, delay=0, stepper="dopri5", payload=1.5)
+    assert sorted(got) == sorted(ref)
+    for name, r in got.items():
+        want = flat(ref[name])
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k)
+    with pytest.raises(TypeError, match="m_p_hat0"):
+        sasmc.reproduce(sample_time=0.002)
+    with pytest.raises(TypeError, match="int"):
+        sasmc.reproduce(delay=1.5)
+    with pytest.raises(ValueError, match="--stepper"):
+        sasmc.reproduce(stepper="euler")
+    with pytest.raises(ValueError, match="dt = -0.001"):
+        sasmc.reproduce(dt=-0.001)
+
+
+def test_reproduce_paper_experiment_as_the_cli(tmp_path):
+    p = cli("reproduce", "paper-experiment", "--json", tmp_path / "e.json")
+    ref = json.load(open(tmp_path / "e.json"))
+    got = sasmc.reproduce("paper-experiment")
+    assert sorted(got) == sorted(ref)
+    for name, r in got.items():
+        want = flat(ref[name])
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k)
+    assert [(c["id"], c["passed"]) for c in got.claims] == list(claims_of(p.stdout).items()) == [(5, True)]
+    with pytest.raises(ValueError, match="paper-sim convention"):
+        sasmc.reproduce("paper-experiment", dt=0.002)
+    with pytest.raises(ValueError, match="no-such.toml"):
+        sasmc.reproduce("paper-experiment", scenario=tmp_path / "no-such.toml")
+
+
 def test_check_equals_cli(tmp_path):
     path = os.path.join(SRC, "scenarios", "paper-sim.toml")
     cli("check", path, "--mode", "sampled", "--json", tmp_path / "c.json", ok=(0, 1))

@@ -31,7 +31,8 @@ __version__: str = _sasmc.__version__
 math_path: str = _sasmc.math_path
 Scenario = _sasmc.Scenario
 
-__all__ = ["Scenario", "Rows", "Store", "load_scenario", "scenario_from_dict", "run", "reproduce", "check",
+__all__ = ["Scenario", "Rows", "Store", "Reproduction", "load_scenario", "scenario_from_dict", "run", "reproduce",
+           "conventions", "check",
            "sweep", "open_store", "replay", "math_path", "__version__"]
 
 
@@ -158,9 +159,52 @@ def run(scenario: Union[Scenario, str, os.PathLike], record: bool = True) -> Dic
     return _sasmc.run(scenario, record)
 
 
-def reproduce(case: str = "paper-sim", record: bool = False) -> Dict[str, Dict[str, Any]]:
-    """The simulation of section 6-4 (``sasmc reproduce paper-sim``): the seven cases, as ``run``."""
-    return _sasmc.reproduce(case, record)
+class Reproduction(dict):
+    """A reproduction of the paper (``sasmc reproduce CASE``): a dict of the cases' runs, as ``run``
+    returns them, with what the command prints and decides.
+
+    ``claims`` is a list of dicts (``id``, ``statement``, ``passed``, ``details``: one line per
+    inequality, with the numbers); ``passed`` is True when the command would exit 0 (every claim
+    and, with ``verify_convergence``, the accuracy contract held, and every run reached T_f);
+    ``code`` that exit code; ``text`` the command's printed text; ``report`` the report's
+    index.html (with ``report=DIR``) or None.
+    """
+
+    def __init__(self, out: Dict[str, Any]):
+        super().__init__(out["runs"])
+        self.claims: List[Dict[str, Any]] = out["claims"]
+        self.code: int = out["code"]
+        self.passed: bool = out["code"] == 0
+        self.text: str = out["text"]
+        self.report: Optional[str] = out["report"]
+
+    def __repr__(self) -> str:
+        claims = ", ".join(f"{c['id']}: {'PASS' if c['passed'] else 'FAIL'}" for c in self.claims)
+        return f"Reproduction(cases={list(self)}, claims={{{claims}}}, passed={self.passed})"
+
+
+def reproduce(case: str = "paper-sim", claims: bool = True, report: Optional[Union[str, os.PathLike]] = None,
+              json: Optional[Union[str, os.PathLike]] = None, csv: Optional[Union[str, os.PathLike]] = None,
+              verify_convergence: bool = False, record: bool = False,
+              scenario: Optional[Union[str, os.PathLike]] = None, **conventions: Any) -> Reproduction:
+    """``sasmc reproduce CASE`` from Python, with everything the command has: ``case`` is
+    "paper-sim" (section 6-4: the seven cases and claims 1-4) or "paper-experiment" (6-5 from
+    ``scenario``, by default scenarios/paper-experiment.toml: claim 5).
+
+    ``claims=False`` skips the claims; ``report``, ``json`` and ``csv`` write what ``--report``,
+    ``--json`` and ``--csv`` write; ``verify_convergence`` reruns every case refined (the accuracy
+    contract); ``record=True`` adds the time series to the runs. The keyword arguments left are the
+    conventions of 6-4 the CLI's options change, one at a time (paper-sim only), by the names of
+    ``conventions()``: ``mode``, ``stepper``, ``substeps``, ``abs_tol``, ``rel_tol``, ``max_steps``,
+    ``dt``, ``delay``, ``h_f``, ``payload``, ``m_p_hat0``. The numbers equal the CLI's bit for bit,
+    with or without a report. An unknown convention raises TypeError naming them."""
+    out = _sasmc.reproduce(case, claims, report, json, csv, verify_convergence, record, scenario, conventions)
+    return Reproduction(out)
+
+
+def conventions() -> Dict[str, str]:
+    """The conventions ``reproduce`` takes, by keyword, with the CLI option and help of each."""
+    return {key: f"{flag}: {help}" for key, flag, help in _sasmc.conventions()}
 
 
 def check(scenario: Union[Scenario, str, os.PathLike], mode: str = "both") -> List[Dict[str, Any]]:

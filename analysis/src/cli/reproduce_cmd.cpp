@@ -3,6 +3,8 @@
 #include "sasmc/analysis/json_file.hpp"
 #include "sasmc/analysis/reproduce_cmd.hpp"
 
+#include <type_traits>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,19 +95,20 @@ void write_outputs(const OutputOptions& o, const std::vector<NamedRun>& runs) {
   if (!o.csv_dir.empty()) write_csv_dir(o.csv_dir, runs);
 }
 
-// The printed text goes to `out`; with --report DIR the same text and the runs' figures go to the
-// report (report.hpp).
-void finish(std::ostream& out, const std::ostringstream& text, const OutputOptions& o, const std::string& scenario,
-            const RunSetup& setup, const SimOptions& opt, const std::vector<NamedRun>& runs) {
-  out << text.str();
-  if (o.report_dir.empty()) return;
-  report::ReproduceReport r;
-  r.scenario = scenario;
-  r.setup = &setup;
-  r.options = opt;
-  r.runs = runs;
+// The text is the reproduction's; with --report DIR the same text and the runs' figures go to the
+// report (report.hpp), whose path the text then ends with.
+void finish(Reproduction& r, const std::ostringstream& text, const OutputOptions& o, const std::string& scenario,
+            const RunSetup& setup, const SimOptions& opt) {
   r.text = text.str();
-  out << "report: " << report::reproduce_report(r, o.report_dir) << "\n";
+  if (o.report_dir.empty()) return;
+  report::ReproduceReport rep;
+  rep.scenario = scenario;
+  rep.setup = &setup;
+  rep.options = opt;
+  rep.runs = r.runs;
+  rep.text = r.text;
+  r.report = report::reproduce_report(rep, o.report_dir);
+  r.text += "report: " + r.report + "\n";
 }
 
 void print_wall(std::ostream& out, std::chrono::steady_clock::time_point t0) {
@@ -123,26 +126,33 @@ CaseResults to_results(const std::vector<NamedRun>& runs) {
 
 }  // namespace
 
-int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out_final) {
+Reproduction reproduce_paper_sim(const ReproduceOptions& o) {
   std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup sim = paper_sim(o.design, o.true_payload);
   SimOptions opt = o.sim;
-  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
-  const auto runs = run_all(sim, opt);
-  int code = 0;
+  opt.record = o.record || !o.csv_dir.empty() || !o.report_dir.empty();
+  Reproduction r;
+  r.runs = run_all(sim, opt);
   print_header(out, "sasmc reproduce paper-sim: Yao & Tomizuka (1996), section 6-4", sim, opt);
-  print_index_table(out, runs);
-  if (!print_statuses(out, runs)) code = 1;
-  if (code == 0) {
+  print_index_table(out, r.runs);
+  if (!print_statuses(out, r.runs)) r.code = 1;
+  if (r.code == 0 && o.check_claims) {
     out << "\nClaims of 6-4 (thresholds: final error <= 0.1 x min SSMC, |m_p_hat - m_p| <= 0.06 kg, effort within 10%):\n";
-    print_claims(out, check_paper_claims(to_results(runs), o.true_payload), code);
+    r.claims = check_paper_claims(to_results(r.runs), o.true_payload);
+    print_claims(out, r.claims, r.code);
   }
-  if (o.verify_convergence && !check_convergence(out, sim, opt, runs, o.contract)) code = 1;
-  write_outputs(o, runs);
+  if (o.verify_convergence && !check_convergence(out, sim, opt, r.runs, o.contract)) r.code = 1;
+  write_outputs(o, r.runs);
   print_wall(out, t0);
-  finish(out_final, out, o, "paper-sim (section 6-4)", sim, opt, runs);
-  return code;
+  finish(r, out, o, "paper-sim (section 6-4)", sim, opt);
+  return r;
+}
+
+int reproduce_paper_sim(const ReproduceOptions& o, std::ostream& out) {
+  const Reproduction r = reproduce_paper_sim(o);
+  out << r.text;
+  return r.code;
 }
 
 namespace {
@@ -244,58 +254,116 @@ int run_scenario_file(const std::string& path, const OutputOptions& o, std::ostr
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup s = make_setup(sc);
   SimOptions opt = s.options;
-  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
-  const auto runs = run_all(s, opt);
+  opt.record = o.record || !o.csv_dir.empty() || !o.report_dir.empty();
+  Reproduction r;
+  r.runs = run_all(s, opt);
   if (!o.log_path.empty()) write_run_logs(o.log_path, s, opt);
   print_header(out, "sasmc run " + path + ": " + s.name, s, opt);
-  print_index_table(out, runs);
-  print_statuses(out, runs);  // a diverged controller is a result of the scenario, not an error
-  int code = 0;
-  if (o.verify_convergence && !check_convergence(out, s, opt, runs, o.contract)) code = 1;
-  write_outputs(o, runs);
+  print_index_table(out, r.runs);
+  print_statuses(out, r.runs);  // a diverged controller is a result of the scenario, not an error
+  if (o.verify_convergence && !check_convergence(out, s, opt, r.runs, o.contract)) r.code = 1;
+  write_outputs(o, r.runs);
   print_wall(out, t0);
-  finish(out_final, out, o, path + " (" + s.name + ")", s, opt, runs);
-  return code;
+  finish(r, out, o, path + " (" + s.name + ")", s, opt);
+  out_final << r.text;
+  return r.code;
 }
 
-int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out_final) {
+Reproduction reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o) {
   std::ostringstream out;
   const auto t0 = std::chrono::steady_clock::now();
   const RunSetup exp = make_setup(load_scenario(scenario_path));
   SimOptions opt = exp.options;
-  opt.record = !o.csv_dir.empty() || !o.report_dir.empty();
-  const auto runs = run_all(exp, opt);
+  opt.record = o.record || !o.csv_dir.empty() || !o.report_dir.empty();
+  Reproduction r;
+  r.runs = run_all(exp, opt);
   print_header(out, "sasmc reproduce paper-experiment (" + scenario_path + "): section 6-5", exp, opt);
-  print_index_table(out, runs);
-  print_statuses(out, runs);
+  print_index_table(out, r.runs);
+  print_statuses(out, r.runs);
 
-  // The simulation gains (6-4) on the same experiment plant, against the same gains on the ideal plant.
-  RunSetup sim_gains = exp;
-  sim_gains.cases.clear();
-  for (const auto& c : exp.cases) {
-    const std::string preset = c.name == "SSMC I" ? "SSMC I(i)" : c.name;
-    sim_gains.cases.push_back({preset + " [6-4 gains]", scara_preset(preset, GainSet::simulation, exp.design)});
+  if (o.check_claims) {
+    // The simulation gains (6-4) on the same experiment plant, against the same gains on the ideal plant.
+    RunSetup sim_gains = exp;
+    sim_gains.cases.clear();
+    for (const auto& c : exp.cases) {
+      const std::string preset = c.name == "SSMC I" ? "SSMC I(i)" : c.name;
+      sim_gains.cases.push_back({preset + " [6-4 gains]", scara_preset(preset, GainSet::simulation, exp.design)});
+    }
+    SimOptions opt_sim = opt;
+    opt_sim.record = false;
+    const auto runs_sim = run_all(sim_gains, opt_sim);
+    RunSetup ideal = paper_sim(exp.design, exp.true_payload);
+    ideal.cases = sim_gains.cases;
+    const auto runs_ideal = run_all(ideal, SimOptions{});
+    out << "\nSimulation gains (6-4) on the experiment plant:\n";
+    print_index_table(out, runs_sim);
+    print_statuses(out, runs_sim);
+    out << "\nClaim 5 of 6-5 (thresholds: SASMC L[e_f] < 0.5 x SSMC per joint; AC drift |m_p_hat - m_p| > 0.06 kg;\n"
+           "chatter = max_i L[du_i] >= 5 x the same gains on the ideal plant, or divergence):\n";
+    r.claims = {check_claim5(to_results(r.runs), exp.true_payload, to_results(runs_sim), to_results(runs_ideal))};
+    print_claims(out, r.claims, r.code);
   }
-  SimOptions opt_sim = opt;
-  opt_sim.record = false;
-  const auto runs_sim = run_all(sim_gains, opt_sim);
-  RunSetup ideal = paper_sim(exp.design, exp.true_payload);
-  ideal.cases = sim_gains.cases;
-  const auto runs_ideal = run_all(ideal, SimOptions{});
-  out << "\nSimulation gains (6-4) on the experiment plant:\n";
-  print_index_table(out, runs_sim);
-  print_statuses(out, runs_sim);
-
-  int code = 0;
-  out << "\nClaim 5 of 6-5 (thresholds: SASMC L[e_f] < 0.5 x SSMC per joint; AC drift |m_p_hat - m_p| > 0.06 kg;\n"
-         "chatter = max_i L[du_i] >= 5 x the same gains on the ideal plant, or divergence):\n";
-  print_claims(out, {check_claim5(to_results(runs), exp.true_payload, to_results(runs_sim), to_results(runs_ideal))},
-               code);
-  if (o.verify_convergence && !check_convergence(out, exp, opt, runs, o.contract)) code = 1;
-  write_outputs(o, runs);
+  if (o.verify_convergence && !check_convergence(out, exp, opt, r.runs, o.contract)) r.code = 1;
+  write_outputs(o, r.runs);
   print_wall(out, t0);
-  finish(out_final, out, o, "paper-experiment (section 6-5, " + scenario_path + ")", exp, opt, runs);
-  return code;
+  finish(r, out, o, "paper-experiment (section 6-5, " + scenario_path + ")", exp, opt);
+  return r;
 }
+
+int reproduce_paper_experiment(const std::string& scenario_path, const OutputOptions& o, std::ostream& out) {
+  const Reproduction r = reproduce_paper_experiment(scenario_path, o);
+  out << r.text;
+  return r.code;
+}
+
+namespace {
+
+double& dt_of(ReproduceOptions& o) { return o.sim.dt; }
+int& delay_of(ReproduceOptions& o) { return o.sim.delay; }
+int& substeps_of(ReproduceOptions& o) { return o.sim.integrator.substeps; }
+double& abs_tol_of(ReproduceOptions& o) { return o.sim.integrator.abs_tol; }
+double& rel_tol_of(ReproduceOptions& o) { return o.sim.integrator.rel_tol; }
+long& max_steps_of(ReproduceOptions& o) { return o.sim.integrator.max_steps_per_sample; }
+double& h_f_of(ReproduceOptions& o) { return o.design.h_f; }
+double& payload_of(ReproduceOptions& o) { return o.true_payload; }
+double& m_p_hat0_of(ReproduceOptions& o) { return o.design.m_p_hat0; }
+void set_mode(ReproduceOptions& o, const std::string& v) { o.sim.mode = parse_loop_mode("--mode", v); }
+std::string get_mode(const ReproduceOptions& o) { return to_string(o.sim.mode); }
+void set_stepper(ReproduceOptions& o, const std::string& v) { o.sim.integrator.stepper = parse_stepper("--stepper", v); }
+std::string get_stepper(const ReproduceOptions& o) { return to_string(o.sim.integrator.stepper); }
+
+Convention text(const char* key, const char* flag, const char* help, void (*set)(ReproduceOptions&, const std::string&),
+                std::string (*get)(const ReproduceOptions&)) {
+  Convention c{key, flag, help};
+  c.set_text = set;
+  c.get_text = get;
+  return c;
+}
+template <class F>
+Convention number(const char* key, const char* flag, const char* help, F access) {
+  Convention c{key, flag, help};
+  if constexpr (std::is_same_v<F, double& (*)(ReproduceOptions&)>) c.real = access;
+  else if constexpr (std::is_same_v<F, int& (*)(ReproduceOptions&)>) c.integer = access;
+  else c.long_integer = access;
+  return c;
+}
+
+const std::vector<Convention> conventions = {
+    text("mode", "--mode", "Loop: sampled (the paper's simulation) or continuous (controller inside the ODE)", set_mode, get_mode),
+    text("stepper", "--stepper", "Odeint stepper: rk4 (fixed), rkck54, dopri5, rkf78 (controlled)", set_stepper, get_stepper),
+    number("substeps", "--substeps", "rk4 steps per sample interval", &substeps_of),
+    number("abs_tol", "--abs-tol", "Absolute tolerance of controlled steppers", &abs_tol_of),
+    number("rel_tol", "--rel-tol", "Relative tolerance of controlled steppers", &rel_tol_of),
+    number("max_steps", "--max-steps", "Step budget per sample interval", &max_steps_of),
+    number("dt", "--dt", "Sample time dT [s]", &dt_of),
+    number("delay", "--delay", "Delay in samples", &delay_of),
+    number("h_f", "--hf", "h_f used by the controllers (bound on ||f~||, (3))", &h_f_of),
+    number("payload", "--payload", "True payload m_p of the plant [kg]", &payload_of),
+    number("m_p_hat0", "--mp-hat0", "Initial payload estimate [kg]", &m_p_hat0_of),
+};
+
+}  // namespace
+
+std::span<const Convention> reproduce_conventions() { return conventions; }
 
 }  // namespace sasmc

@@ -22,6 +22,8 @@ struct OutputOptions {
   std::string csv_dir;
   std::string report_dir;  // --report DIR: index.html and the figures (report.hpp)
   std::string log_path;  // `run --log`: the run log (hw_replay/run_log.hpp); one file per controller
+  bool record = false;       // record the series even without --csv/--report (Python's record=True)
+  bool check_claims = true;  // reproduce: check the paper's claims (Python's reproduce(claims=False) skips them)
 };
 
 struct ReproduceOptions : OutputOptions {
