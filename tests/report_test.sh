@@ -21,6 +21,11 @@ done
 "$sasmc" report --db "$work/checks.db" --out "$work/checks" > /dev/null
 "$check" "$work/checks" --min-figures 20
 ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness figure"; exit 1; }
+# No figure of either report rotates its tic labels: long names (checks, key paths) go on the y axis
+# of horizontal bars, one line each.
+if grep -l "rotate" "$work"/checks/data/*.gp "$work"/repro/data/*.gp; then echo "rotated tic labels in the scripts above"; exit 1; fi
+grep -q "with boxxyerror" "$work/checks/data/check_violations.gp" && grep -q "ytic(1)" "$work/checks/data/check_violations.gp" \
+  || { echo "the check rates are not horizontal bars with the checks' names"; exit 1; }
 # Issue 17, item 3: per stored check its statement and whether the mutation table shows it able to fail.
 grep -q "whether it was shown able to fail" "$work/checks/index.html" || { echo "no mutation provenance table"; exit 1; }
 grep -q "yes: [0-9]* of the seeded faults" "$work/checks/index.html" || { echo "no check shown able to fail"; exit 1; }

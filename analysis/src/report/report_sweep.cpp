@@ -128,6 +128,31 @@ bool all_positive(const std::vector<std::vector<double>>& cols) {
   return true;
 }
 
+// Horizontal bars: one line per row of f (its label, rows[i][0], readable at any length, never
+// rotated), one bar per controller about it, from 0 to the value; with `intervals` each controller
+// has the columns value, lo, hi and its interval is drawn as an error bar. The value axis is x over
+// [x_lo, x_hi] (f.ylabel becomes its label); the figure grows with the number of rows.
+void horizontal_bars(Figure& f, const std::vector<std::string>& controllers, bool intervals, double x_lo, double x_hi) {
+  const auto n_rows = static_cast<double>(f.rows.size());
+  const double w = 0.8 / static_cast<double>(controllers.size());
+  const std::size_t per = intervals ? 3 : 1;
+  f.xlabel = f.ylabel;
+  f.ylabel.clear();
+  f.height_in = std::max(2.0, 1.0 + 0.3 * n_rows);
+  f.setup = "set style fill solid 0.8 border -1\nset xrange [" + g4(x_lo) + ":" + g4(x_hi) + "]\nset yrange [" +
+            g4(n_rows - 0.4) + ":-0.6]\nset ytics noenhanced scale 0\nset grid noytics\nset key outside right top vertical\n";
+  f.plot = "plot @DATA@ using (0):($0):ytic(1) with points pt -1 notitle";  // the label at its line
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const double off = w * (static_cast<double>(i) - 0.5 * static_cast<double>(controllers.size() - 1));
+    const std::string k = std::to_string(per * i + 2), y = "($0 + " + g4(off) + ")";
+    f.plot += ", '' using (column(" + k + ")/2):" + y + ":(abs(column(" + k + "))/2):(" + g4(w / 2) +
+              ") with boxxyerror lc " + std::to_string(i + 1) + " title " + gp_title(controllers[i]);
+    if (intervals)
+      f.plot += ", '' using " + k + ":" + y + ":" + std::to_string(per * i + 3) + ":" + std::to_string(per * i + 4) +
+                " with xerrorbars lc rgb \"black\" pt -1 notitle";
+  }
+}
+
 }  // namespace
 
 std::string sweep_report(const std::vector<std::string>& stores, const std::string& dir, const SweepReportOptions& o) {
@@ -193,7 +218,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
       table.push_back(trow);
     }
     f.setup = "set style data histograms\nset style histogram errorbars gap 2 lw 1\nset style fill solid 0.8 border -1\n"
-              "set yrange [0:1.05]\nset xtics rotate by -25\n";
+              "set yrange [0:1.05]\nset xtics noenhanced scale 0\n";
     f.plot = "plot @DATA@ using 2:3:4:xtic(1) title \"diverged\", '' using 5:6:7 title \"failed\", '' using 8:9:10 title \"chatter\"";
     page.heading("Rates");
     page.figure(f);
@@ -349,12 +374,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
         if (any) f.rows.push_back(row);
       }
       if (f.rows.empty()) continue;
-      f.setup = "set style data histograms\nset style histogram errorbars gap 1 lw 1\nset style fill solid 0.8 border -1\n"
-                "set yrange [0:1.05]\nset xtics rotate by -45 font \",8\"\n";
-      f.plot = "plot ";
-      for (std::size_t i = 0; i < cs.size(); ++i)
-        f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(3 * i + 2) + ":" +
-                  std::to_string(3 * i + 3) + ":" + std::to_string(3 * i + 4) + (i ? "" : ":xtic(1)") + " title " + gp_title(cs[i]);
+      horizontal_bars(f, cs, true, 0.0, 1.05);
       page.figure(f);
     }
     page.heading("Theorem checks: tightness (observed / bound)");
@@ -449,12 +469,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
                        "constant values).");
         continue;
       }
-      f.setup = "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-                "set yrange [-1:1]\nset xtics rotate by -25\n";
-      f.plot = "plot ";
-      for (std::size_t i = 0; i < cs.size(); ++i)
-        f.plot += (i ? ", " : "") + std::string(i ? "''" : "@DATA@") + " using " + std::to_string(i + 2) +
-                  (i ? "" : ":xtic(1)") + " title " + gp_title(cs[i]);
+      horizontal_bars(f, cs, false, -1.0, 1.0);
       page.figure(f);
       // Scatter of the metric against the most influential parameter.
       Figure s;
