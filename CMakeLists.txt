@@ -15,7 +15,7 @@ option(SASMC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SASMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SASMC_TSAN "Build with ThreadSanitizer" OFF)
 option(SASMC_EIGEN_NO_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC in test builds" ON)
-# The mutation build (issue 17, tests/mutation/README.md): every seeded fault of
+# The mutation build (tests/mutation/README.md): every seeded fault of
 # core/include/sasmc/core/mutation.hpp compiled in, one chosen at run time by SASMC_MUTANT. Its own
 # build folder; it cannot be installed.
 option(SASMC_MUTATION "Compile the seeded faults of mutation testing in (never for use)" OFF)
@@ -24,7 +24,7 @@ if(SASMC_MUTATION)
   install(CODE "message(FATAL_ERROR \"sasmc: a mutation build (-DSASMC_MUTATION=ON) carries seeded faults and cannot be installed; configure a build folder without it\")")
 endif()
 
-# The Python module (issue 19, analysis/python/): on when pybind11 is found, against /usr/bin/python3.
+# The Python module (analysis/python/): on when pybind11 is found, against /usr/bin/python3.
 # Its libraries are linked into a shared object, so everything is position-independent then.
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
 set(PYBIND11_FINDPYTHON ON)
