@@ -1,4 +1,4 @@
-# analysis/src in rooms (issue 18, item 6), each using only the rooms below it (cli -> report ->
+# analysis/src in rooms, each using only the rooms below it (cli -> report ->
 # sweep -> stats, run), tested by tests/layering.sh from the headers each room owns:
 #   cli/     the command line: main and one file per command
 #   report/  what a person reads: the HTML reports, `summary` and `compare`, the groups of --by

@@ -1,4 +1,4 @@
-# The Python module `sasmc` (issue 19, item 2): the compiled part sasmc/_sasmc (pybind11) and the
+# The Python module `sasmc`: the compiled part sasmc/_sasmc (pybind11) and the
 # package around it (sasmc/__init__.py, its .pyi stub), assembled in BUILD/python/sasmc so that
 # PYTHONPATH=BUILD/python imports it (tests/python, examples/). Built against /usr/bin/python3.
 pybind11_add_module(sasmc_python MODULE NO_EXTRAS sasmc_module.cpp)  # no LTO: a link of seconds

@@ -1,4 +1,4 @@
-// The Python module `sasmc` (issue 19, item 2): its compiled part `sasmc._sasmc`, wrapped by
+// The Python module `sasmc`: its compiled part `sasmc._sasmc`, wrapped by
 // sasmc/__init__.py. The same code paths as the command line (scenario parser, run_all / run_flat,
 // the sweep engine and its SQLite store, the theorem checks), so results equal the CLI's bit for bit.
 // The GIL is released while C++ runs; oneTBB's threads never touch a Python object; a sweep's

@@ -1,4 +1,4 @@
-# Type stub of the sasmc module (issue 19): editors complete the API from it. See __init__.py.
+# Type stub of the sasmc module: editors complete the API from it. See __init__.py.
 import os
 from typing import Any, Callable, Dict, List, Optional, Union
 

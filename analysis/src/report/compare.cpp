@@ -31,7 +31,7 @@ std::string g(double v) {
 
 }  // namespace
 
-// What makes two stores the same sweep (issue 15, item 2): the hash of the sweep file and its base
+// What makes two stores the same sweep: the hash of the sweep file and its base
 // scenario, the seed, the sample count and the varied parameters. One line per difference.
 std::vector<std::string> sweep_differences(const RunInfo& a, const RunInfo& b) {
   std::vector<std::string> d;
@@ -170,7 +170,7 @@ int compare_command(const std::string& old_db, const std::string& new_db, const 
                        "two runs of one sweep (or --allow-different-sweeps to compare them anyway)");
     out << "different sweeps (--allow-different-sweeps):" << all << "\n";
   }
-  // Another math path (issue 16): the same sweep may differ in the last bits; said, not refused.
+  // Another math path (RunInfo::math_path): the same sweep may differ in the last bits; said, not refused.
   if (a.info.math_path != b.info.math_path)
     out << "note: the stores differ in the math path, so their rows may differ in the last bits:\n  " << old_db << ": "
         << (a.info.math_path.empty() ? "(not recorded)" : a.info.math_path) << "\n  " << new_db << ": "

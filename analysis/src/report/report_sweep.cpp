@@ -45,7 +45,7 @@ std::string stem(const std::string& m) {
   return s;
 }
 
-// The sweep's definition at the top of the page (issue 15, item 5): name, base scenario, design,
+// The sweep's definition at the top of the page: name, base scenario, design,
 // seed, samples, and a table of the parameters and their ranges, read from the sweep file's text
 // kept in the store.
 void sweep_header(Page& page, const SweepTable& t, const std::string& store) {
@@ -159,7 +159,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   if (stores.empty()) throw InputError("--db", "(none)", "at least one results store");
   std::vector<SweepTable> tables;
   for (const auto& s : stores) tables.push_back(load_sweep_table(s));
-  // A trend is over runs of one sweep (issue 15, item 2).
+  // A trend is over runs of one sweep (sweep_differences says what makes two stores one sweep).
   for (std::size_t k = 1; k < tables.size(); ++k) {
     const auto diffs = sweep_differences(tables[0].info, tables[k].info);
     if (diffs.empty() || o.allow_different_sweeps) continue;
@@ -316,7 +316,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
   // Theorem checks: tightness (observed / bound) histograms.
   if (!t.checks.empty()) {
     // What each stored check states and whether a seeded fault has been seen to make it fail
-    // (issue 17, item 3: the last mutation table kept in the repository).
+    // (the last mutation table kept in the repository, tests/mutation/kills.json).
     {
       const MutationTable mt = load_mutation_table();
       std::vector<std::vector<std::string>> rows;
@@ -548,7 +548,7 @@ std::string sweep_report(const std::vector<std::string>& stores, const std::stri
     }
   }
 
-  // Sensitivity along a parameter (--by, issue 18, item 5).
+  // Sensitivity along a parameter (--by).
   if (!o.by.empty()) {
     const ParameterGroups gr = group_by(t, o.by, o.bins);
     const auto per_group = runs_per_group(t, gr);

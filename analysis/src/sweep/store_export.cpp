@@ -25,7 +25,7 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-// "-" is standard output (issue 15, item 7: `export --csv -`).
+// "-" is standard output (`export --csv -`).
 void write_file(const std::string& path, const std::string& what, const std::string& text) {
   if (path == "-") {
     std::cout << text;

@@ -38,7 +38,7 @@ namespace sasmc::store_detail {
 
 
 constexpr const char* kFormat = "sasmc results store";
-// 2: results.status may be 'failed_limit' ([limits], issue 15). Version 1 stores open as well
+// 2: results.status may be 'failed_limit' ([limits]). Version 1 stores open as well
 // (they hold no such row); new stores are written as version 2.
 constexpr const char* kSchemaVersion = "2";
 
@@ -324,8 +324,8 @@ struct ResultStore::Impl {
   std::vector<std::string> controllers, parameters;
   long n_samples = 0;
   long shard_index = 0, shard_count = 1;
-  std::string base_path, base_text;  // meta keys base_path, base_text (issue 15; absent in older stores)
-  std::string math_path;             // meta key math_path (issue 16; absent in older stores)
+  std::string base_path, base_text;  // meta keys base_path, base_text (absent in older stores)
+  std::string math_path;             // meta key math_path (absent in older stores)
   // Reused by every write_batch (prepared on the first one).
   Stmt has_sample, ins_sample, ins_param, ins_result, ins_metric;
 

@@ -53,7 +53,7 @@ void add_check_metrics(const checks::CaseCheck& cc, const std::vector<std::strin
   }
 }
 
-// [limits]: an ok run above a limit is "failed_limit", its reason naming the indices (issue 15, item 3).
+// [limits]: an ok run above a limit is "failed_limit", its reason naming the indices.
 void mark_limits(const Sweep& s, ResultRow& r) {
   if (r.status != "ok" || s.limits.empty()) return;
   const std::string why = limits_exceeded(s, r.metrics);
@@ -124,7 +124,7 @@ void run_checked(const Sweep& s, const RunSetup& setup, long i, SampleOutcome& o
   }
 }
 
-// The samples idx[0..count) together (issue 16): per controller, the runs the lanes cover go in
+// The samples idx[0..count) together: per controller, the runs the lanes cover go in
 // batches of W lanes (runs of one batch key, in sample order), the others through the generic loop
 // (run_case). A run's row does not depend on W or on the other samples of the chunk: each lane's
 // bits are its own (sasmc/core/lanes.hpp), and which path a run takes depends on that run alone.

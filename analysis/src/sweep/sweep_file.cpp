@@ -289,8 +289,8 @@ Sweep parse_sweep(const std::string& text, const std::string& path, const Stored
     throw InputError(path + ":" + std::to_string(line_of(*t.get("base"))) + ": sweep.base", "\"" + base + "\"",
                      std::string("a valid scenario file (") + e.what() + ")");
   }
-  // The reference on the base grid, once for every sample (issue 16); with the RK4 stage times, as
-  // a swept rho adds a worst-case term.
+  // The reference on the base grid, once for every sample (core/reference_table.hpp); with the RK4
+  // stage times, as a swept rho adds a worst-case term.
   if (s.base.model == "scara2") s.reference = paper_reference(s.base.sim, s.base.sim.integrator.stepper == StepperKind::rk4);
   if (const auto* d = t.get("design")) {
     static const std::map<std::string, Design> m = {{"random", Design::random}, {"lhs", Design::lhs},

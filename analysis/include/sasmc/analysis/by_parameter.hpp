@@ -1,5 +1,5 @@
 // Groups of a sweep's samples along one parameter (sasmc summary --by, the report's sensitivity
-// figure; issue 18, item 5): its distinct values when it has at most 12 (a grid, a choice, an integer
+// figure): its distinct values when it has at most 12 (a grid, a choice, an integer
 // key), else `bins` groups of equal counts between quantiles.
 #pragma once
 

@@ -1,4 +1,4 @@
-// `sasmc latency --preset NAME [--model scara2|dfki] [--steps N] [--pin CPU]` (issue 7): the cost of
+// `sasmc latency --preset NAME [--model scara2|dfki] [--steps N] [--pin CPU]`: the cost of
 // one control step as a deployed 1-kHz loop sees it. The controller is driven by a measurement
 // stream (a simulated closed-loop run of the same preset, or a log); every step after a warm-up is
 // timed on its own (the TSC calibrated against steady_clock, or steady_clock), and the command

@@ -1,4 +1,4 @@
-// What a store metric is, for comparisons (summary's paired table, compare's verdicts; issue 33).
+// What a store metric is, for comparisons (summary's paired table, compare's verdicts).
 #pragma once
 
 #include <map>

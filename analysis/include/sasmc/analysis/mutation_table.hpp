@@ -1,5 +1,5 @@
 // The last mutation table kept in the repository (tests/mutation/kills.json, written by
-// tests/mutation/run.sh; issue 17): which seeded faults each check was seen to catch. `sasmc check`
+// tests/mutation/run.sh): which seeded faults each check was seen to catch. `sasmc check`
 // and the sweep report say, per check, whether a mutation test has shown it able to fail.
 #pragma once
 

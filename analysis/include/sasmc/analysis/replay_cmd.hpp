@@ -1,5 +1,5 @@
 // `sasmc replay LOG [--mode controller,indices,residual,resim] ...`: a robot log through the same
-// kernels the simulations use (issue 6).
+// kernels the simulations use.
 //   controller  the logged q, q̇ at the logged times through the controller: τ, ξ, β̂_E, the Ω_β
 //               invariance check (36), the largest difference to the log's commanded torques;
 //   indices     the paper's indices (6-2) from the log (q_d from the log when it has q_d columns,
@@ -40,7 +40,7 @@ struct ReplayCommandOptions {
   // Where the controller's q_d, q̇_d, q̈_d come from: log (columns q_d1.., q_d_dot1.., q_d_ddot1..;
   // the derivatives by the Savitzky-Golay fit when absent), scenario (scara2: its [trajectory]),
   // zero (q_d = 0), or auto: scara2 the scenario, dfki the log when it has q_d columns, else zero
-  // (said next to the torques). Issue 15, item 8.
+  // (said next to the torques).
   std::string reference = "auto";
   // --json FILE: every number of the report (per mode, as `results` below) to this file; NaN and
   // infinities as null (JSON has neither).

@@ -1,4 +1,4 @@
-// Reports with plots (issue 8): DIR/index.html, self-contained apart from the figure files beside
+// Reports with plots: DIR/index.html, self-contained apart from the figure files beside
 // it, with PNG and SVG figures rendered by gnuplot (Debian's gnuplot-nox) from data files the
 // report keeps in DIR/data/ (NAME.dat, and NAME.gp, the script that drew it: re-run it there with
 // `gnuplot data/NAME.gp` to redraw).

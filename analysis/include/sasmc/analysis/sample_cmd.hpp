@@ -1,4 +1,4 @@
-// sasmc sample DB INDEX --out FILE.toml (issue 18, item 3): one sample of a sweep's store as a
+// sasmc sample DB INDEX --out FILE.toml: one sample of a sweep's store as a
 // standalone scenario file whose `sasmc run` reproduces that sample's rows bit for bit.
 #pragma once
 

@@ -1,7 +1,7 @@
 // Default folders of the source tree the command line falls back to: the shipped scenarios and the
 // shared DFKI data. Only analysis/src/source_paths.cpp is compiled with the absolute paths, so no
 // other file's compile command depends on where the clone is (ccache hits in a clone at another
-// path, issue 14).
+// path).
 #pragma once
 
 #include <string>

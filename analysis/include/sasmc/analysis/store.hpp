@@ -54,7 +54,7 @@ struct RunInfo {
   std::string sweep_text;        // the sweep file, verbatim
   std::string sweep_hash;        // hex digest of sweep_text and base_text (sweep_hash(Sweep), sweep.hpp)
   // The base scenario, verbatim, and where the sweep file named it (meta keys base_path and
-  // base_text; empty in stores written before issue 15). base_hash: digest_hex(base_text), or empty.
+  // base_text; empty in older stores, which lack them). base_hash: digest_hex(base_text), or empty.
   std::string base_path, base_text, base_hash;
   std::uint64_t seed = 0;
   std::string sasmc_version;
@@ -65,7 +65,7 @@ struct RunInfo {
   // the samples k with k mod shard_count == shard_index; 0/1 is the whole sweep. Kept in the meta
   // table (key "shard", "i/N"); a store without the key holds the whole sweep.
   long shard_index = 0, shard_count = 1;
-  // What decides the last bits of the rows (issue 16): the math library path of the runs, e.g.
+  // What decides the last bits of the rows: the math library path of the runs, e.g.
   // "SLEEF 3.5.1 finz u10 with FMA, -ffp-contract=off; generic loop: glibc libm" (meta key
   // math_path; empty in stores written before it). Stores that differ in it may differ in the last
   // bits of a row; merge and compare say so.
@@ -143,7 +143,7 @@ class ResultStore {
 
   std::vector<SampleRow> samples() const;       // by index
 
-  // Rare-event estimates (sasmc estimate, issue 18): per point (a sample of the store) its stage of
+  // Rare-event estimates (sasmc estimate): per point (a sample of the store) its stage of
   // the estimator (subset level, cross-entropy iteration; 0 for plain Monte Carlo), its importance
   // weight (1 but for cross-entropy) and its performance y (failure: y >= 1); in a table of their own
   // (estimate_points), written with the points' batch (write_batch). And the estimate itself, as a JSON text

@@ -10,14 +10,14 @@
 namespace sasmc {
 
 struct SummaryOptions {
-  // The paper's six indices of 6-2 per joint and the final payload estimate (issue 15, item 4).
+  // The paper's six indices of 6-2 per joint and the final payload estimate.
   std::vector<std::string> metrics = {"L2_e",  "eM[1]", "eM[2]", "eF[1]",  "eF[2]",  "Lef[1]",      "Lef[2]",
                                       "Lu[1]", "Lu[2]", "Ldu[1]", "Ldu[2]", "mp_hat_final"};
   // N·m: a run chatters when max_i L[Δu_i] exceeds it, when given (chatter_given); else the default of
   // chatter.hpp (5 x that of the controller's run on the sweep's median plant).
   double chatter_threshold = 1.0;
   bool chatter_given = false;
-  bool full = false;  // every statistic, every pair, sensitivity from 10 samples (the pre-issue-15 output)
+  bool full = false;  // every statistic, every pair, sensitivity from 10 samples (the long output)
   double level = 0.95;
   // --full: resamples of the mean's percentile-bootstrap interval (stats::bootstrap_mean_interval), the
   // only resampled statistic; the median's and p95's intervals are exact (order statistics).
@@ -35,7 +35,7 @@ struct CompareOptions {
   double threshold = 0.10;  // a regression: the median grows by more than this fraction, significantly
   bool allow_missing = false;           // compare the common controllers when one store lacks some
   bool allow_different_sweeps = false;  // compare stores of different sweeps (the differences printed first)
-  // Paired by sample (issue 16, item 4): two runs of the same design points (e.g. one sweep on two
+  // Paired by sample: two runs of the same design points (e.g. one sweep on two
   // integrators), every index compared sample by sample: the median over the samples ok in both of
   // |new − old| / max(|new|, |old|) must be <= paired_max. The indices in by_distribution (those a
   // quantised sensor or DAC makes discontinuous in the state, where a count that flips moves a run

@@ -61,7 +61,7 @@ struct Sweep {
   std::vector<std::string> checks;
   // Failure thresholds ([limits]: `eM = 0.05` for every joint, `"eM[2]" = 2e-3` for one, any index
   // of the store): an ok run with a metric above its limit is stored as "failed_limit", the reason
-  // naming each index, value and limit (issue 15, item 3). The divergence guard stays as it is.
+  // naming each index, value and limit. The divergence guard stays as it is.
   struct Limit {
     std::string metric;  // a store metric name, e.g. "eM[2]"
     double above = 0;
@@ -69,7 +69,7 @@ struct Sweep {
     int line = 0;
   };
   std::vector<Limit> limits;
-  // What counts as a failed sample for `sasmc estimate` (issue 18, item 4): [[failure]] tables, each
+  // What counts as a failed sample for `sasmc estimate`: [[failure]] tables, each
   // one condition, combined by [sweep] failure = "any" (default) or "all"; the [limits] count as
   // conditions too (an index above its limit), so compare and estimate share one definition.
   //   index = "eF[2]", above = 2e-3    an index of a run above a value (a run that did not end ok fails it)
@@ -149,7 +149,7 @@ RunSetup sample_setup(const Sweep& s, long i, const std::vector<double>& values)
 // The same for a base scenario with robot.model = "dfki" (sample_setup refuses those).
 DfkiRunSetup dfki_sample_setup(const Sweep& s, long i, const std::vector<double>& values);
 
-// Sample i as a standalone scenario file (sasmc sample; issue 18, item 3): the base scenario with the
+// Sample i as a standalone scenario file (sasmc sample): the base scenario with the
 // sample's values set as keys (key paths as they are, aliases as the keys they act on), its seed and
 // sample stream (simulation.seed, simulation.sample) fixed and only the sweep's controllers, so that
 // `sasmc run` of it gives the sample's rows bit for bit. Throws InputError as sample_setup does.
@@ -165,10 +165,10 @@ struct SweepOptions {
   // that records the shard; `sasmc merge` joins the shards. 0/1: the whole sweep.
   long shard_index = 0, shard_count = 1;
   // Set (by the command's SIGINT handler, or a caller) to stop: no new sample is started, the
-  // samples in flight finish and are committed, and the store is marked "interrupted" (issue 15,
-  // item 6). Null: runs to the end.
+  // samples in flight finish and are committed, and the store is marked "interrupted".
+  // Null: runs to the end.
   const std::atomic<bool>* stop = nullptr;
-  // Samples per SIMD batch (--lanes; issue 16): 0 the widest this CPU runs, or 1, 4, 8, 16. The rows do
+  // Samples per SIMD batch (--lanes): 0 the widest this CPU runs, or 1, 4, 8, 16. The rows do
   // not depend on it; a run outside the lanes' subset (sasmc/core/lanes.hpp) takes the generic loop.
   int lanes = 0;
   // Set (when not null) to the number of samples of this run committed to the store so far, after
