@@ -26,7 +26,7 @@
 //                                         parsing alone, and controller replay (parsing included)
 //                                         through a DFKI SASMC I; rows/s counters
 //   BM_McapDecode/<compression>           every message of tests/bags/dfki_00*.mcap read and CDR-decoded;
-//                                         JointState/s (issue 20)
+//                                         JointState/s
 //   BM_ReplayBag/<csv|mcap|db3>           controller replay of the DFKI bag fixture against the same rows
 //                                         as a CSV; rows/s
 // The kernel benchmarks cycle through kInputs inputs recorded from a closed-loop run of the same
@@ -382,7 +382,7 @@ void BM_ReplayLog(benchmark::State& state, const Controller<DfkiArm>* ctrl) {
 }
 
 
-// Issue 20: decoding a bag. Every message of an MCAP file read (mcap::Reader) and decoded (CDR):
+// Decoding a bag. Every message of an MCAP file read (mcap::Reader) and decoded (CDR):
 // JointState on /joint_states, Float64MultiArray on the command topic. Counter: JointState/s.
 void BM_McapDecode(benchmark::State& state, const std::string* path) {
   long joint_states = 0, messages = 0;
@@ -485,7 +485,7 @@ void BM_Lanes10sRecorded(benchmark::State& state, const std::vector<PaperSim>* s
   state.SetItemsProcessed(state.iterations() * (o.samples() + 1));
 }
 
-// Issue 16, item 3: one batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
+// One batch of W lanes of the 10-s paper simulation (SASMC II, worst-case f̃
 // with rho = 1, the shared reference table), W = 1, 4, 8, 16; each lane its own payload. Counter:
 // sample-controllers per second on one thread.
 void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c) {
@@ -504,7 +504,7 @@ void BM_Lanes10sWorstCase(benchmark::State& state, const std::vector<PaperSim>* 
   state.SetItemsProcessed(state.iterations() * W * ((*sims)[0].options.samples() + 1));
 }
 
-// The kernel's pieces per width (issue 16's targets: a controller step <= 25 ns with the reference
+// The kernel's pieces per width (the target: a controller step <= 25 ns with the reference
 // precomputed): 1000 chained controller steps or plant right-hand sides of SASMC II with the
 // worst-case term, W lanes at once; items = lane-steps.
 void BM_LanesKernel(benchmark::State& state, const std::vector<PaperSim>* sims, const PaperSimCase* c, lanes::KernelPart part) {
@@ -676,7 +676,7 @@ int main(int argc, char** argv) {
   // The experiment scenario's sensor model (noise, resolver, filtered velocity) at SASMC I's samples.
   benchmark::RegisterBenchmark("BM_Sensor", BM_Sensor, &exp.plant.effects.sensor, &inputs[p1], dt);
 
-  // Issue 16: a worst-case disturbance (rho = 1) asks q_d at every RK4 stage; with the shared
+  // A worst-case disturbance (rho = 1) asks q_d at every RK4 stage; with the shared
   // reference table (the sweep's path) and with the trajectory evaluated at each call.
   PaperSim worst = sim;
   {
@@ -718,7 +718,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_LanesKernel/plant rhs/worst case", BM_LanesKernel, &lane_sims, sasmc2,
                                lanes::KernelPart::plant_rhs)
       ->Arg(1)->Arg(4)->Arg(8)->Arg(16)->ArgName("W")->Unit(benchmark::kMicrosecond);
-  // The issue's throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
+  // The throughput sweep (bench/sweeps/paper_sim_sasmc2.toml: SASMC II, random payload,
   // m_p_hat0 and rho), into a fresh store: samples/s = sample-controllers/s.
   // A sweep on 1 and 2 threads, wall time.
   auto register_sweep = [](const char* name, const Sweep* sw) {
@@ -755,7 +755,7 @@ int main(int argc, char** argv) {
       load_dfki_arm(sasmc::test::source_dir() + "/../shared/data/dfki_double_pendulum_sysid/design_C.0_model_3.0_parameters.yml"), 0.0));
   benchmark::RegisterBenchmark("BM_ReadLog", BM_ReadLog)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ReplayLog", BM_ReplayLog, &dfki_ctrl)->Unit(benchmark::kMillisecond);
-  // Issue 20: bags.
+  // ROS 2 bags: MCAP (uncompressed, zstd) and rosbag2 sqlite3.
   const std::string bag_mcap = sasmc::test::source_dir() + "/tests/bags/dfki_00.mcap";
   const std::string bag_zstd = sasmc::test::source_dir() + "/tests/bags/dfki_00_zstd.mcap";
   const std::string bag_db3 = sasmc::test::source_dir() + "/tests/bags/dfki_00_v4.db3";

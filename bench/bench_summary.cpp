@@ -1,4 +1,4 @@
-// `sasmc summary` at the data's speed (issue 33, item 7): a synthetic store of
+// `sasmc summary` at the data's speed: a synthetic store of
 // SASMC_BENCH_SUMMARY_ROWS samples (default 1e6) x 1 controller x 13 metrics and 2 parameters,
 // written through the store's own API (ResultStore::create / write_batch; no simulation), then the
 // default summary timed on it. The store is kept at SASMC_BENCH_SUMMARY_DB (default

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Cluster issue: wall time of one sweep run as 1 rank x 1 thread, 2 MPI ranks x 1 thread and
+# MPI scaling: wall time of one sweep run as 1 rank x 1 thread, 2 MPI ranks x 1 thread and
 # 1 rank x 2 threads (threads alone), each REPS times, medians printed as a Markdown table with
-# the two ratios the issue sets targets for (2 ranks >= 1.8x one rank; MPI overhead <= 5% against
+# the two ratios and their targets (2 ranks >= 1.8x one rank; MPI overhead <= 5% against
 # threads alone). Also checks that every run's exported rows are the single-process rows.
 #
 # Usage: bench/mpi_scaling.sh BUILD_DIR [SAMPLES=200] [REPS=3]

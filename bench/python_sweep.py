@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python module's sweep timing (issue 19): a 200-sample sweep from Python against `sasmc sweep`
+"""The Python module's sweep timing: a 200-sample sweep from Python against `sasmc sweep`
 (a process, store included), and a sweep on 1 and 2 worker threads. Python timing, not Google
 Benchmark: the call under test is a Python call. Best of REPS; state the machine load with it.
 
