@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A real arm's model residual from Python: the DFKI double pendulum's recorded run through the
 model (sasmc replay --mode residual), and the histogram of ||f~|| = ||tau - (M qdd + C qd + G + F_f)||,
-the quantity the bound h_f of (3) must cover (issue 19, item 3). Headless (Agg); writes
+the quantity the bound h_f of (3) must cover. Headless (Agg); writes
 dfki_residual.png.
 
     PYTHONPATH=build/python python3 examples/dfki_residual.py [OUT.png]

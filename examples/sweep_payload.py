@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A payload sweep from Python, plotted: L[e_f] of both joints against the true payload, per
-controller of section 6-4 (issue 19, item 3). Runs headless (Agg) and writes sweep_payload.png.
+controller of section 6-4. Runs headless (Agg) and writes sweep_payload.png.
 
     PYTHONPATH=build/python python3 examples/sweep_payload.py [OUT.png] [SAMPLES]
 """

@@ -338,7 +338,7 @@ RunResult<Model::n, Nc, Model::kE> simulate(const Plant<Model>& plant, const Con
 
 }  // namespace sasmc
 
-// Instances compiled once (issue 14): the run loops of the paper's SCARA on its trajectory (6-2) and
+// Instances compiled once: the run loops of the paper's SCARA on its trajectory (6-2) and
 // of the DFKI arm on its swing and hanging references are explicitly instantiated in
 // core/src/closed_loop_*.cpp; every other translation unit only declares them. Each loop carries
 // the four odeint steppers, and compiling them again in every file that ran a simulation was most

@@ -1,6 +1,6 @@
 // An owned C stdio file: closed by its destructor on every path, exceptions included (a reader
 // whose constructor throws after fopen never runs its own destructor; a member of this type is
-// destroyed all the same). Issue 15, item 9.
+// destroyed all the same).
 #pragma once
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 // A desired trajectory evaluated once on a run's time grid and shared read-only by every run on
-// that grid (issue 16, items 1 and 2). The sampled loop asks for q_d, q̇_d, q̈_d at the sample
+// that grid. The sampled loop asks for q_d, q̇_d, q̈_d at the sample
 // times t_k = k ΔT and, when a term of the plant needs the controller's ξ(t) (the worst-case
 // disturbance), at every stage time of the fixed-step integrator. For the paper's trajectory
 // (6-2) each call costs an exp and two sin/cos pairs; a sweep repeats the same calls in every
