@@ -1,5 +1,5 @@
-# Hardware log replay (issue 6): the strict streaming CSV log reader and its writer; the replay
-# modes build on them. ROS 2 bags (issue 20): CDR, MCAP (liblz4, libzstd, zlib's CRC-32) and rosbag2's
+# Hardware log replay: the strict streaming CSV log reader and its writer; the replay
+# modes build on them. ROS 2 bags: CDR, MCAP (liblz4, libzstd, zlib's CRC-32) and rosbag2's
 # sqlite3 storage (SQLite), with a mapping file (toml++) and metadata.yaml (yaml-cpp). The DFKI arm's parameter files are read by scenarios/ (a scenario's robot).
 add_library(sasmc_hw_replay src/log_csv.cpp src/column_map_toml.cpp src/cdr.cpp src/mcap.cpp src/bag.cpp)
 add_library(sasmc::hw_replay ALIAS sasmc_hw_replay)

@@ -1,4 +1,4 @@
-// ROS 2 bags as robot logs (issue 20): a rosbag2 sqlite3 bag (.db3, or its folder with
+// ROS 2 bags as robot logs: a rosbag2 sqlite3 bag (.db3, or its folder with
 // metadata.yaml) or an MCAP file, read through a mapping file into the logical columns of a log
 // (log_csv.hpp), so that replay's four modes and `sasmc convert` take a bag as they take a CSV.
 //

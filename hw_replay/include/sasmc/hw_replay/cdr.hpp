@@ -1,5 +1,5 @@
-// CDR (XCDR1, OMG DDS-XTypes 7.4.3.5; what ROS 2's rmw writes) for the messages a bag's replay reads
-// (issue 20): sensor_msgs/msg/JointState, std_msgs/msg/Float64MultiArray. A message starts with the
+// CDR (XCDR1, OMG DDS-XTypes 7.4.3.5; what ROS 2's rmw writes) for the messages a bag's replay reads:
+// sensor_msgs/msg/JointState, std_msgs/msg/Float64MultiArray. A message starts with the
 // 4-byte encapsulation header: 00 01 00 00 is little-endian CDR, the only one ros2 writes on x86 and
 // ARM; 00 00 (big-endian) is refused, naming it. Primitives are aligned to their size counted from
 // the byte after the header; a string is a uint32 length that counts its NUL, the bytes and the NUL;

@@ -1,4 +1,4 @@
-// A column map as a small TOML file (issue 6), so that logs with other column names load unedited:
+// A column map as a small TOML file, so that logs with other column names load unedited:
 //   [columns]             # logical name = the log's header
 //   q1 = "pos_meas1"
 //   q_dot1 = "vel_meas1"

@@ -1,4 +1,4 @@
-// Robot logs as CSV (issue 6): a header row, a `time` column in seconds, other columns named.
+// Robot logs as CSV: a header row, a `time` column in seconds, other columns named.
 //
 // LogReader streams a file in constant memory (a fixed read buffer; timestamp jitter in a fixed
 // log-spaced histogram, quantiles.hpp). Reading is strict: a missing or unknown column, a row with the wrong number

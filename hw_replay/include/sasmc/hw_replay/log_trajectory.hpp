@@ -1,4 +1,4 @@
-// A desired trajectory read from a log (issue 15, item 8): q_d from the columns q_d1..n, and q̇_d,
+// A desired trajectory read from a log: q_d from the columns q_d1..n, and q̇_d,
 // q̈_d from q_d_dot1..n and q_d_ddot1..n when the log has them, else from the Savitzky–Golay fit of
 // q_d at the log's own timestamps (smoothing.hpp, the differentiator of the residual mode). The
 // first and last half-width rows have no centred window: they take the derivatives of the nearest

@@ -1,4 +1,4 @@
-// A streaming reader of MCAP files (https://mcap.dev/spec, version 0; issue 20): the magic, then
+// A streaming reader of MCAP files (https://mcap.dev/spec, version 0): the magic, then
 // records (opcode u8, length u64, content), little-endian. Messages come in file order, from the
 // data section and from inside Chunk records: uncompressed, "lz4" (the LZ4 frame format, liblz4)
 // or "zstd" (libzstd), the uncompressed CRC-32 checked when the chunk gives one (zlib). Schema and

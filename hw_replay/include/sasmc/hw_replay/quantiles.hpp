@@ -3,7 +3,7 @@
 // nearest-rank quantile (the smallest value with at least ⌈pN⌉ samples at or below it) to within
 // one bin, i.e. a relative error ≤ resolution; values below lo (zeros included) and above hi land
 // in the under/overflow bins and report as the exact min / max. Used for timestamp jitter and for
-// the model residual ‖f̃‖ (issue 6).
+// the model residual ‖f̃‖ (sasmc replay).
 #pragma once
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Controller replay (issue 6, mode a): the logged measurements, at the logged times, through the
+// Controller replay (mode a, `sasmc replay --mode controller`): the logged measurements, at the logged times, through the
 // same controller kernel the simulations use (Controller::evaluate, advance_euler). Out come the
 // torques it would command, its ξ and β̂_E, the Ω_β invariance check (β̂_E in the closed box of
 // (36) at every row), and, when the log carries torques commanded by the same controller, the

@@ -1,4 +1,4 @@
-// Replay mode c (issue 6): the model residual of a log,
+// Replay mode c (`sasmc replay --mode residual`): the model residual of a log,
 //   f̃_k = τ_k − (M(q_k) q̈_k + C(q_k, q̇_k) q̇_k + G(q_k) + F_f(q̇_k))            (1)
 // with q̈ (and q̇ unless taken from the log) from the centred Savitzky–Golay differentiator. The
 // quantiles of ‖f̃‖ are the h_f that assumption (3), ‖f̃‖ ≤ h_f, would need on this robot with this

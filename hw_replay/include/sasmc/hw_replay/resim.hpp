@@ -1,4 +1,4 @@
-// Replay mode d (issue 6): open-loop re-simulation. Windows start every `stride` seconds from a
+// Replay mode d (`sasmc replay --mode resim`): open-loop re-simulation. Windows start every `stride` seconds from a
 // logged state (q from the log, q̇ from the log or the Savitzky–Golay derivative); the model (1)
 // with f̃ = 0 is integrated driven by the logged torques, each held from its row's time to the next
 // (zero-order hold, as the recorders apply them), with the real timestamps. The prediction error

@@ -1,4 +1,4 @@
-// A centered Savitzky–Golay smoothing differentiator on the log's own timestamps (issue 6, mode
+// A centered Savitzky–Golay smoothing differentiator on the log's own timestamps (replay mode
 // c). At each sample k with m samples on either side, the least-squares polynomial of degree p
 // through (t_j, q_j), j = k−m … k+m, is fitted in s = (t_j − t_k)/h, h = (t_{k+m} − t_{k−m})/2;
 // q̂ = c_0, q̇ = c_1/h, q̈ = 2 c_2/h². On uniform timestamps this is the classical Savitzky–Golay
