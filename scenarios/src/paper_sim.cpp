@@ -54,7 +54,7 @@ RunSetup make_setup(const Scenario& sc, std::shared_ptr<const PaperReference> sh
                     shared->substeps() == s.options.integrator.substeps && (shared->stages() || !stages);
   // A set-up of its own keeps a table only when its runs ask for the stage times: for the sample
   // times alone, computing q_d in each of its few runs costs less than first touching a table of
-  // 2.4 MB (issue 16: 8 ms of `reproduce paper-sim`). A sweep's shared table serves all samples.
+  // 2.4 MB (it cost 8 ms of `reproduce paper-sim`). A sweep's shared table serves all samples.
   if (fits) s.trajectory.table = std::move(shared);
   else if (stages) s.trajectory.table = paper_reference(s.options, true);
   for (const auto& c : sc.controllers) s.cases.push_back({c.name, c.params});

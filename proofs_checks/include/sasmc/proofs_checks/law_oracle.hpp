@@ -1,5 +1,5 @@
 // The control laws of Yao & Tomizuka (1996) transcribed a second time, from the paper's equations,
-// for the conformance check `law_conformance` (issue 17): it recomputes, from what a run recorded (the
+// for the conformance check `law_conformance`: it recomputes, from what a run recorded (the
 // measurement, z_k, β̂_k at t_k), the torque and the adaptation rate the law claims, and compares them
 // with what the loop applied. It shares no code with core/'s Compensator, robust_term,
 // adaptation_rate or Controller::evaluate (only the model's regressor Y, which property3 checks

@@ -1,5 +1,5 @@
 // Key paths: any scalar of a scenario file named the way the file spells it, so that a sweep can
-// set it (issue 18, item 1):
+// set it:
 //
 //   simulation.dt                                a key of a table
 //   actuator.delay                               an integer key (takes integer values only)

@@ -39,7 +39,7 @@ using PaperSimCase = RunCase;
 
 RunSetup paper_sim(const ScaraDesign& design = {}, double true_payload = 0.0);
 
-// The paper trajectory's values on the grid of `o` (issue 16): the sample times, and the RK4 stage
+// The paper trajectory's values on the grid of `o`: the sample times, and the RK4 stage
 // times when `stages` (a worst-case disturbance or the continuous loop asks for them). Shared
 // read-only by the runs on that grid; a run gives the same bits with it as without it.
 using PaperReference = ReferenceTable<Desired<2>>;

@@ -75,7 +75,7 @@ void MonitorRun<Model, Nc>::adaptive_checks() {
   if (ak != AdaptationKind::projection) {
     structural("omega_beta_36", "the adaptation is " + std::string(sasmc::to_string(ak)) + ", not the projection (36)");
   } else {
-    // (36) itself, not only the clamp (issue 17): at every sample, per component j,
+    // (36) itself, not only the clamp: at every sample, per component j,
     //  (a) β̂_E in the closed box;
     //  (b) at the boundary the rate the loop applied never points outward (β̂_j = β_max,j: rate <= 0;
     //      β̂_j = β_min,j: rate >= 0), as a displacement over ΔT;

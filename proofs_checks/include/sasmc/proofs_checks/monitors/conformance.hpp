@@ -10,7 +10,7 @@ namespace sasmc::checks::monitors {
 
 template <RobotModel Model, int Nc>
 void MonitorRun<Model, Nc>::conformance_checks() {
-  // ---- conformance (issue 17): what the theorems take for granted about the implementation.
+  // ---- conformance: what the theorems take for granted about the implementation.
   // The law at every recorded sample, once (law_oracle.hpp): both conformance checks use it.
   std::vector<LawValue<n, Nc, kE>> law;
   law.reserve(run.series.size());

@@ -19,7 +19,7 @@ void MonitorRun<Model, Nc>::sliding_checks() {
     const double h_s = ctx.options.integrator.stepper == StepperKind::rk4
                            ? ctx.options.dt / ctx.options.integrator.substeps : ctx.options.dt;
     // The discrete sliding band: under (11) at a fixed step ξ chatters about 0 instead of staying on
-    // it. Issue 17: the band is local in time, δ(t_k) = max{2 h_step max‖ξ̇‖, 4 max‖ξ − ξ_refined‖},
+    // it. The band is local in time, δ(t_k) = max{2 h_step max‖ξ̇‖, 4 max‖ξ − ξ_refined‖},
     // both maxima over t_k ± 5 samples: the chatter from the local derivative, and the integration
     // error actually estimated (the refined run at half the step; 4 = Richardson's 2 for a
     // first-order error, times 2). The maximum over the whole run, as before, let the reaching phase
