@@ -12,7 +12,7 @@
 //                              submission depth: >= 7 of 10) for every pair not listed as refused by
 //                              design (one Gaussian on a union of two regions)
 // Targets, printed as "TARGET MISSED" lines (exit 1 for them only with --targets, which the nightly
-// depth passes: they are the goals, not yet all met, while the two properties above are
+// depth passes: they are the estimators' goals, not yet all met, while the two properties above are
 // what makes an interval trustworthy and must hold in every run):
 //   budget                     median points <= 5,000 for p >= 1e-4, <= 12,000 below
 //   CoV at 1e-4                the CoV over the seeds <= 0.3 (nightly depth only: 10 seeds do not measure it)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one-way rule of analysis/ (issue 18, item 6; analysis/CMakeLists.txt): cli -> report -> sweep ->
+# The one-way rule of analysis/ (analysis/CMakeLists.txt): cli -> report -> sweep ->
 # stats, run. Every header of include/sasmc/analysis/ belongs to one room; a source file or header of a
 # room may include the headers of its own room and of the rooms below it, never above. A header that
 # no room owns fails too, so a new one must be placed.

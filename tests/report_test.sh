@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reports (issue 8): a reproduction's and a small sweep's (with the trend of two stores and the
+# Reports: a reproduction's and a small sweep's (with the trend of two stores and the
 # theorem checks) are built and validated by report_check (links resolve, PNG/SVG of the stated
 # size, not blank); report_check itself must catch a blank figure and a broken link; bad input
 # exits 2 with a message.
@@ -26,7 +26,7 @@ ls "$work/checks" | grep -q "tightness_theorem5_43.png" || { echo "no tightness 
 if grep -l "rotate" "$work"/checks/data/*.gp "$work"/repro/data/*.gp; then echo "rotated tic labels in the scripts above"; exit 1; fi
 grep -q "with boxxyerror" "$work/checks/data/check_violations.gp" && grep -q "ytic(1)" "$work/checks/data/check_violations.gp" \
   || { echo "the check rates are not horizontal bars with the checks' names"; exit 1; }
-# Issue 17, item 3: per stored check its statement and whether the mutation table shows it able to fail.
+# Per stored check its statement and whether the mutation table shows it able to fail.
 grep -q "whether it was shown able to fail" "$work/checks/index.html" || { echo "no mutation provenance table"; exit 1; }
 grep -q "yes: [0-9]* of the seeded faults" "$work/checks/index.html" || { echo "no check shown able to fail"; exit 1; }
 "$sasmc" report --db "$work/b.db" --db "$work/a.db" --out "$work/trend" --allow-different-sweeps > /dev/null   # two sweep files
@@ -46,7 +46,7 @@ text = open(sys.argv[3]).read()
 assert text.strip() in page, "the page's summary section is not the text of sasmc summary"
 assert a["chatter_threshold"]["how"] in page.split("fraction of runs that diverged, failed, or chatter")[1], "the rate figure's threshold is another"
 PY
-# Issue 15, item 5: the sweep's definition heads the page; axes carry units; the palette is
+# The sweep's definition heads the page; axes carry units; the palette is
 # colour-blind safe with distinct markers; an empty box says why.
 grep -q 'Sweep &quot;ci-small-worse&quot;\|Sweep "ci-small-worse"' "$work/trend/index.html" || { echo "no sweep name in the header"; exit 1; }
 grep -q "base scenario .*paper-sim.toml" "$work/trend/index.html" || { echo "no base scenario in the header"; exit 1; }
@@ -60,7 +60,7 @@ for gp in "$work"/trend/data/*.gp "$work"/repro/data/*.gp; do
   fi
 done
 grep -q '#0072B2' "$work/trend/data/box_L2_e.gp" || { echo "not the colour-blind-safe palette"; exit 1; }
-# Issue 18: --by draws each metric and the divergence rate against a parameter; the worst samples are
+# --by draws each metric and the divergence rate against a parameter; the worst samples are
 # linked as scenario files that run.
 "$sasmc" report --db "$work/a.db" --out "$work/by" --by rho --metrics L2_e > /dev/null
 for f in by_rho_L2_e by_rho_diverged; do [ -f "$work/by/$f.png" ] || { echo "no $f figure"; exit 1; }; done

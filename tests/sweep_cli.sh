@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# sweep -> summary -> export -> compare, with compare's exit code on a regression (sweep issue).
+# sweep -> summary -> export -> compare, with compare's exit code on a regression.
 set -euo pipefail
 sasmc="$1"; dir="$2"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -25,7 +25,7 @@ set -e
 [ "$rc" -eq 2 ] || { echo "summary of a missing store exited $rc, expected 2"; exit 1; }
 echo "sweep/summary/export/compare: ok"
 
-# sasmc sample (issue 18): a sample's file runs, and gives the stored row's L2[e] to the printed digits;
+# sasmc sample: a sample's file runs, and gives the stored row's L2[e] to the printed digits;
 # an index outside the store names its range (exit 2) and writes nothing.
 "$sasmc" sample "$work/a.db" 3 --out "$work/s3.toml" > /dev/null
 "$sasmc" run "$work/s3.toml" > "$work/s3.txt"
@@ -43,7 +43,7 @@ set -e
 [ "$rc" -eq 2 ] && grep -q "a file that does not exist yet (or --force" "$work/err.txt" || { echo "sample over an existing file"; exit 1; }
 echo "sample: ok"
 
-# summary --by (issue 18, item 5): per value of a parameter (rho: 4 choices) and in bins (payload).
+# summary --by: per value of a parameter (rho: 4 choices) and in bins (payload).
 "$sasmc" summary "$work/a.db" --by rho --metrics eM[2] > "$work/by.txt"
 grep -q "By rho (4 values" "$work/by.txt" || { cat "$work/by.txt"; exit 1; }
 [ "$(grep -c '^SASMC II .*eM\[2\]' "$work/by.txt")" -eq 4 ] || { echo "--by rho: expected 4 rows for SASMC II"; cat "$work/by.txt"; exit 1; }
@@ -55,7 +55,7 @@ set -e
 [ "$rc" -eq 2 ] && grep -q -- '--by = "mass": expected a parameter of the store: payload, rho' "$work/err.txt" || { echo "--by mass: rc $rc"; cat "$work/err.txt"; exit 1; }
 echo "summary --by: ok"
 
-# compare --paired (issue 16, item 4): the same design on another integration (RK4 x 2 instead of
+# compare --paired: the same design on another integration (RK4 x 2 instead of
 # x 1) agrees sample by sample; a design with another seed cannot be paired; a plant that moves
 # every run (h_f 7 -> 3.5: other controllers) is MOVED, exit 1.
 mkdir -p "$work/pair"
@@ -88,7 +88,7 @@ set -e
 [ "$rc" -eq 2 ] && grep -q -- "--by-distribution" "$work/pair/err2.txt" || { echo "a bad --by-distribution index was not refused"; cat "$work/pair/err2.txt"; exit 1; }
 echo "compare --paired: ok"
 
-# The DFKI arm (issue 18, item 2): a sweep of its base scenario, its own index names in the summary,
+# The DFKI arm: a sweep of its base scenario, its own index names in the summary,
 # the report, and estimate on one of its indices.
 "$sasmc" sweep "$dir/dfki_small.toml" --db "$work/dfki.db" --quiet > /dev/null
 "$sasmc" summary "$work/dfki.db" --by actuator.delay > "$work/dfki_summary.txt"

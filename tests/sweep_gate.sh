@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# The nightly gate (issue 15): compare catches a divergence-rate rise and refuses what it cannot
-# compare (items 1, 2); merge and --resume refuse a changed base scenario (item 2); Ctrl-C stops a
-# sweep with a resumable store (item 6); command-line errors name the nearest option or command,
-# `help` and `-` for standard output work (item 7).
+# The nightly gate: compare catches a divergence-rate rise and refuses what it cannot compare;
+# merge and --resume refuse a changed base scenario; Ctrl-C stops a sweep with a resumable store;
+# command-line errors name the nearest option or command, `help` and `-` for standard output work.
 set -uo pipefail
 sasmc="$1"; dir="$2"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

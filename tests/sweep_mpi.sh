@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# MPI sweeps (cluster issue): mpirun -np 2 gives the single-process rows byte for byte; after one
+# MPI sweeps: mpirun -np 2 gives the single-process rows byte for byte; after one
 # rank is killed (SIGKILL, mpirun then ends the job) a --resume with the same -np completes the
 # sweep with the same rows; bad uses exit non-zero with a message. $1 is sasmc-mpi (the executable
 # that links MPI), $4 the plain sasmc, which loads no MPI and under mpirun names sasmc-mpi.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Resume after kill -9 (sweep issue): for several kill times, start a sweep, SIGKILL it, resume it,
+# Resume after kill -9: for several kill times, start a sweep, SIGKILL it, resume it,
 # and compare the exported rows with an uninterrupted run's, byte for byte. Then two writers: a
 # --resume while another sweep writes the store is refused at once, naming that process.
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Shards without MPI (cluster issue): sweep --shard i/N into one store per shard, then sasmc merge;
+# Shards without MPI: sweep --shard i/N into one store per shard, then sasmc merge;
 # the merged rows equal the single-process run's, byte for byte, for N = 3 and N = 2. merge refuses
 # shards of another sweep and names missing samples (exit 2).
 set -euo pipefail

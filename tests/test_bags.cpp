@@ -1,4 +1,4 @@
-// ROS 2 bags (issue 20): the CDR decoder, the MCAP reader and the rosbag2 sqlite3 reader on the
+// ROS 2 bags: the CDR decoder, the MCAP reader and the rosbag2 sqlite3 reader on the
 // fixtures of tests/bags (written by @mcap/core, @foxglove/rosmsg2-serialization and Python's
 // sqlite3, generate.mjs and make_db3.py) and on malformed copies of them: each a located error that
 // names the file and the offset, or the topic, the message's index and its timestamp.

@@ -1,4 +1,4 @@
-// Plant effects, sensors and actuators (the plant issue, item 7): each checked against its
+// Plant effects, sensors and actuators: each checked against its
 // definition in effects.hpp / realistic_plant.hpp.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>

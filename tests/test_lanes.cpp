@@ -1,4 +1,4 @@
-// Samples in SIMD lanes (issue 16, item 3; core/include/sasmc/core/lanes.hpp).
+// Samples in SIMD lanes (core/include/sasmc/core/lanes.hpp).
 //  - every width gives the same bits as W = 1, whatever the neighbours in the batch;
 //  - a lane that diverges ends as it does alone, and its neighbours are unaffected;
 //  - the lanes agree with the generic loop of closed_loop.hpp to a tolerance (the math library and
@@ -35,7 +35,8 @@ struct Sample {
   double payload = 0, m_p_hat0 = 0, rho = 0;
 };
 
-// The issue's sweep: payload, m̂_p(0) in [0, 6] kg, a worst-case ‖f̃‖ = ρ h_f with ρ in [0, 1].
+// The samples of the throughput sweep (bench/sweeps/paper_sim_sasmc2.toml): payload, m̂_p(0) in
+// [0, 6] kg, a worst-case ‖f̃‖ = ρ h_f with ρ in [0, 1].
 std::vector<Sample> samples(int count, std::uint64_t seed, double T_f) {
   std::vector<Sample> out;
   const RandomStream rs(seed, 0, "test/lanes");

@@ -143,7 +143,7 @@ RC_GTEST_PROP(LogWriter, RoundTripIsBitExact, ()) {
   RC_ASSERT(i == rows.size());
 }
 
-// Issue 15, item 9: a reader whose constructor throws on a bad header closes its file (the FILE*
+// A reader whose constructor throws on a bad header closes its file (the FILE*
 // is owned by a member, destroyed on the exception path). 5,000 rejected logs in one process leave
 // the open-descriptor count of /proc/self/fd as it was; before the fix each one leaked a descriptor
 // and a long fuzzing run stopped at "Too many open files".

@@ -1,5 +1,5 @@
-// No heap allocation in a control step (issue: controller step kernels; issue 7: the regression
-// guard over every preset, both gain sets, the continuous modification (42) and the DFKI arm). Two
+// No heap allocation in a control step (the regression guard over every preset, both gain sets,
+// the continuous modification (42) and the DFKI arm). Two
 // independent checks: a counting global operator new in this binary, and EIGEN_RUNTIME_NO_MALLOC
 // (Eigen asserts on any allocation while it is forbidden). Also: the input checks stay on in a
 // Release build (they are exceptions, not asserts).

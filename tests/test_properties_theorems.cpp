@@ -142,7 +142,7 @@ std::vector<checks::CheckResult> run_case(const LoopCase& c, double T_f = 2.0, d
 }
 
 // Worst margin and tightness per check over the cases where it applied, printed when the binary ends
-// (the numbers the issue note quotes for the property suite).
+// (the property suite's worst cases, to read how loose each bound is).
 struct Worst {
   double margin = std::numeric_limits<double>::infinity(), tightness = 0.0;
   long cases = 0, violated = 0;

@@ -1,4 +1,4 @@
-// The shared reference table (issue 16, items 1 and 2; core/reference_table.hpp): it holds the
+// The shared reference table (core/reference_table.hpp): it holds the
 // paper trajectory's own bits at every time the RK4 loop asks for, and a run with it equals a run
 // without it bit for bit, on every path (sampled and continuous, a worst-case term, substeps, an
 // adaptive stepper that misses the table, a table of another grid).

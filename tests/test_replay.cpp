@@ -92,11 +92,11 @@ TEST(Replay, IndicesFromALogAreTheSimulations) {
 }
 
 
-// Issue 15, item 8: the controller replays a DFKI run along the log's own q_d. A swing simulated
-// on the DFKI model (dfki_swing_options: delay 0, so the logged tau_cmd is the torque computed
-// from the same row) is written with q_d, q_d_dot and q_d_ddot; replayed with all three from the
-// log it gives the logged torques bit for bit; with q_d alone (derivatives by Savitzky-Golay at
-// the log's timestamps) it stays close; with q_d = 0 (the replay before this issue) it is far off.
+// The controller replays a DFKI run along the log's own q_d. A swing simulated on the DFKI model
+// (dfki_swing_options: delay 0, so the logged tau_cmd is the torque computed from the same row) is
+// written with q_d, q_d_dot and q_d_ddot; replayed with all three from the log it gives the logged
+// torques bit for bit; with q_d alone (derivatives by Savitzky-Golay at the log's timestamps) it
+// stays close; with q_d = 0 (what the replay used before it read q_d from the log) it is far off.
 TEST(Replay, DfkiSwingAlongTheLogsDesiredTrajectory) {
   const DfkiArm truth = load_dfki_arm(dfki + "design_C.0_model_3.0_parameters.yml");
   const Controller<DfkiArm> ctrl(dfki_sasmc1(truth));

@@ -68,7 +68,7 @@ TEST(Reproduce, JsonHasEveryCaseAndIndex) {
 
 // Claims 2-4 hold under the paper's conventions (sampled data, ΔT = 1 ms, one sample delay).
 // Claim 1 does not: SASMC I's joint-2 final error is not "almost zero" (a chattering burst near
-// t = 8.2 s, see the issue note). This test records that finding; if it starts to pass, the
+// t = 8.2 s; README.md, "Finding"). This test records that finding; if it starts to pass, the
 // finding must be revisited, not the threshold.
 TEST(Claims, PaperConventions) {
   const auto r = run_all(SimOptions{});

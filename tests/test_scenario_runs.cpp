@@ -65,7 +65,7 @@ TEST(ScenarioRuns, FrictionBandMovesIndicesLessThanStated) {
   }
 }
 
-// Claim 5 on scenarios/paper-experiment.toml (the outcome recorded in the issue note).
+// Claim 5 on scenarios/paper-experiment.toml: it holds on the experiment plant.
 TEST(ScenarioRuns, PaperExperimentClaim5) {
   std::ostringstream out;
   const int rc = reproduce_paper_experiment(src + "/scenarios/paper-experiment.toml", OutputOptions{}, out);

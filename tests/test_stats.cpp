@@ -199,7 +199,7 @@ TEST(StatsClopperPearson, BadInput) {
 // ---------------------------------------------------------------------------------------------
 // wilcoxon_signed_rank
 
-// Fisher's exact test, one-sided (compare's status rates, issue 15 item 1).
+// Fisher's exact test, one-sided (compare's status rates).
 TEST(StatsFisherExact, TabulatedAndEnumerated) {
   // Fisher's tea tasting: 3 of 4 against 1 of 4, one-sided p = 17/70.
   EXPECT_NEAR(stats::fisher_exact_greater(1, 4, 3, 4), 17.0 / 70.0, 1e-12);

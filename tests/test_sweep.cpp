@@ -108,7 +108,7 @@ TEST(SweepDesign, GridIsTheCartesianProduct) {
 }
 
 // Bit-identical stores for 1, 2 and 4 threads (and another batch size).
-// The same rows for any thread count, transaction size and SIMD lane count (issue 16): small.toml
+// The same rows for any thread count, transaction size and SIMD lane count: small.toml
 // runs in the lanes, mixed_paths.toml partly through the generic loop (an overdamped mode) and with runs
 // that diverge next to healthy ones in one batch.
 TEST(SweepEngine, BitIdenticalForAnyThreadCountAndLaneCount) {
@@ -285,7 +285,7 @@ TEST(SweepEngine, ExceptionOutsideASamplesTryIsAnErrorNotTerminate) {
   fs::remove_all(d);
 }
 
-// Key paths (issue 18, item 1): a sample set at key paths is the scenario file with those values
+// Key paths: a sample set at key paths is the scenario file with those values
 // written in by hand, bit for bit: the simulation's ΔT, the integer delay, one element of an array the
 // base does not give (friction.F_c[1], from the parser's default), one controller's φ and one
 // element of every controller's K_ξ (from each preset's value).
@@ -364,7 +364,7 @@ TEST(KeyPaths, IntegerUniformAndTies) {
   }
 }
 
-// sasmc sample (issue 18, item 3): the file written for a sample, run on its own, gives that sample's
+// sasmc sample: the file written for a sample, run on its own, gives that sample's
 // stored rows bit for bit, with every alias and key paths, random effects (sensor noise: the sample
 // stream simulation.sample) and the lanes' path; an index not in the store names its range.
 TEST(KeyPaths, SampleFilesReproduceTheRows) {
@@ -418,7 +418,7 @@ TEST(KeyPaths, SampleFilesReproduceTheRows) {
   EXPECT_THROW(write_sample(bad), InputError);
 }
 
-// ---- The DFKI arm in scenarios and sweeps (issue 18, item 2) -----------------------------------
+// ---- The DFKI arm in scenarios and sweeps ------------------------------------------------------
 
 // robot.payload on the DFKI arm is a point mass m_p at the tip of link 2: with the tip at
 // p(q) = (l1 s1 + l2 s12, −l1 c1 − l2 c12) (angles from hanging, q2 relative), it adds m_p Jᵀ J to M

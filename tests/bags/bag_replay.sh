@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ctest bags.replay_equals_csv (issue 20): every fixture bag (MCAP uncompressed, zstd, lz4; .db3
+# ctest bags.replay_equals_csv: every fixture bag (MCAP uncompressed, zstd, lz4; .db3
 # schema 2, 3 as a bag folder with metadata.yaml, 4) replays in all four modes to the same numbers
 # as the DFKI CSV it was generated from, cut to the bag's 3.5 s and with its times at the bag's
 # nanosecond resolution: the modes' text reports agree line for line and their series files byte

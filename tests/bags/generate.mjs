@@ -1,4 +1,4 @@
-// Generates the ROS 2 bag fixtures of tests/bags (issue 20) from the DFKI recording in ../shared/data,
+// Generates the ROS 2 bag fixtures of tests/bags from the DFKI recording in ../shared/data,
 // with implementations sasmc did not write: @mcap/core (MCAP writer), @foxglove/rosmsg (message
 // definitions) and @foxglove/rosmsg2-serialization (CDR), lz4js and @foxglove/wasm-zstd (chunk
 // compression). The .db3 bags are written by make_db3.py (Python's sqlite3) from the same CDR bytes.

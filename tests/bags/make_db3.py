@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The .db3 fixtures of tests/bags (issue 20): rosbag2's sqlite3 storage written with Python's
+"""The .db3 fixtures of tests/bags: rosbag2's sqlite3 storage written with Python's
 sqlite3 from the CDR bytes that generate.mjs made with @foxglove/rosmsg2-serialization (messages.json),
 so that no byte of a fixture comes from sasmc. Three schema versions:
   dfki_00_v2.db3            pre-v3 (Foxy/Galactic): no schema table

@@ -1,4 +1,4 @@
-# A project of a user of sasmc (issue 19, item 1): it knows nothing of sasmc's source tree, only the
+# A project of a user of sasmc: it knows nothing of sasmc's source tree, only the
 # installed package (find_package with CMAKE_PREFIX_PATH=the install prefix). tests/consumer/run.sh
 # installs sasmc, builds this and compares its numbers with the installed `sasmc reproduce`.
 cmake_minimum_required(VERSION 3.25)

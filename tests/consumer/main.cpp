@@ -1,4 +1,4 @@
-// The 6-4 SASMC II case through the installed headers and libraries (issue 19, item 1): the set-up
+// The 6-4 SASMC II case through the installed headers and libraries: the set-up
 // of paper_sim() (sasmc::scenarios), one run as `sasmc reproduce` runs it (the lanes at W = 1,
 // sasmc::core), and its indices printed with 17 significant digits, one "name value" per line, for
 // tests/consumer/run.sh to compare with the installed `sasmc reproduce paper-sim --json`. It also

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ctest install.consumer (issue 19, item 1): installs the build into a temporary prefix, builds
+# ctest install.consumer: installs the build into a temporary prefix, builds
 # tests/consumer against it alone, and compares the consumer's SASMC II indices of 6-4 with the
 # installed `sasmc reproduce paper-sim --json`, bit for bit. Then a version the package does not
 # satisfy must fail to configure.

@@ -19,7 +19,7 @@ target_link_libraries(fuzz_log PRIVATE sasmc::hw_replay sasmc::warnings)
 target_compile_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 
-# fuzz_mcap, fuzz_cdr: the ROS 2 bag readers (issue 20), seeds in tests/fuzz/mcap_corpus/ and
+# fuzz_mcap, fuzz_cdr: the ROS 2 bag readers, seeds in tests/fuzz/mcap_corpus/ and
 # cdr_corpus/ (written by tests/bags/generate.mjs with @mcap/core and rosmsg2-serialization).
 foreach(t mcap cdr)
   add_executable(fuzz_${t} fuzz_${t}.cpp)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ctest python.examples (issue 19, item 3): both examples run headless and write their PNG.
+# ctest python.examples: both examples run headless and write their PNG.
 set -euo pipefail
 python="$1"; src="$2"; work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

@@ -1,4 +1,4 @@
-"""The Python module against the command line (issue 19): the same numbers bit for bit, threads,
+"""The Python module against the command line: the same numbers bit for bit, threads,
 Ctrl-C, bad input. Run by ctest (python.pytest) with PYTHONPATH=BUILD/python, SASMC_BIN (the CLI)
 and SASMC_SOURCE (the source tree)."""
 import json
