@@ -1,5 +1,5 @@
-// Replay mode b (`sasmc replay --mode indices`): the paper's indices of section 6-2 from a log, with the desired
-// trajectory of a scenario, at the log's own timestamps. With Δt_k = t_k − t_{k−1}, T = t_N − t_0:
+// Replay mode b (`sasmc replay --mode indices`): the paper's indices of section 6-2 from a log,
+// with the desired trajectory of a scenario, at the log's own timestamps. With Δt_k = t_k − t_{k−1}, T = t_N − t_0:
 //   L2[e] = sqrt((1/T) Σ_{k>=1} ‖e_k‖² Δt_k),  e_i^M = max_k |e_i,k|,
 //   e_i^F = max over t_k >= t_N − 3 s,  L[e_if] = (1/3) Σ_{t_k > t_N − 3} |e_i,k| Δt_k,
 //   L[u_i] = (1/T) Σ_{k>=1} |u_i,k| Δt_k,  L[Δu_i] = (1/N) Σ_{k>=1} |u_i,k − u_i,k−1|.

@@ -1,9 +1,9 @@
-// Controller replay (mode a, `sasmc replay --mode controller`): the logged measurements, at the logged times, through the
-// same controller kernel the simulations use (Controller::evaluate, advance_euler). Out come the
-// torques it would command, its ξ and β̂_E, the Ω_β invariance check (β̂_E in the closed box of
-// (36) at every row), and, when the log carries torques commanded by the same controller, the
-// largest difference (exactly 0 on logs sasmc wrote: the states advance by the log's dt_ctrl when
-// it has one, else by the timestamp differences).
+// Controller replay (mode a, `sasmc replay --mode controller`): the logged measurements, at the
+// logged times, through the same controller kernel the simulations use (Controller::evaluate,
+// advance_euler). Out come the torques it would command, its ξ and β̂_E, the Ω_β invariance check
+// (β̂_E in the closed box of (36) at every row), and, when the log carries torques commanded by the
+// same controller, the largest difference (exactly 0 on logs sasmc wrote: the states advance by the
+// log's dt_ctrl when it has one, else by the timestamp differences).
 #pragma once
 
 #include <cmath>

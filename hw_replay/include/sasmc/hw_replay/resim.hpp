@@ -1,12 +1,12 @@
-// Replay mode d (`sasmc replay --mode resim`): open-loop re-simulation. Windows start every `stride` seconds from a
-// logged state (q from the log, q̇ from the log or the Savitzky–Golay derivative); the model (1)
-// with f̃ = 0 is integrated driven by the logged torques, each held from its row's time to the next
-// (zero-order hold, as the recorders apply them), with the real timestamps. The prediction error
-// ‖q_sim(t) − q_log(t)‖ is recorded at the first row at or after each horizon h of
-// {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10} s up to the window length (and at the length).
-// A window whose state leaves the finite or ‖q̇‖ ≤ 1e3 rad/s range is "diverged": its remaining
-// horizons count as +inf. Memory: the active windows (⌈length/stride⌉) and one error per window
-// and horizon, independent of the number of rows.
+// Replay mode d (`sasmc replay --mode resim`): open-loop re-simulation. Windows start every
+// `stride` seconds from a logged state (q from the log, q̇ from the log or the Savitzky–Golay
+// derivative); the model (1) with f̃ = 0 is integrated driven by the logged torques, each held from
+// its row's time to the next (zero-order hold, as the recorders apply them), with the real
+// timestamps. The prediction error ‖q_sim(t) − q_log(t)‖ is recorded at the first row at or after
+// each horizon h of {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10} s up to the window length (and
+// at the length). A window whose state leaves the finite or ‖q̇‖ ≤ 1e3 rad/s range is "diverged":
+// its remaining horizons count as +inf. Memory: the active windows (⌈length/stride⌉) and one error
+// per window and horizon, independent of the number of rows.
 #pragma once
 
 #include <algorithm>
