@@ -29,10 +29,18 @@ int main(int argc, char** argv) {
                                          (sasmc::mutation::build ? " (MUTATION BUILD: seeded faults, not for use)" : "") +
                                          "\nmath path: " + sasmc::math_path_description());
   app.require_subcommand(1);
+  // Every command is listed; only the one the command line names (and, for `help`, the command it
+  // asks about) declares its options: start-up does not build fifteen option sets it never reads.
+  std::vector<std::string> named;
+  for (int i = 1; i < argc && named.size() < 2; ++i)
+    if (argv[i][0] != '-') named.emplace_back(argv[i]);
+  auto wanted = [&](const std::string& name) {
+    return (!named.empty() && named[0] == name) || (named.size() == 2 && named[0] == "help" && named[1] == name);
+  };
   std::vector<std::pair<CLI::App*, Action>> actions;
   for (const Command& c : commands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.summary);
-    actions.emplace_back(sub, c.setup(*sub));
+    if (wanted(c.name)) actions.emplace_back(sub, c.setup(*sub));
   }
   try {
     app.parse(argc, argv);
