@@ -19,7 +19,7 @@ add_library(sasmc::analysis ALIAS sasmc_analysis)
 target_include_directories(sasmc_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::proofs_checks sasmc::hw_replay
+target_link_libraries(sasmc_analysis PUBLIC sasmc::scenarios sasmc::checks sasmc::replay
                       PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 TBB::tbb sasmc::toml sasmc::latency_harness sasmc::warnings)
 target_compile_definitions(sasmc_analysis PRIVATE SASMC_VERSION="${PROJECT_VERSION}")
 

@@ -5,7 +5,7 @@ find_package(benchmark REQUIRED)
 set(_sasmc_source_dir_cpp "${PROJECT_SOURCE_DIR}/tests/source_dir.cpp")
 set_source_files_properties("${_sasmc_source_dir_cpp}" PROPERTIES COMPILE_DEFINITIONS "SASMC_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 add_executable(sasmc_bench bench_core.cpp bench_summary.cpp "${_sasmc_source_dir_cpp}")
-target_link_libraries(sasmc_bench PRIVATE sasmc::analysis sasmc::proofs_checks sasmc::hw_replay benchmark::benchmark sasmc::warnings)
+target_link_libraries(sasmc_bench PRIVATE sasmc::analysis sasmc::checks sasmc::replay benchmark::benchmark sasmc::warnings)
 
 # The record: `cmake --build BUILD --target bench-record` runs the suite and `sasmc latency` for every
 # preset and rewrites bench/RESULTS.md (machine, compiler and flags, date, figures, flop counts and

@@ -6,8 +6,7 @@ find_package(NLopt REQUIRED)
 add_library(sasmc_proofs_checks src/catalogue.cpp src/run_checks.cpp src/falsify.cpp
             src/monitors/monitors.cpp src/monitors/monitor_run.cpp src/monitors/monitors_properties.cpp
             src/monitors/monitors_sliding.cpp src/monitors/monitors_adaptive.cpp src/monitors/monitors_conformance.cpp)
-add_library(sasmc::proofs_checks ALIAS sasmc_proofs_checks)
-add_library(sasmc::checks ALIAS sasmc_proofs_checks)  # its installed name (sasmcConfig.cmake)
+add_library(sasmc::checks ALIAS sasmc_proofs_checks)  # its one name, in the tree and installed (sasmcConfig.cmake)
 set_target_properties(sasmc_proofs_checks PROPERTIES EXPORT_NAME checks)
 target_include_directories(sasmc_proofs_checks PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -36,7 +36,7 @@ add_executable(sasmc_tests
   test_untrusted_outputs.cpp
   test_lanes_record.cpp
   test_report_figures.cpp)
-target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::hw_replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
+target_link_libraries(sasmc_tests PRIVATE sasmc::analysis sasmc::replay nlohmann_json::nlohmann_json SQLite::SQLite3 rapidcheck rapidcheck_gtest
                       GTest::gtest GTest::gtest_main sasmc::warnings)
 gtest_discover_tests(sasmc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

@@ -15,7 +15,7 @@ target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 
 # fuzz_log: the robot-log reader (tests/fuzz/fuzz_log.cpp), seeds in tests/fuzz/log_corpus/.
 add_executable(fuzz_log fuzz_log.cpp)
-target_link_libraries(fuzz_log PRIVATE sasmc::hw_replay sasmc::warnings)
+target_link_libraries(fuzz_log PRIVATE sasmc::replay sasmc::warnings)
 target_compile_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 
@@ -23,7 +23,7 @@ target_link_options(fuzz_log PRIVATE -fsanitize=fuzzer)
 # cdr_corpus/ (written by tests/bags/generate.mjs with @mcap/core and rosmsg2-serialization).
 foreach(t mcap cdr)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE sasmc::hw_replay sasmc::warnings)
+  target_link_libraries(fuzz_${t} PRIVATE sasmc::replay sasmc::warnings)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
@@ -48,7 +48,7 @@ endforeach()
 # bag folder's metadata.yaml and a DFKI model_parameters.yml, seeds in yaml_corpus/.
 foreach(t cdr_def bag yaml)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE sasmc::hw_replay sasmc::scenarios sasmc::warnings)
+  target_link_libraries(fuzz_${t} PRIVATE sasmc::replay sasmc::scenarios sasmc::warnings)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
