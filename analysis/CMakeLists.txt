@@ -49,6 +49,16 @@ target_link_libraries(sasmc_cli PUBLIC sasmc::analysis CLI11::CLI11 PRIVATE sasm
 # initialisers. Under an MPI launcher its sweep says to run sasmc-mpi instead (src/sweep/mpi_sweep.cpp).
 add_executable(sasmc src/sweep/mpi_sweep.cpp)
 target_link_libraries(sasmc PRIVATE sasmc_cli sasmc::warnings)
+# Start-up: the command links SQLite's archive (Debian's libsqlite3.a is position-independent), so
+# that the dynamic loader does not resolve libsqlite3.so's 1,600 symbol bindings at every start
+# (LD_DEBUG=bindings). It follows the two libraries that call SQLite on the link line, and
+# --as-needed drops the shared one. Only executables: the Python module keeps libsqlite3.so, since two
+# copies of SQLite in one process (the module's and Python's sqlite3) break each other's file locks.
+find_library(SASMC_SQLITE_ARCHIVE NAMES libsqlite3.a)
+if(SASMC_SQLITE_ARCHIVE)
+  target_link_libraries(sasmc PRIVATE sasmc::analysis sasmc::replay "${SASMC_SQLITE_ARCHIVE}")
+  target_link_options(sasmc PRIVATE "LINKER:--as-needed")
+endif()
 
 # MPI sweeps (mpirun -np N sasmc-mpi sweep, src/sweep/mpi_sweep.cpp): the same commands in a second
 # executable that links MPI. AUTO: when OpenMPI (libopenmpi-dev) is found; ON: required; OFF: never
