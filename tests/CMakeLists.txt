@@ -4,7 +4,7 @@ find_package(SQLite3 REQUIRED)
 include(GoogleTest)
 
 # Only source_dir.cpp sees the absolute source path (source_dir.hpp), so that no other test file's
-# compile command depends on where the clone is: ccache hits in a clone at another path (issue 14).
+# compile command depends on where the clone is: ccache hits in a clone at another path.
 set_source_files_properties(source_dir.cpp PROPERTIES COMPILE_DEFINITIONS "SASMC_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(sasmc_tests
@@ -86,7 +86,7 @@ sasmc_cli_test(bad_stepper 2 "--stepper = \"euler\": expected one of rk4" "repro
 sasmc_cli_test(bad_hf 2 "h_f = -1: expected a finite number >= 0" "reproduce|paper-sim|--hf|-1")
 sasmc_cli_test(bad_mp_hat0 2 "beta_hat_E\\(0\\)\\[0\\] = 7" "reproduce|paper-sim|--mp-hat0|7")
 sasmc_cli_test(bad_json_path 2 "--json = \"/nonexistent/dir/x.json\"" "reproduce|paper-sim|--json|/nonexistent/dir/x.json")
-# The paper's conventions: claims 2-4 pass, claim 1 fails for SASMC I (a finding, see the issue note):
+# The paper's conventions: claims 2-4 pass, claim 1 fails for SASMC I (a finding, recorded in Claims.PaperConventions):
 # the command says so and exits 1.
 sasmc_cli_test(paper_sim_claims 1 "FAIL  claim 1.*PASS  claim 2.*PASS  claim 3.*PASS  claim 4" "reproduce|paper-sim")
 # Continuous time (the theorems' setting): every claim but 4 (chattering needs the sample delay).
@@ -106,31 +106,31 @@ add_test(NAME sweep.resume_after_kill
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_resume.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/resume.toml)
 set_tests_properties(sweep.resume_after_kill PROPERTIES LABELS cli TIMEOUT 300)
 sasmc_cli_test(sweep_bad_file 2 "unknown_key.toml:6: sweep.sampels" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps_bad/unknown_key.toml|--db|/tmp/sasmc_never.db")
-# --lanes: a count that is none of auto, 1, 4, 8, 16 is refused before anything is written (issue 16).
+# --lanes: a count that is none of auto, 1, 4, 8, 16 is refused before anything is written.
 sasmc_cli_test(sweep_bad_lanes 2 "--lanes = \"3\": expected auto, 1, 4, 8 or 16" "sweep|${CMAKE_CURRENT_SOURCE_DIR}/sweeps/small.toml|--db|/tmp/sasmc_never.db|--lanes|3")
 add_test(NAME sweep.cli_summary_compare
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
 set_tests_properties(sweep.cli_summary_compare PROPERTIES LABELS cli TIMEOUT 300)
-# analysis/'s rooms and their one-way rule (issue 18, item 6).
+# analysis/'s rooms and their one-way rule.
 add_test(NAME layering.analysis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
-# The Python module (issue 19, item 2): pytest against the CLI, and the examples headless (item 3).
+# The Python module: pytest against the CLI, and the examples headless.
 if(SASMC_PYTHON)
   set(sasmc_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SASMC_BIN=$<TARGET_FILE:sasmc>;SASMC_SOURCE=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
   add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME python.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_examples.sh ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.pytest python.examples PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "${sasmc_python_env}")
 endif()
-# ROS 2 bags (issue 20): the fixtures of tests/bags (written by @mcap/core, rosmsg2-serialization and
+# ROS 2 bags: the fixtures of tests/bags (written by @mcap/core, rosmsg2-serialization and
 # Python's sqlite3) replay to the numbers of the CSV they came from, in all four modes.
 add_test(NAME bags.replay_equals_csv
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bags/bag_replay.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/bags
                  ${PROJECT_SOURCE_DIR}/../shared/data/dfki_double_pendulum_sysid)
 set_tests_properties(bags.replay_equals_csv PROPERTIES LABELS cli TIMEOUT 300)
-# cmake --install and a project built against the installed tree alone (issue 19, item 1).
+# cmake --install and a project built against the installed tree alone.
 add_test(NAME install.consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS cli)
 set_tests_properties(layering.analysis PROPERTIES LABELS cli)
-# sasmc estimate (issue 18): the estimators on failures of known probability, stops, resume, bad input.
+# sasmc estimate: the estimators on failures of known probability, stops, resume, bad input.
 add_test(NAME estimate.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_cli.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
 set_tests_properties(estimate.cli PROPERTIES LABELS cli TIMEOUT 300)
 # The estimators' validation suite: known-probability failures on the parameters alone over many
@@ -142,7 +142,7 @@ set_tests_properties(estimate.coverage PROPERTIES LABELS estimate_coverage TIMEO
 # A simulated failure monotone in one parameter (its threshold by bisection): 3 seeds, 100 at nightly depth.
 add_test(NAME estimate.monotone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estimate_monotone.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/estimates)
 set_tests_properties(estimate.monotone PROPERTIES LABELS cli TIMEOUT 1800)
-# The nightly gate (issue 15): compare's status rates and sweep identity, the base scenario in the
+# The nightly gate: compare's status rates and sweep identity, the base scenario in the
 # store, Ctrl-C, command-line errors.
 add_test(NAME sweep.nightly_gate
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_gate.sh $<TARGET_FILE:sasmc> ${CMAKE_CURRENT_SOURCE_DIR}/sweeps)
@@ -166,7 +166,7 @@ sasmc_cli_test(check_paper_sim_continuous 0 "SASMC I — continuous loop.*theore
 # by a relative 1.7e-6 (a finding; Checks.Assumption9PaperBoxExceedsBetaMax): exit 1.
 sasmc_cli_test(check_paper_sim_sampled 1 "SASMC I — sampled loop.*assumption_9 +violated"
                "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|sampled|--controller|SASMC I")
-# Issue 17, item 3: check reads the committed mutation table and says which held checks were seen to fail.
+# check reads the committed mutation table and says which held checks were seen to fail.
 sasmc_cli_test(check_mutation_provenance 0
                "mutation table \\(tests/mutation/TABLE.md, [0-9-]+\\): [0-9]+ of the [0-9]+ checks that held here were seen to fail under a seeded fault"
                "check|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--mode|continuous")
@@ -224,7 +224,7 @@ sasmc_cli_test(replay_map_file 0 "rows 4993.*quantiles"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|${CMAKE_CURRENT_SOURCE_DIR}/data/dfki_map.toml|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml|--mode|residual")
 sasmc_cli_test(replay_bad_map_name 2 "--map = \"dfky\": expected sasmc, dfki or a column-map file"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfky|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
-# Issue 15, item 8: where the controller's q_d comes from, said next to the torques.
+# Where the controller's q_d comes from, said next to the torques.
 sasmc_cli_test(replay_dfki_says_q_d_zero 0 "controller replay through SASMC I \\(DFKI\\) \\(q_d = 0: the log has no q_d columns"
                "replay|${dfki_dir}/design_C.0_sysid_trajectory_00.csv|--map|dfki|--model|dfki|--params|${dfki_dir}/design_C.0_model_3.0_parameters.yml")
 # The indices line says q_d as the controller line does (it said "of the scenario" with no scenario).
@@ -237,7 +237,7 @@ sasmc_cli_test(replay_bad_reference 2 "--reference = \"sine\": expected auto, lo
 sasmc_cli_test(replay_bad_log 2 "non_numeric.csv:1: column q_dot1: missing column"
                "replay|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_logs/non_numeric.csv|--scenario|${PROJECT_SOURCE_DIR}/scenarios/paper-sim.toml|--controller|SASMC I")
 
-# sasmc latency (issue 7): percentiles and zero heap allocations in the timed loop; bad options exit 2.
+# sasmc latency: percentiles and zero heap allocations in the timed loop; bad options exit 2.
 sasmc_cli_test(latency_scara2 0 "p50 +p90 +p99 +p99.9 +p99.99 +max.*histogram.*heap allocations in the timed loop: 0"
                "latency|--preset|SASMC I|--steps|20000|--warmup|1000")
 sasmc_cli_test(latency_dfki_log 0 "DFKI columns.*heap allocations in the timed loop: 0"

@@ -184,7 +184,7 @@ TEST(Checks, Theorem1ReachingAndEnvelope) {
   expect_fails_outside(get(w, "theorem1_15"), "‖f̃‖ > h_f");
 }
 
-// Issue 17: with the local sliding band, (13) and (15) fail outside their assumptions when
+// With the local sliding band, (13) and (15) fail outside their assumptions when
 // ‖f̃‖ = 2 h_f (worst case) keeps ξ out of the band. Not shown to fail (recorded, so that a sharper
 // check shows here): (b) the law running K_ξ / 10 while the bound is stated with (14)'s c1 ten times
 // too large still holds (margins 0.056 s and 0.0043 rad/s: from ξ(0) = (3, −2) the reaching is driven
@@ -355,7 +355,7 @@ TEST(Checks, ContinuousModificationConditions) {
   const auto w = b.run(p);
   expect_fails_outside(get(w, "condition_iv_37"), "outside Ω_βE");
   expect_fails_outside(get(w, "condition_ii"), "outside Ω_βE");
-  // (41) outside its assumptions (issue 17, a finding rather than a failure): ξ(0) ≠ 0 puts
+  // (41) outside its assumptions (a finding rather than a failure): ξ(0) ≠ 0 puts
   // V_s(0) = ½ ξ(0)ᵀ M ξ(0) into V_a, which the bound's V_a0 = ½ β̃(0)ᵀ Γ⁻¹ β̃(0) leaves out, yet the
   // bound cannot fail on these runs: V_amax = max{V_a0, α5/λ_Va} is set by α5/λ_Va, and with
   // ξ(0) = (3, −3) the margin is still 122 kg (75 kg at ξ(0) = (20, −20), where the run diverges;
@@ -438,7 +438,7 @@ TEST(Checks, PayloadStepMakesConstantBetaBoundsNotApplicable) {
   EXPECT_NE(get(r, "remark8_restart").note.find("t = 1 s"), std::string::npos) << get(r, "remark8_restart").note;
   // Not yet shown to fail: the restart absorbs whatever state the step finds (with a worst-case
   // disturbance of 2 h_f its margin is 0.30 rad/s, with two samples of delay in the sampled loop 0.43),
-  // so this is recorded as a check without a failing case (issue 17's mutation table is to find one).
+  // so this is recorded as a check without a failing case (the mutation table is where one would show).
   auto p = preset("SASMC I");
   use_continuous_modification(p, ScaraDesign{}, 10.0);
   const auto c = b.run(p);

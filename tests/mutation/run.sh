@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The mutation table (issue 17, item 2; README.md here): builds the mutation build (build-mut/,
+# The mutation table (README.md here): builds the mutation build (build-mut/,
 # -DSASMC_MUTATION=ON, every seeded fault compiled in) and runs tests/mutation/table.py against it.
 #   tests/mutation/run.sh            the whole table: TABLE.md and kills.json here (nightly)
 #   tests/mutation/run.sh --subset   CI: a few mutants, one scenario, the checks only; fails if one survives

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The mutation table (issue 17, item 2; tests/mutation/README.md).
+"""The mutation table (tests/mutation/README.md).
 
 For every mutant of core/include/sasmc/core/mutation.hpp, with SASMC_MUTANT set to it, runs against
 the mutation build (tests/mutation/run.sh builds it):
