@@ -1,4 +1,4 @@
-# cmake --install BUILD --prefix P (issue 19, item 1): bin/sasmc, the static libraries, the public
+# cmake --install BUILD --prefix P: bin/sasmc, the static libraries, the public
 # headers of core/, scenarios/, proofs_checks/ and hw_replay/, and lib/cmake/sasmc/ with
 # sasmcConfig.cmake (imported targets sasmc::core, sasmc::scenarios, sasmc::checks, sasmc::replay;
 # their dependencies found by find_dependency) and sasmcConfigVersion.cmake. tests/consumer/ is a

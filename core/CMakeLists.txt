@@ -25,7 +25,7 @@ target_link_libraries(sasmc_core PUBLIC Eigen3::Eigen Boost::headers PRIVATE $<B
 set_target_properties(sasmc_core PROPERTIES EXPORT_NAME core)
 target_compile_features(sasmc_core PUBLIC cxx_std_20)
 
-# SIMD lanes (issue 16, item 3): SLEEF for sin, cos, exp (Debian libsleef-dev, pkg-config). The
+# SIMD lanes: SLEEF for sin, cos, exp (Debian libsleef-dev, pkg-config). The
 # kernels are compiled once per width for its ISA, chosen at run time (lanes.cpp); no operation is
 # contracted into an FMA, so every width gives the same bits (src/lanes/lane_types.hpp).
 find_package(PkgConfig REQUIRED)
