@@ -50,7 +50,7 @@
 #include "sasmc/hw_replay/bag.hpp"
 #include "sasmc/hw_replay/cdr.hpp"
 #include "sasmc/hw_replay/mcap.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/controller.hpp"

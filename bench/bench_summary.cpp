@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/report/summary.hpp"
 #include "sasmc/core/random.hpp"
 #include "../tests/source_dir.hpp"
 

@@ -34,8 +34,8 @@
 #include <boost/math/distributions/normal.hpp>
 #include <tbb/parallel_for.h>
 
-#include "sasmc/analysis/estimate.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/estimate.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 
 namespace {
 

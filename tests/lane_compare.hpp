@@ -6,7 +6,7 @@
 #include <cstring>
 #include <string>
 
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/core/lanes.hpp"
 
 namespace sasmc::test {

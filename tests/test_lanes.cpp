@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/output.hpp"
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/output.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/core/random.hpp"

@@ -14,7 +14,7 @@
 
 #include "lane_compare.hpp"
 #include "lane_laws.hpp"
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"

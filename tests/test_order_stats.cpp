@@ -12,7 +12,7 @@
 
 #include <tbb/task_arena.h>
 
-#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
 #include "sasmc/core/random.hpp"
 
 using namespace sasmc;

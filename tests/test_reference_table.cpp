@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/core/closed_loop.hpp"
 #include "sasmc/core/integrator.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"

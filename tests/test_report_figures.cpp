@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/report/report.hpp"
 
 namespace {
 

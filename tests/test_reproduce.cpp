@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/claims.hpp"
-#include "sasmc/analysis/output.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
+#include "sasmc/analysis/run/claims.hpp"
+#include "sasmc/analysis/run/output.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
 
 using namespace sasmc;
 

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "source_dir.hpp"
-#include "sasmc/analysis/claims.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
+#include "sasmc/analysis/run/claims.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
 
 using namespace sasmc;
 

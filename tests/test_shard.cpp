@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "source_dir.hpp"
-#include "sasmc/analysis/merge.hpp"
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/merge.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 using namespace sasmc;

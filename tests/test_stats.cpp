@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
 

@@ -25,7 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
 

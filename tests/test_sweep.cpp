@@ -13,10 +13,10 @@
 #include <stdexcept>
 
 #include "source_dir.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/sample_cmd.hpp"
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/sweep/sample_cmd.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/lanes.hpp"
 

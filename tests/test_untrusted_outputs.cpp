@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/output.hpp"
-#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/run/output.hpp"
+#include "sasmc/analysis/report/report.hpp"
 #include "sasmc/core/atomic_file.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/names.hpp"

@@ -26,13 +26,13 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
-#include "sasmc/analysis/replay_cmd.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
-#include "sasmc/analysis/source_paths.hpp"
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/summary.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/cli/replay_cmd.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
+#include "sasmc/analysis/run/source_paths.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/report/summary.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"

@@ -18,8 +18,8 @@
 #include <sstream>
 #include <string>
 
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/report/summary.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace fs = std::filesystem;

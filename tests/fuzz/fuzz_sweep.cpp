@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 #ifndef SASMC_SOURCE_DIR

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "sasmc/analysis/latency_cmd.hpp"
+#include "sasmc/analysis/cli/latency_cmd.hpp"
 
 // The replacement operator new/delete pair malloc/free by design.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/check_cmd.hpp"
+#include "sasmc/analysis/cli/check_cmd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/json_file.hpp"
-#include "sasmc/analysis/mutation_table.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
+#include "sasmc/analysis/report/mutation_table.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 
 namespace sasmc {

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/falsify_cmd.hpp"
+#include "sasmc/analysis/cli/falsify_cmd.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/json_file.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
 #include "sasmc/core/atomic_file.hpp"
 #include "sasmc/scenarios/scenario.hpp"
 

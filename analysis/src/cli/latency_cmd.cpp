@@ -1,6 +1,6 @@
-#include "sasmc/analysis/latency_cmd.hpp"
-#include "sasmc/analysis/json_file.hpp"
-#include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/analysis/cli/latency_cmd.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
+#include "sasmc/analysis/run/source_paths.hpp"
 #include "sasmc/bench/latency_harness.hpp"
 
 #include <sched.h>

@@ -14,7 +14,7 @@
 #include "usage.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/mutation.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 
 #ifndef SASMC_VERSION
 #define SASMC_VERSION "unknown"

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/replay_cmd.hpp"
+#include "sasmc/analysis/cli/replay_cmd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/json_file.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
 #include "sasmc/core/dfki_presets.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/hw_replay/bag.hpp"

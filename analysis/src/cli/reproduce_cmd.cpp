@@ -1,7 +1,7 @@
 // sasmc reproduce and sasmc run (reproduce_cmd.hpp): the runs of reproduce.hpp, the claims, the
 // outputs and the reproduction report.
-#include "sasmc/analysis/json_file.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
 
 #include <type_traits>
 
@@ -16,8 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/report.hpp"
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/report/report.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/hw_replay/run_log.hpp"
 
 namespace sasmc {

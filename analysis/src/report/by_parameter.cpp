@@ -1,12 +1,12 @@
 // Groups along a parameter (by_parameter.hpp).
-#include "sasmc/analysis/by_parameter.hpp"
+#include "sasmc/analysis/report/by_parameter.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <map>
 #include <set>
 
-#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {

@@ -16,15 +16,15 @@
 // about linearly in the noise), while chattering, a switching term flipping sign from sample to
 // sample, multiplies them many times (6-4, README's Finding: SASMC I's chattering burst gives
 // L[Δu₂] = 0.22 N*m against SASMC II's 0.009).
-#include "sasmc/analysis/chatter.hpp"
+#include "sasmc/analysis/report/chatter.hpp"
 
 #include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {

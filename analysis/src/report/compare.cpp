@@ -10,13 +10,13 @@
 #include <set>
 #include <sstream>
 
-#include "sasmc/analysis/chatter.hpp"
-#include "sasmc/analysis/metric_traits.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/stats.hpp"
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/summary.hpp"
-#include "sasmc/analysis/sweep_table.hpp"
+#include "sasmc/analysis/report/chatter.hpp"
+#include "sasmc/analysis/report/metric_traits.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/report/summary.hpp"
+#include "sasmc/analysis/report/sweep_table.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {

@@ -1,5 +1,5 @@
 // Which controllers of a store adapt (metric_traits.hpp): the base scenario's presets.
-#include "sasmc/analysis/metric_traits.hpp"
+#include "sasmc/analysis/report/metric_traits.hpp"
 
 #include <algorithm>
 

@@ -1,10 +1,10 @@
-#include "sasmc/analysis/mutation_table.hpp"
+#include "sasmc/analysis/report/mutation_table.hpp"
 
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/analysis/run/source_paths.hpp"
 
 namespace sasmc {
 

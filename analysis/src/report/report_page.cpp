@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/report/report.hpp"
 #include "sasmc/core/atomic_file.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/names.hpp"

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "sasmc/analysis/report.hpp"
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/report/report.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/core/adaptation.hpp"
 
 namespace sasmc::report {

@@ -7,7 +7,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/report/report.hpp"
 
 namespace sasmc::report {
 

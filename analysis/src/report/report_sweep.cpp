@@ -15,15 +15,15 @@
 
 #include <toml++/toml.h>
 
-#include "sasmc/analysis/mutation_table.hpp"
-#include "sasmc/analysis/report.hpp"
-#include "sasmc/analysis/by_parameter.hpp"
-#include "sasmc/analysis/chatter.hpp"
-#include "sasmc/analysis/sample_cmd.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/stats.hpp"
-#include "sasmc/analysis/summary.hpp"
-#include "sasmc/analysis/sweep_table.hpp"
+#include "sasmc/analysis/report/mutation_table.hpp"
+#include "sasmc/analysis/report/report.hpp"
+#include "sasmc/analysis/report/by_parameter.hpp"
+#include "sasmc/analysis/report/chatter.hpp"
+#include "sasmc/analysis/sweep/sample_cmd.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
+#include "sasmc/analysis/report/summary.hpp"
+#include "sasmc/analysis/report/sweep_table.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
 

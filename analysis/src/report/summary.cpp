@@ -1,4 +1,4 @@
-#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/report/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,14 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/by_parameter.hpp"
-#include "sasmc/analysis/chatter.hpp"
-#include "sasmc/analysis/metric_traits.hpp"
-#include "sasmc/analysis/json_file.hpp"
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/stats.hpp"
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/sweep_table.hpp"
+#include "sasmc/analysis/report/by_parameter.hpp"
+#include "sasmc/analysis/report/chatter.hpp"
+#include "sasmc/analysis/report/metric_traits.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/report/sweep_table.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/proofs_checks/checks.hpp"
 

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/claims.hpp"
+#include "sasmc/analysis/run/claims.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/output.hpp"
+#include "sasmc/analysis/run/output.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sasmc/analysis/json_file.hpp"
+#include "sasmc/analysis/run/json_file.hpp"
 
 #include "sasmc/core/atomic_file.hpp"
 #include "sasmc/core/errors.hpp"

@@ -1,6 +1,6 @@
 // The runs of a set-up (reproduce.hpp): one case through the lanes or the generic loop, all cases in
 // parallel, the convergence verification.
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 
 #include <array>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/analysis/run/source_paths.hpp"
 
 #ifndef SASMC_SCENARIO_DIR
 #define SASMC_SCENARIO_DIR "scenarios"

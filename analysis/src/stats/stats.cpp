@@ -1,7 +1,7 @@
 // Statistics for Monte Carlo sweeps (see stats.hpp). Distribution functions come from Boost.Math
 // (beta quantiles for Clopper–Pearson, the standard normal for z-tests); randomness only from the
 // counter-based sasmc::RandomStream, so every result is a pure function of its arguments.
-#include "sasmc/analysis/stats.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
 
 #include <algorithm>
 #include <cmath>

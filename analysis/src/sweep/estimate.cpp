@@ -21,8 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
-#include "sasmc/analysis/stats.hpp"
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/stats/stats.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/random.hpp"
 

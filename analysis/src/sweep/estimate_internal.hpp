@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/estimate.hpp"
+#include "sasmc/analysis/sweep/estimate.hpp"
 
 namespace sasmc::est {
 

@@ -1,5 +1,5 @@
 // sasmc merge (merge.hpp): checks of the shards, then a copy of their samples into one store.
-#include "sasmc/analysis/merge.hpp"
+#include "sasmc/analysis/sweep/merge.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {

@@ -9,7 +9,7 @@
 //
 // Waiting ranks poll non-blocking requests with short sleeps: OpenMPI's blocking calls spin on a
 // core, which would take it from the oneTBB workers of the ranks still running.
-#include "sasmc/analysis/mpi_sweep.hpp"
+#include "sasmc/analysis/sweep/mpi_sweep.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -20,8 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "sasmc/analysis/merge.hpp"
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/merge.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/core/errors.hpp"
 
 #ifdef SASMC_HAVE_MPI

@@ -1,6 +1,6 @@
 // One sample as a scenario file (sample_cmd.hpp; the command is cli/commands/sample.cpp): the store's copy of the sweep file and of its base scenario, the
 // sample's stored parameter values, and sample_scenario_text() (sweep.hpp).
-#include "sasmc/analysis/sample_cmd.hpp"
+#include "sasmc/analysis/sweep/sample_cmd.hpp"
 #include "sasmc/core/atomic_file.hpp"
 
 #include <algorithm>
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sasmc/analysis/store.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {

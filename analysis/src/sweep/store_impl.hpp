@@ -2,7 +2,7 @@
 // shared by store.cpp (creating, opening, writing, reading) and store_export.cpp (CSV, JSON).
 #pragma once
 
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 
 #include <sqlite3.h>
 

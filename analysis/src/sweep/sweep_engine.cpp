@@ -21,8 +21,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include "sasmc/analysis/reproduce.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 #include "sasmc/core/lanes.hpp"
 #include "sasmc/proofs_checks/run_checks.hpp"

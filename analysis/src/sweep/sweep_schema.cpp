@@ -1,6 +1,6 @@
 // The keys of a sweep file (sweep_schema.hpp). scenarios/README.md "Sweep files" explains them at
 // length; a key added here is accepted by the parser and listed by `sasmc help sweep-file`.
-#include "sasmc/analysis/sweep_schema.hpp"
+#include "sasmc/analysis/sweep/sweep_schema.hpp"
 
 #include <sstream>
 

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/check_cmd.hpp"
+#include "sasmc/analysis/cli/check_cmd.hpp"
 
 namespace sasmc::cli {
 

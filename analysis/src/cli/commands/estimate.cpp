@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/estimate.hpp"
+#include "sasmc/analysis/sweep/estimate.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc::cli {

@@ -4,7 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc::cli {

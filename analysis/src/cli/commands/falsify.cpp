@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/falsify_cmd.hpp"
+#include "sasmc/analysis/cli/falsify_cmd.hpp"
 
 namespace sasmc::cli {
 

@@ -6,7 +6,7 @@
 
 #include "../command.hpp"
 #include "../usage.hpp"
-#include "sasmc/analysis/sweep_schema.hpp"
+#include "sasmc/analysis/sweep/sweep_schema.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc::cli {

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/latency_cmd.hpp"
+#include "sasmc/analysis/cli/latency_cmd.hpp"
 
 namespace sasmc::cli {
 

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/merge.hpp"
+#include "sasmc/analysis/sweep/merge.hpp"
 
 namespace sasmc::cli {
 

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/replay_cmd.hpp"
+#include "sasmc/analysis/cli/replay_cmd.hpp"
 
 namespace sasmc::cli {
 

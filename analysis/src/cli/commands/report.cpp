@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/report.hpp"
+#include "sasmc/analysis/report/report.hpp"
 
 namespace sasmc::cli {
 

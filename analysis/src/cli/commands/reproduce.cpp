@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
-#include "sasmc/analysis/source_paths.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
+#include "sasmc/analysis/run/source_paths.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc::cli {

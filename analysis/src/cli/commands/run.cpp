@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/reproduce_cmd.hpp"
+#include "sasmc/analysis/cli/reproduce_cmd.hpp"
 
 namespace sasmc::cli {
 

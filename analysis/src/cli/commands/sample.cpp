@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/sample_cmd.hpp"
+#include "sasmc/analysis/sweep/sample_cmd.hpp"
 
 namespace sasmc::cli {
 

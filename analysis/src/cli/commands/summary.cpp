@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../command.hpp"
-#include "sasmc/analysis/summary.hpp"
+#include "sasmc/analysis/report/summary.hpp"
 
 namespace sasmc::cli {
 

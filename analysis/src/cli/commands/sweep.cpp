@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include "../command.hpp"
-#include "sasmc/analysis/mpi_sweep.hpp"
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/mpi_sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc::cli {

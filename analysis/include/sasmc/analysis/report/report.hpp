@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/output.hpp"
+#include "sasmc/analysis/run/output.hpp"
 #include "sasmc/core/names.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 

@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 
 namespace sasmc {
 

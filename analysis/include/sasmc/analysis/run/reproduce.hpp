@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/claims.hpp"
-#include "sasmc/analysis/output.hpp"
+#include "sasmc/analysis/run/claims.hpp"
+#include "sasmc/analysis/run/output.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 
 namespace sasmc {

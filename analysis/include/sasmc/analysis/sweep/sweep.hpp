@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/scenarios/key_path.hpp"
 #include "sasmc/scenarios/paper_sim.hpp"
 

@@ -10,7 +10,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 
 namespace sasmc {
 

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/sweep.hpp"
+#include "sasmc/analysis/sweep/sweep.hpp"
 
 namespace sasmc {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/claims.hpp"
-#include "sasmc/analysis/reproduce.hpp"
+#include "sasmc/analysis/run/claims.hpp"
+#include "sasmc/analysis/run/reproduce.hpp"
 
 namespace sasmc {
 

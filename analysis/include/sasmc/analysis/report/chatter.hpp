@@ -8,7 +8,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "sasmc/analysis/sweep_table.hpp"
+#include "sasmc/analysis/report/sweep_table.hpp"
 
 namespace sasmc {
 

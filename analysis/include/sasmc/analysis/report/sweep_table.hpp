@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sasmc/analysis/store.hpp"
+#include "sasmc/analysis/sweep/store.hpp"
 #include "sasmc/core/errors.hpp"
 
 namespace sasmc {
