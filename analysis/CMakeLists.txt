@@ -8,7 +8,7 @@
 add_library(sasmc_analysis
             src/run/claims.cpp src/run/reproduce.cpp src/run/output.cpp src/run/source_paths.cpp
             src/stats/stats.cpp
-            src/sweep/sweep_file.cpp src/sweep/sweep_schema.cpp src/sweep/sweep_engine.cpp src/sweep/store.cpp src/sweep/store_export.cpp src/sweep/store_columns.cpp src/sweep/merge.cpp
+            src/sweep/sweep_file.cpp src/sweep/sweep_parse.cpp src/sweep/sweep_parameters.cpp src/sweep/sweep_design.cpp src/sweep/sweep_setup.cpp src/sweep/sweep_schema.cpp src/sweep/sweep_engine.cpp src/sweep/store.cpp src/sweep/store_export.cpp src/sweep/store_columns.cpp src/sweep/merge.cpp
             src/sweep/estimate.cpp src/sweep/estimate_subset.cpp src/sweep/estimate_ce.cpp src/sweep/sample_cmd.cpp
             src/report/summary.cpp src/report/compare.cpp src/report/chatter.cpp src/report/metric_traits.cpp
             src/report/by_parameter.cpp src/report/report_page.cpp src/report/report_sweep.cpp
