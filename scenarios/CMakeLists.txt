@@ -1,4 +1,4 @@
-add_library(sasmc_scenarios src/paper_sim.cpp src/dfki_params.cpp src/scenario_toml.cpp src/scenario_controllers.cpp src/key_path.cpp src/toml_text.cpp src/toml_write.cpp)
+add_library(sasmc_scenarios src/paper_sim.cpp src/dfki_params.cpp src/scenario_toml.cpp src/scenario_controllers.cpp src/key_path.cpp src/toml_text.cpp src/toml_read.cpp src/toml_write.cpp)
 add_library(sasmc::scenarios ALIAS sasmc_scenarios)
 set_target_properties(sasmc_scenarios PROPERTIES EXPORT_NAME scenarios)
 target_include_directories(sasmc_scenarios PUBLIC

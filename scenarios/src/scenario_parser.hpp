@@ -33,6 +33,7 @@
 #include "sasmc/core/names.hpp"
 #include "sasmc/scenarios/dfki_params.hpp"
 #include "sasmc/scenarios/scenario.hpp"
+#include "sasmc/scenarios/toml_read.hpp"
 #include "scenario_tree.hpp"
 #include "toml_text.hpp"
 
@@ -53,115 +54,14 @@ class ScenarioFileError : public InputError {
 
 // ---------------------------------------------------------------------------------------------
 // Formatting values for messages: as written where TOML keeps it (strings quoted, integers as
-// integers, reals in their shortest round-trip form with a ".0" when integral).
+// integers, reals in their shortest round-trip form with a ".0" when integral), through the TOML
+// readers' helpers (sasmc/scenarios/toml_read.hpp).
 
-inline std::string quote(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char hex[] = "0123456789ABCDEF";
-      out += "\\u00";
-      out += hex[u >> 4];
-      out += hex[u & 0xF];
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-  return out;
-}
+using toml_read::line_of;
+using toml_read::quote;
 
-inline std::string fmt_real(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, r.ptr);
-  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
-  return s;
-}
-
-constexpr std::size_t max_shown = 200;  // characters of a value shown in a message
-
-inline std::string fmt(const toml::node& n) {
-  std::string s;
-  switch (n.type()) {
-    case toml::node_type::string: s = quote(n.as_string()->get()); break;
-    case toml::node_type::integer: s = std::to_string(n.as_integer()->get()); break;
-    case toml::node_type::floating_point: s = fmt_real(n.as_floating_point()->get()); break;
-    case toml::node_type::boolean: s = n.as_boolean()->get() ? "true" : "false"; break;
-    case toml::node_type::date: {
-      std::ostringstream os;
-      os << n.as_date()->get();
-      s = os.str();
-      break;
-    }
-    case toml::node_type::time: {
-      std::ostringstream os;
-      os << n.as_time()->get();
-      s = os.str();
-      break;
-    }
-    case toml::node_type::date_time: {
-      std::ostringstream os;
-      os << n.as_date_time()->get();
-      s = os.str();
-      break;
-    }
-    case toml::node_type::array: {
-      s = "[";
-      bool first = true;
-      for (const auto& e : *n.as_array()) {
-        if (!first) s += ", ";
-        first = false;
-        s += fmt(e);
-        if (s.size() > max_shown) break;
-      }
-      s += "]";
-      break;
-    }
-    case toml::node_type::table: {
-      const auto& t = *n.as_table();
-      if (!t.is_inline()) return "(table)";
-      s = "{";
-      bool first = true;
-      for (const auto& [k, v] : t) {
-        if (!first) s += ", ";
-        first = false;
-        s += std::string(k.str()) + " = " + fmt(v);
-        if (s.size() > max_shown) break;
-      }
-      s += "}";
-      break;
-    }
-    case toml::node_type::none: s = "(none)"; break;
-  }
-  if (s.size() > max_shown) s = s.substr(0, max_shown) + "...";
-  return s;
-}
-
-inline int line_of(const toml::node& n) {
-  const auto l = n.source().begin.line;
-  if (l == 0) return 1;
-  return static_cast<int>(std::min<std::uint64_t>(l, static_cast<std::uint64_t>(std::numeric_limits<int>::max())));
-}
-
-inline std::string join(std::initializer_list<std::string_view> items, std::string_view sep = ", ") {
-  std::string s;
-  for (const auto& i : items) {
-    if (!s.empty()) s += sep;
-    s += i;
-  }
-  return s;
-}
+inline std::string fmt_real(double v) { return toml_read::format_real(v); }
+inline std::string fmt(const toml::node& n) { return toml_read::show(n, toml_read::Shown::as_written); }
 
 inline std::string quoted_list(const std::vector<std::string_view>& items) {
   std::string s;
@@ -212,11 +112,7 @@ inline bool in_bound(double v, Bound b) {
   return false;
 }
 
-inline std::optional<double> as_number(const toml::node& n) {
-  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-  if (const auto* f = n.as_floating_point()) return f->get();
-  return std::nullopt;
-}
+using toml_read::as_number;
 
 constexpr std::string_view table_names[] = {"scenario",      "robot",         "payload_step",     "design",
                                             "trajectory",    "initial",       "simulation",       "integrator",
@@ -260,8 +156,7 @@ class Parser {
     try {
       root = toml::parse(std::string_view(text), std::string_view(path_));
     } catch (const toml::parse_error& e) {
-      const int line = e.source().begin.line == 0 ? 1 : static_cast<int>(std::min<std::uint64_t>(
-                                                             e.source().begin.line, std::numeric_limits<int>::max()));
+      const int line = line_of(e);
       const std::string where = path_ + ":" + std::to_string(line) + ": TOML syntax";
       const std::string desc(e.description());
       throw ScenarioFileError(where, "(invalid)", "valid TOML: " + desc, where + ": " + desc);
@@ -354,23 +249,13 @@ class Parser {
   // -- tables ---------------------------------------------------------------------------------
 
   void check_root(const toml::table& root) const {
-    const toml::node* worst = nullptr;
-    std::string worst_key;
-    for (const auto& [k, v] : root) {
-      const auto ks = k.str();
-      if (std::find(std::begin(table_names), std::end(table_names), ks) != std::end(table_names)) continue;
-      if (!worst || line_of(v) < line_of(*worst)) {
-        worst = &v;
-        worst_key = std::string(ks);
-      }
-    }
-    if (worst) {
+    if (const auto worst = toml_read::unknown_key(root, table_names, toml_read::Pick::first_line)) {
       std::string allowed;
       for (const auto& n : table_names) {
         if (!allowed.empty()) allowed += ", ";
         allowed += (n == "disturbance" || n == "controller") ? "[[" + std::string(n) + "]]" : "[" + std::string(n) + "]";
       }
-      fail(line_of(*worst), worst_key, fmt(*worst), "one of the tables " + allowed);
+      fail(line_of(*worst.node), std::string(worst.key), fmt(*worst.node), "one of the tables " + allowed);
     }
   }
 
@@ -415,19 +300,9 @@ class Parser {
     if (schema_)
       for (const auto k : allowed) schema_->emplace(t.sub(k), detail::KeyInfo{});
     if (!t.t) return;
-    const toml::node* worst = nullptr;
-    std::string worst_key;
-    for (const auto& [k, v] : *t.t) {
-      const auto ks = k.str();
-      if (std::find(allowed.begin(), allowed.end(), ks) != allowed.end()) continue;
-      if (!worst || line_of(v) < line_of(*worst)) {
-        worst = &v;
-        worst_key = std::string(ks);
-      }
-    }
-    if (worst)
-      fail(line_of(*worst), t.sub(worst_key), fmt(*worst),
-           "one of the keys of " + (what.empty() ? t.header : what) + ": " + join(allowed));
+    toml_read::check_keys(path_, *t.t, t.key + ".", allowed,
+                          {toml_read::Pick::first_line, toml_read::Shown::as_written,
+                           "one of the keys of " + (what.empty() ? t.header : what) + ": "});
   }
 
   // A key that is valid in the table but not used by the kind chosen: an error, never ignored.
