@@ -1,4 +1,4 @@
-// Sweep files (sweep.hpp): the reader's TOML helpers and the file's text, the limits and failure
+// Sweep files (sweep.hpp): the number readers and the file's text, the limits and failure
 // conditions on a sample's rows, and the sweep's hash. The parser is in sweep_parse.cpp and
 // sweep_parameters.cpp, the design in sweep_design.cpp, a sample's set-up in sweep_setup.cpp
 // (sweep_file_internal.hpp).
@@ -27,38 +27,8 @@ const std::vector<std::string>& sweep_parameter_names() {
 
 namespace sweep_file {
 
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
-
-std::string show(const toml::node& n) {
-  std::ostringstream os;
-  if (auto s = n.as_string()) os << '"' << s->get() << '"';
-  else if (n.is_table()) os << "(a table)";
-  else if (n.is_array()) os << "(an array)";
-  else if (auto i = n.as_integer()) os << i->get();
-  else if (auto d = n.as_floating_point()) {
-    os.precision(17);
-    os << d->get();
-    if (d->get() == std::floor(d->get()) && std::abs(d->get()) < 1e15) os << ".0";
-  } else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
-  else os << "(a value)";
-  return os.str();
-}
-
-// A table whose keys are checked against the allowed set.
-void check_keys(const Located& L, const toml::table& t, const std::string& where, const std::set<std::string>& allowed) {
-  for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (!allowed.count(key)) {
-      std::string all;
-      for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
-      throw L.error(line_of(v), where + key, "(unknown key)", "one of " + all);
-    }
-  }
-}
-
 double number(const Located& L, const toml::node& n, const std::string& key) {
-  if (auto d = n.as_floating_point()) return d->get();
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  if (const auto v = toml_read::as_number(n)) return *v;
   throw L.error(line_of(n), key, show(n), "a number");
 }
 

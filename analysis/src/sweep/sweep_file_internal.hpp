@@ -1,5 +1,5 @@
 // Internal to analysis/src/sweep/: what the files of the sweep-file reader share.
-//   sweep_file.cpp        the TOML helpers, reading the file, the limits, the failure performance, the hash
+//   sweep_file.cpp        the number readers, reading the file, the limits, the failure performance, the hash
 //   sweep_parse.cpp       parse_sweep: the [sweep] table, [limits], [[failure]]
 //   sweep_parameters.cpp  the [[parameter]] tables
 //   sweep_design.cpp      the design (random, Latin hypercube, Sobol, grid) and its points' values
@@ -15,6 +15,7 @@
 
 #include "sasmc/analysis/sweep.hpp"
 #include "sasmc/core/errors.hpp"
+#include "sasmc/scenarios/toml_read.hpp"
 
 namespace sasmc::sweep_file {
 
@@ -22,17 +23,21 @@ namespace sasmc::sweep_file {
 struct Located {
   const std::string& path;
   InputError error(int line, const std::string& key, const std::string& value, const std::string& expected) const {
-    return InputError(path + ":" + std::to_string(line) + ": " + key, value, expected);
+    return toml_read::located(path, line, key, value, expected);
   }
 };
 
-// -- TOML helpers (sweep_file.cpp) ------------------------------------------------------------------
+// -- TOML helpers: the TOML readers' (sasmc/scenarios/toml_read.hpp) in the sweep file's forms ---------
 
-int line_of(const toml::node& n);
+using toml_read::line_of;
 // A value for a message: strings in quotes, reals with 17 digits, "(a table)", "(an array)".
-std::string show(const toml::node& n);
-// A table whose keys are checked against the allowed set (`where`: the keys' prefix, "sweep.").
-void check_keys(const Located& L, const toml::table& t, const std::string& where, const std::set<std::string>& allowed);
+inline std::string show(const toml::node& n) { return toml_read::show(n, toml_read::Shown::brief); }
+// A table whose keys are checked against the allowed set (`where`: the keys' prefix, "sweep."): the
+// first unknown key by name, as "(unknown key)", expected "one of " the allowed keys.
+inline void check_keys(const Located& L, const toml::table& t, const std::string& where, const std::set<std::string>& allowed) {
+  toml_read::check_keys(L.path, t, where, allowed, {toml_read::Pick::first_name, std::nullopt, "one of "});
+}
+// A number (integer or real) as a double, else the error "a number" (sweep_file.cpp).
 double number(const Located& L, const toml::node& n, const std::string& key);
 std::optional<double> opt_number(const Located& L, const toml::table& t, const std::string& where, const char* k);
 

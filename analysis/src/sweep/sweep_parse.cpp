@@ -27,7 +27,7 @@ toml::table read_tree(const Located& L, const std::string& text) {
   try {
     root = toml::parse(text, L.path);
   } catch (const toml::parse_error& e) {
-    throw InputError(L.path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(text)",
+    throw InputError(L.path + ":" + std::to_string(line_of(e)) + ": TOML syntax", "(text)",
                      std::string(e.description()));
   }
   check_keys(L, root, "", sweep_file_keys(""));
