@@ -23,6 +23,7 @@
 #include "sasmc/hw_replay/log_csv.hpp"
 #include "sasmc/hw_replay/mcap.hpp"
 #include "sasmc/scenarios/scenario.hpp"
+#include "sasmc/scenarios/toml_read.hpp"
 
 namespace sasmc {
 namespace fs = std::filesystem;
@@ -51,14 +52,9 @@ std::vector<std::string> BagMapping::columns() const {
 
 namespace {
 
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
-
-std::string show(const toml::node& n) {
-  std::ostringstream os;
-  if (const auto* s = n.as_string()) os << '"' << s->get() << '"';
-  else os << toml::node_view<const toml::node>(n);
-  return os.str();
-}
+using toml_read::line_of;
+// A value for a message: strings in quotes, any other value as toml++ prints it.
+std::string show(const toml::node& n) { return toml_read::show(n, toml_read::Shown::toml); }
 
 }  // namespace
 
@@ -72,11 +68,11 @@ BagMapping load_bag_mapping(const std::string& path) {
   try {
     root = toml::parse(text.str(), path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax", "(invalid)",
+    throw InputError(path + ":" + std::to_string(line_of(e)) + ": TOML syntax", "(invalid)",
                      "valid TOML: " + std::string(e.description()));
   }
   auto fail = [&](const toml::node* n, const std::string& key, const std::string& value, const std::string& expected) {
-    throw InputError(path + ":" + std::to_string(n ? line_of(*n) : 1) + ": " + key, value, expected);
+    throw toml_read::located(path, n ? line_of(*n) : 1, key, value, expected);
   };
   BagMapping m;
   m.path = path;
@@ -87,12 +83,8 @@ BagMapping load_bag_mapping(const std::string& path) {
   auto keys = [&](const char* table, std::initializer_list<std::string_view> allowed) -> const toml::table* {
     const auto* t = root[table].as_table();
     if (!t) return nullptr;
-    for (const auto& [k, v] : *t)
-      if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
-        std::string all;
-        for (const auto a : allowed) all += (all.empty() ? "" : ", ") + std::string(a);
-        fail(&v, std::string(table) + "." + std::string(k.str()), show(v), "one of the keys of [" + std::string(table) + "]: " + all);
-      }
+    toml_read::check_keys(path, *t, std::string(table) + ".", allowed,
+                          {toml_read::Pick::first_name, toml_read::Shown::toml, "one of the keys of [" + std::string(table) + "]: "});
     return t;
   };
   const toml::table* bag = keys("bag", {"joints", "time"});

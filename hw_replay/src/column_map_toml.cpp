@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/scenarios/toml_read.hpp"
 
 namespace sasmc {
 
@@ -25,9 +26,9 @@ bool logical_name(const std::string& k) {
   return false;
 }
 
+// "PATH:LINE: KEY", the field of a located message.
 std::string at(const std::string& path, const toml::node& n, const std::string& key) {
-  const auto l = n.source().begin.line;
-  return path + ":" + std::to_string(l == 0 ? 1 : l) + ": " + key;
+  return path + ":" + std::to_string(toml_read::line_of(n)) + ": " + key;
 }
 
 }  // namespace
@@ -37,13 +38,12 @@ ColumnMap load_column_map(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    const auto l = e.source().begin.line;
-    throw InputError(path + ":" + std::to_string(l == 0 ? 1 : l), "(invalid TOML)",
+    throw InputError(path + ":" + std::to_string(toml_read::line_of(e)), "(invalid TOML)",
                      "a column map in TOML: " + std::string(e.description()));
   }
-  for (const auto& [k, v] : root)
-    if (std::string(k.str()) != "columns")
-      throw InputError(at(path, v, std::string(k.str())), "(a key)", "only a [columns] table in a column map");
+  static constexpr std::string_view only[] = {"columns"};
+  if (const auto other = toml_read::unknown_key(root, only, toml_read::Pick::first_name))
+    throw InputError(at(path, *other.node, std::string(other.key)), "(a key)", "only a [columns] table in a column map");
   const toml::table* cols = root["columns"].as_table();
   if (!cols) throw InputError(path + ":1: columns", "(none)", "a [columns] table: logical name = \"header in the log\"");
   ColumnMap m;
