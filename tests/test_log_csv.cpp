@@ -250,4 +250,15 @@ TEST(LogReader, ColumnMapBindingTimeOrOneHeaderTwiceIsRefused) {
   EXPECT_NE(e3.find("bind_time.toml:2: columns.q1 = \"time\": expected a header other than time"), std::string::npos) << e3;
 }
 
+// A column map is a file from elsewhere: it gets the text check the other TOML readers make (non-ASCII
+// bytes outside strings are refused with their line before toml++ reads the file), and a missing one
+// is a located error.
+TEST(LogReader, ColumnMapTextIsCheckedBeforeTomlReadsIt) {
+  const std::string bad = write_temp("non_ascii.toml", "[columns]\nq1 = \"a\"\n\xc3\xa9 = \"b\"\n");
+  const std::string e1 = error_text([&] { load_column_map(bad); });
+  EXPECT_NE(e1.find("non_ascii.toml:3: TOML syntax"), std::string::npos) << e1;
+  const std::string e2 = error_text([&] { load_column_map(bad + ".missing"); });
+  EXPECT_NE(e2.find("(cannot open)"), std::string::npos) << e2;
+}
+
 }  // namespace sasmc

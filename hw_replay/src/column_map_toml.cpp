@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include <toml++/toml.h>
 
 #include "sasmc/core/errors.hpp"
+#include "sasmc/scenarios/scenario.hpp"
 #include "sasmc/scenarios/toml_read.hpp"
 
 namespace sasmc {
@@ -34,9 +37,16 @@ std::string at(const std::string& path, const toml::node& n, const std::string& 
 }  // namespace
 
 ColumnMap load_column_map(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "(cannot open)", "a readable column map file (TOML)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  // A column map comes from elsewhere: the text check every TOML reader makes before toml++ reads
+  // it (non-ASCII bytes outside strings, scenario.hpp), as the scenario, sweep and bag readers do.
+  check_toml_text(text.str(), path);
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(text.str(), path);
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(toml_read::line_of(e)), "(invalid TOML)",
                      "a column map in TOML: " + std::string(e.description()));
