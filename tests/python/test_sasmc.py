@@ -51,6 +51,14 @@ def flat(entry):
     return out
 
 
+def assert_indices_equal(got, ref):
+    """Every index of every case of a Python result equals the CLI's JSON bit for bit."""
+    for name, r in got.items():
+        want = flat(ref[name])
+        for k, v in r["indices"].items():
+            assert same(v, want[k]), (name, k)
+
+
 @pytest.mark.parametrize("record", [False, True])
 def test_run_equals_cli_bit_for_bit(tmp_path, record):
     # A recorded run takes the same loop as an unrecorded one (recording is a policy of the lane loop),
@@ -92,11 +100,8 @@ def test_reproduce_equals_cli(tmp_path):
     ref = json.load(open(tmp_path / "p.json"))
     got = sasmc.reproduce("paper-sim")
     assert sorted(got) == sorted(ref)
-    for name, r in got.items():
-        want = flat(ref[name])
-        for k, v in r["indices"].items():
-            assert same(v, want[k]), (name, k)
-        assert "t" not in r  # record=False by default
+    assert_indices_equal(got, ref)
+    assert all("t" not in r for r in got.values())  # record=False by default
 
 
 def claims_of(text):
@@ -111,10 +116,7 @@ def test_reproduce_claims_and_report_as_the_cli(tmp_path):
     ref = json.load(open(tmp_path / "p.json"))
     got = sasmc.reproduce("paper-sim", report=tmp_path / "rep")
     assert isinstance(got, sasmc.Reproduction)
-    for name, r in got.items():
-        want = flat(ref[name])
-        for k, v in r["indices"].items():
-            assert same(v, want[k]), (name, k)
+    assert_indices_equal(got, ref)
     assert {c["id"]: c["passed"] for c in got.claims} == claims_of(p.stdout) and len(got.claims) == 4
     assert all(c["statement"] and c["details"] for c in got.claims)
     assert got.code == p.returncode and got.passed == (p.returncode == 0)
@@ -136,10 +138,7 @@ def test_reproduce_conventions_are_the_clis_options(tmp_path):
     ref = json.load(open(tmp_path / "c.json"))
     got = sasmc.reproduce(dt=0.002, delay=0, stepper="dopri5", payload=1.5)
     assert sorted(got) == sorted(ref)
-    for name, r in got.items():
-        want = flat(ref[name])
-        for k, v in r["indices"].items():
-            assert same(v, want[k]), (name, k)
+    assert_indices_equal(got, ref)
     with pytest.raises(TypeError, match="m_p_hat0"):
         sasmc.reproduce(sample_time=0.002)
     with pytest.raises(TypeError, match="int"):
@@ -155,10 +154,7 @@ def test_reproduce_paper_experiment_as_the_cli(tmp_path):
     ref = json.load(open(tmp_path / "e.json"))
     got = sasmc.reproduce("paper-experiment")
     assert sorted(got) == sorted(ref)
-    for name, r in got.items():
-        want = flat(ref[name])
-        for k, v in r["indices"].items():
-            assert same(v, want[k]), (name, k)
+    assert_indices_equal(got, ref)
     assert [(c["id"], c["passed"]) for c in got.claims] == list(claims_of(p.stdout).items()) == [(5, True)]
     with pytest.raises(ValueError, match="paper-sim convention"):
         sasmc.reproduce("paper-experiment", dt=0.002)
