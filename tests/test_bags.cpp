@@ -765,6 +765,20 @@ TEST(Bags, SplitBagFilesOutsideTheFolderAreRefused) {
   EXPECT_EQ(err("./sub/../inside.mcap"), "(no error)");
 }
 
+// Found by fuzz_yaml in CI: a listed name longer than the file system takes (ENAMETOOLONG) made
+// std::filesystem::is_regular_file throw filesystem_error, which ended the program. Now it is this
+// entry's located error, with the system's reason.
+TEST(Bags, SplitBagFileNameTheFileSystemRefusesIsALocatedInputError) {
+  const fs::path d = temp("long_name");
+  const std::string name(300, 'n');
+  spit((d / "metadata.yaml").string(), "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - " + name + "\n");
+  const std::string e = input_error_of([&] { read_all(d.string(), bags + "/dfki.toml"); });
+  EXPECT_NE(e.find("InputError: " + (d / "metadata.yaml").string() + ":4: relative_file_paths[0] = \"" + name + "\": expected a file of the bag folder ("),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("File name too long"), std::string::npos) << e;
+}
+
 // metadata.yaml's values were converted outside the YAML try (a map where a name belongs: a
 // YAML::TypedBadConversion, "internal error"): each is a located InputError.
 TEST(Bags, MetadataYamlOfTheWrongShapeIsALocatedInputError) {

@@ -149,8 +149,10 @@ BagMapping load_bag_mapping(const std::string& path) {
       if (!f->is_string() || f->as_string()->get().empty()) fail(f, "reference.definition", show(*f), "a ros2msg file name");
       const fs::path d(f->as_string()->get());
       m.reference_definition = d.is_absolute() ? d.string() : (fs::path(path).parent_path() / d).string();
-      if (!fs::exists(m.reference_definition))
-        fail(f, "reference.definition", show(*f), "an existing ros2msg file (" + m.reference_definition + " is missing)");
+      std::error_code ec;
+      if (!fs::is_regular_file(m.reference_definition, ec))
+        fail(f, "reference.definition", show(*f),
+             "an existing ros2msg file (" + m.reference_definition + (ec ? ": " + ec.message() : std::string(" is missing")) + ")");
     }
   }
   return m;
@@ -498,7 +500,10 @@ std::vector<std::string> bag_files(const std::string& path, bool& is_mcap) {
       if (!files[i].IsScalar()) throw InputError(key, "(not a file name)", "a file name");
       const std::string name = files[i].Scalar();
       const std::string f = confined(p, name, key);
-      if (!fs::is_regular_file(f)) throw InputError(key, "\"" + name + "\"", "a file of the bag folder (" + f + " is missing)");
+      std::error_code fec;  // a name the file system refuses (too long, say) is this entry's error, not a throw
+      if (!fs::is_regular_file(f, fec))
+        throw InputError(key, "\"" + name + "\"",
+                         "a file of the bag folder (" + f + (fec ? ": " + fec.message() : std::string(" is missing")) + ")");
       out.push_back(f);
     }
     return out;

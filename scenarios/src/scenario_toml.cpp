@@ -36,8 +36,10 @@ void Parser::parse_robot(const toml::table& root, Scenario& s) {
   const fs::path p(file);
   s.robot_parameters = (p.is_absolute() || path_.empty() ? p : fs::path(path_).parent_path() / p).lexically_normal().string();
   const int line = line_of(*t.get("parameters"));
-  if (!fs::is_regular_file(s.robot_parameters))
-    fail(line, t.sub("parameters"), quote(file), "a readable DFKI parameter file (" + s.robot_parameters + " does not exist)");
+  std::error_code ec;  // a name the file system refuses (too long, say) is this field's error, not a throw
+  if (!fs::is_regular_file(s.robot_parameters, ec))
+    fail(line, t.sub("parameters"), quote(file),
+         "a readable DFKI parameter file (" + s.robot_parameters + (ec ? ": " + ec.message() : std::string(" does not exist")) + ")");
   try {
     s.dfki = load_dfki_parameters(s.robot_parameters);
   } catch (const InputError& e) {  // it names that file's line

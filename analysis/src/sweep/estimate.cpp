@@ -313,7 +313,7 @@ EstimateResult estimate(const Sweep& s, const EstimateOptions& o, std::ostream& 
                    : o.budget > 0                              ? o.budget
                                                                : s.samples;
   const std::string opts = options_text(s, o);
-  if (!o.resume && std::filesystem::exists(o.db_path))
+  if (std::error_code ec; !o.resume && std::filesystem::exists(o.db_path, ec))
     throw InputError("--db " + o.db_path, "a file that already exists",
                      "a path where no file exists yet; to continue the estimate in it: --resume");
   ResultStore store = o.resume ? ResultStore::open_for_writing(o.db_path) : ResultStore::create(o.db_path, info);

@@ -346,7 +346,7 @@ SweepReport run_sweep(const Sweep& s, const SweepOptions& o, std::ostream& progr
   info.shard_count = o.shard_count;
   const int W = lanes::resolve(o.lanes, "--lanes");
 
-  if (!o.resume && std::filesystem::exists(o.db_path))
+  if (std::error_code ec; !o.resume && std::filesystem::exists(o.db_path, ec))
     throw InputError("--db " + o.db_path, "a file that already exists",
                      "a path where no file exists yet; to continue the sweep in it: sasmc sweep " + s.path + " --db " +
                          o.db_path + " --resume");
