@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "sasmc/core/controller.hpp"
 
@@ -51,7 +52,11 @@ LawValue<Model::n, Nc, Model::kE> law_of_paper(const ControllerParams<Model, Nc>
   const auto& R = P.robust;
   Vec<n> tau_r = Vec<n>::Zero();
   if (R.kind != RobustKind::none) {
-    const double h = R.h_f + Eigen::JacobiSVD<Mat<n, kE>>(Y_E).singularValues()[0] * R.beta_max;
+    // σ_max(Y_E); Eigen leaves the singular values unset for a non-finite matrix (InvalidInput): NaN.
+    const Eigen::JacobiSVD<Mat<n, kE>> svd(Y_E);
+    const double sigma_max =
+        svd.info() == Eigen::Success ? svd.singularValues()[0] : std::numeric_limits<double>::quiet_NaN();
+    const double h = R.h_f + sigma_max * R.beta_max;
     const double nx = std::sqrt(xi.squaredNorm());
     const double phi = R.phi.phi0 * std::exp(-R.phi.lambda_phi * t);  // Remark 2
     if (R.kind == RobustKind::ideal) {

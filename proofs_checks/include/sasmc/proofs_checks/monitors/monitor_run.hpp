@@ -183,8 +183,11 @@ MonitorRun<Model, Nc>::MonitorRun(const CheckContext<Model, Nc>& ctx_, const Run
     o.Y_beta_tilde = (Y * (beta_hat - beta)).norm();
     const Mat<n, kE> Y_E = select_Y_E<Model>(Y);
     {
-      Eigen::JacobiSVD<Mat<n, kE>> svd(Y_E);
-      o.h_beta = svd.singularValues()[0] * P.robust.beta_max;  // (10)
+      // Eigen leaves the singular values unset for a non-finite Y_E (InvalidInput): NaN then.
+      const Eigen::JacobiSVD<Mat<n, kE>> svd(Y_E);
+      const double sigma_max =
+          svd.info() == Eigen::Success ? svd.singularValues()[0] : std::numeric_limits<double>::quiet_NaN();
+      o.h_beta = sigma_max * P.robust.beta_max;  // (10)
     }
     o.h = out.h;
     o.tau_robust = out.tau - (Y * beta_hat - P.K_xi * o.xi);
