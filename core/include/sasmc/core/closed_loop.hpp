@@ -162,7 +162,9 @@ RunResult<Model::n, Nc, Model::kE> run_sampled(const Plant<Model>& plant, const 
   Vec<n> u_new = Vec<n>::Zero();  // the torque computed at t_k (mutant zoh_mid_interval)
   double t_k = 0.0;
   Vec<kE> clamped = Vec<kE>::Zero();  // what the clamp removed at the last update
-  typename Controller<Model, Nc>::State cs{};
+  // Set from the first measurement at k = 0. Zero before: Eigen's default constructor leaves a
+  // vector uninitialised, and GCC sees a path to res.indices that reads cs.beta_hat_E unset.
+  typename Controller<Model, Nc>::State cs{Vec<Nc>::Zero(), Vec<kE>::Zero()};
   // Mode (a) alone, rigid state layout: the mode is solved exactly under the held torque.
   const bool analytic_mode = !Flexible && plant.effects.flexible_mode.enabled;
   TorquePathSolution<n> mode(plant.effects.flexible_mode);
