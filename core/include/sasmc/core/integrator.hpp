@@ -108,11 +108,24 @@ struct Integrator {
   detail::controlled_t<detail::dopri_t<State>> dopri;
   detail::controlled_t<detail::rkf_t<State>> rkf;
 
+  // odeint's controlled steppers copy the error stepper they are given (make_controlled and
+  // controlled_runge_kutta take it by const&), and a new stepper's scratch states (k_i, x_tmp, dxdt)
+  // are fixed-size Eigen vectors, left uninitialised by Eigen's default constructor. GCC 12 reports
+  // that copy as -Wuninitialized at Eigen's PlainObjectBase copy constructor, inlined here. The
+  // copied values are never read: every step writes a scratch state before it reads it (dopri5's
+  // FSAL derivative too: it is computed on the first call and after each reset()).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
   Integrator(const IntegratorOptions& o, double dt)
       : opt(o), h_ctrl(dt),
         rkck(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol, detail::rkck_t<State>())),
         dopri(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol, detail::dopri_t<State>())),
         rkf(boost::numeric::odeint::make_controlled(o.abs_tol, o.rel_tol, detail::rkf_t<State>())) {}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   // The right-hand side may change at t0 (a new held torque): the FSAL cache is reset.
   template <typename System>
