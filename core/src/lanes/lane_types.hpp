@@ -64,11 +64,22 @@ inline L::M mask_and(L::M a, L::M b) noexcept { return static_cast<L::M>(a & b);
 inline L::M mask_or(L::M a, L::M b) noexcept { return static_cast<L::M>(a | b); }
 inline L::M mask_not(L::M a) noexcept { return static_cast<L::M>(~a); }
 inline bool mask_lane(L::M m, int i) noexcept { return ((m >> i) & 1u) != 0; }
-inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.lo), _mm512_sqrt_pd(a.hi)}; }
 inline L vabs(L a) noexcept { return {_mm512_abs_pd(a.lo), _mm512_abs_pd(a.hi)}; }
+// GCC 12 false positive, GCC bug 105593: _mm512_sqrt_pd and _mm512_roundscale_pd pass
+// _mm512_undefined_pd() (a self-initialised __m512d, the pass-through operand of an all-ones mask,
+// never read) and GCC reports it as -W(maybe-)uninitialized where they are inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.lo), _mm512_sqrt_pd(a.hi)}; }
 inline L vtrunc(L a) noexcept {
   return {_mm512_roundscale_pd(a.lo, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), _mm512_roundscale_pd(a.hi, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)};
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 inline void vsincos(L a, L& s, L& c) noexcept {
   const Sleef___m512d_2 r0 = Sleef_finz_sincosd8_u10avx512f(a.lo), r1 = Sleef_finz_sincosd8_u10avx512f(a.hi);
   s.lo = r0.x; c.lo = r0.y; s.hi = r1.x; c.hi = r1.y;
@@ -101,9 +112,18 @@ inline L::M mask_and(L::M a, L::M b) noexcept { return static_cast<L::M>(a & b);
 inline L::M mask_or(L::M a, L::M b) noexcept { return static_cast<L::M>(a | b); }
 inline L::M mask_not(L::M a) noexcept { return static_cast<L::M>(~a); }
 inline bool mask_lane(L::M m, int i) noexcept { return ((m >> i) & 1u) != 0; }
-inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.v)}; }
 inline L vabs(L a) noexcept { return {_mm512_abs_pd(a.v)}; }
+// GCC 12 false positive, GCC bug 105593 (see Lanes16).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+inline L vsqrt(L a) noexcept { return {_mm512_sqrt_pd(a.v)}; }
 inline L vtrunc(L a) noexcept { return {_mm512_roundscale_pd(a.v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC)}; }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 inline void vsincos(L a, L& s, L& c) noexcept {
   const Sleef___m512d_2 r = Sleef_finz_sincosd8_u10avx512f(a.v);
   s.v = r.x;
