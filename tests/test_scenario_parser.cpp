@@ -629,6 +629,12 @@ RC_GTEST_PROP(ScenarioProperty, PayloadRoundTripsOrFailsAtItsLine, ()) {
 // Byte-level mutations of the paper's file: parsing either succeeds with a scenario that passes
 // the core's checks, or throws an InputError whose message starts with "FILE:LINE: ". Nothing
 // else escapes (the fuzzer, tests/fuzz/, does the same with coverage guidance).
+// GCC 12 false positive, GCC bug 105329: -Wrestrict on the memcpy of libstdc++'s string replace,
+// inlined from s = "literal" here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 RC_GTEST_PROP(ScenarioProperty, MutationsFailOnlyWithALocatedInputError, ()) {
   static const std::string base = read_file(source_dir / "scenarios" / "paper-sim.toml");
   std::string text = base;
@@ -655,3 +661,6 @@ RC_GTEST_PROP(ScenarioProperty, MutationsFailOnlyWithALocatedInputError, ()) {
     RC_ASSERT(located(e.what(), "mut.toml"));
   }
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif

@@ -104,6 +104,12 @@ TEST(Shard, ParseShard) {
 }
 
 // Shards of 3 (and a shard count larger than some shards' share) merged: the single-process rows.
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 TEST(Shard, MergedShardsEqualTheSingleProcessRun) {
   const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
   const fs::path d = temp_dir("merge");
@@ -140,6 +146,9 @@ TEST(Shard, MergedShardsEqualTheSingleProcessRun) {
   }
   fs::remove_all(d);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 TEST(Shard, StoreAndResumeKeepToTheirShard) {
   const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");
@@ -203,6 +212,12 @@ TEST(Shard, MergeRefusesShardsOfDifferentSweeps) {
   fs::remove_all(d);
 }
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 TEST(Shard, MergeNamesMissingAndDoubledSamples) {
   const fs::path d = temp_dir("missing");
   const Sweep s = load_sweep(src + "/tests/sweeps/small.toml");  // 24 samples
@@ -271,6 +286,9 @@ TEST(Shard, MergeNamesMissingAndDoubledSamples) {
   expect_same_rows(whole, out);
   fs::remove_all(d);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // A store's sample count sizes merge's bookkeeping: a shard store claiming 1e12 samples (tampered,
 // or from elsewhere) is refused, naming it, before anything is allocated for them.

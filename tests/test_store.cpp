@@ -887,6 +887,12 @@ TEST_F(StoreTest, SecondWriterIsRefusedNamingTheHolder) {
 }
 
 // A tampered or hostile store is refused with a located message, not read into wrong shapes.
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 TEST_F(StoreTest, HostileStoreContentsAreRefused) {
   const auto make = [&](const std::string& name) {
     const auto path = file(name);
@@ -927,3 +933,6 @@ TEST_F(StoreTest, HostileStoreContentsAreRefused) {
     }
   }
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif

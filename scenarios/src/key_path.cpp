@@ -201,6 +201,12 @@ std::vector<std::string> ScenarioTree::paths() const {
   return out;
 }
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 KeyTarget ScenarioTree::resolve(const std::string& path) const {
   const Impl& I = *impl_;
   const std::vector<Segment> segs = tokenize(path);
@@ -296,6 +302,9 @@ KeyTarget ScenarioTree::resolve(const std::string& path) const {
   t.integer = any_integer;
   return t;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace {
 // The parser's refusal of a set value, as a KeyValueError naming the target it is about.

@@ -91,6 +91,12 @@ inline std::string fmt_real(double v) {
 
 constexpr std::size_t max_shown = 200;  // characters of a value shown in a message
 
+// GCC 12 false positive, GCC bug 105329: -Wrestrict on the memcpy of libstdc++'s string replace,
+// inlined from s = "literal" here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 inline std::string fmt(const toml::node& n) {
   std::string s;
   switch (n.type()) {
@@ -147,6 +153,9 @@ inline std::string fmt(const toml::node& n) {
   if (s.size() > max_shown) s = s.substr(0, max_shown) + "...";
   return s;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 inline int line_of(const toml::node& n) {
   const auto l = n.source().begin.line;
@@ -353,6 +362,12 @@ class Parser {
 
   // -- tables ---------------------------------------------------------------------------------
 
+  // GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+  // inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
   void check_root(const toml::table& root) const {
     const toml::node* worst = nullptr;
     std::string worst_key;
@@ -373,6 +388,9 @@ class Parser {
       fail(line_of(*worst), worst_key, fmt(*worst), "one of the tables " + allowed);
     }
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   Table table(const toml::table& root, std::string_view k) {
     Table t;

@@ -204,6 +204,12 @@ std::string script(const Figure& f, const std::string& gp, const std::string& pn
 
 }  // namespace
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 void Page::figure(const Figure& f) {
   if (f.name.empty() || f.name != file_stem(f.name))
     throw std::logic_error("figure name \"" + show_escaped(f.name) + "\" is not a file stem");
@@ -255,6 +261,9 @@ void Page::figure(const Figure& f) {
            gp + "\">gnuplot script</a> · <a href=\"" + f.name + ".svg\">SVG</a> · <a href=\"" + f.name +
            ".pdf\">PDF</a></figcaption></figure>\n";
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 std::string Page::write() const {
   const std::string path = dir_ + "/index.html";

@@ -48,6 +48,12 @@ void beats(ClaimResult& c, const CaseResults& r, const std::string& a, const std
 
 }  // namespace
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 std::vector<ClaimResult> check_paper_claims(const CaseResults& r, double true_payload, const ClaimThresholds& th) {
   const std::vector<std::string> adaptive = {"SASMC I", "SASMC II", "AC(i)", "AC(ii)"};
   const std::vector<std::string> ssmc = {"SSMC I(i)", "SSMC I(ii)", "SSMC II"};
@@ -97,6 +103,9 @@ std::vector<ClaimResult> check_paper_claims(const CaseResults& r, double true_pa
   out.push_back(c4);
   return out;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 ClaimResult check_claim5(const CaseResults& ex, double true_payload, const CaseResults& sim_ex,
                          const CaseResults& sim_ideal, const ClaimThresholds& th) {

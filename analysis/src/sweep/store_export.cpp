@@ -49,6 +49,12 @@ const SampleRow* find_sample(const std::vector<SampleRow>& samples, long idx) {
 
 }  // namespace
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 void ResultStore::export_csv(const std::string& path) const {
   const auto snap = live(impl_).snapshot();
   std::set<std::string> metric_names;
@@ -76,6 +82,9 @@ void ResultStore::export_csv(const std::string& path) const {
   }
   write_file(path, "CSV export", out);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 void ResultStore::export_json(const std::string& path) const {
   using nlohmann::json;

@@ -43,6 +43,12 @@ struct AdaptationParams {
   double gamma_beta = 0.0;
   double epsilon3 = 0.0;
 
+  // GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+  // inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
   void validate(const Vec<KE>& beta_hat_E0) const {
     if (!beta_hat_E0.allFinite()) throw InputError("beta_hat_E(0)", format_value(beta_hat_E0), "finite values");
     if (kind == AdaptationKind::none) return;
@@ -71,6 +77,9 @@ struct AdaptationParams {
       require_positive("epsilon3", epsilon3);
     }
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 };
 
 // l_β of (42).

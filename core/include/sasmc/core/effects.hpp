@@ -211,6 +211,12 @@ struct JointElasticity {
   Vec<N> motor_inertia = Vec<N>::Ones();  // J_m [kg·m²]
   Vec<N> stiffness = Vec<N>::Constant(1e4);   // K [N·m/rad]
   Vec<N> damping = Vec<N>::Constant(1.0);     // D [N·m·s/rad]
+  // GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+  // inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
   void validate(const std::string& where) const {
     if (!enabled) return;
     for (int i = 0; i < N; ++i) {
@@ -220,6 +226,9 @@ struct JointElasticity {
       require_nonnegative(where + ".damping" + j, damping[i]);
     }
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 };
 
 enum class VelocitySource { exact, filtered_difference };

@@ -26,6 +26,12 @@ struct LogIndexResult {
 
 // `map` must give the logical columns q1..qN and <torque>1..N (the applied torque: u in a sasmc
 // log); with q_d_from_log also q_d1..N, which then replace the trajectory's q_d.
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 template <int N, typename Trajectory>
 LogIndexResult<N> log_indices(const std::string& path, const ColumnMap& map, const Trajectory& traj,
                               double final_window = 3.0, bool skip_bad_rows = false, const std::string& torque = "u",
@@ -88,5 +94,8 @@ LogIndexResult<N> log_indices(const std::string& path, const ColumnMap& map, con
   x.xi_max = std::nan("");
   return out;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace sasmc

@@ -34,6 +34,12 @@ struct ReplayReport {
 
 // Logical columns a replay reads: q1..n, q_dot1..n, optional tau1..n and dt_ctrl (present or not in
 // `header`, after the column map).
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 inline std::vector<std::string> replay_columns(int n, bool with_tau, bool with_dt) {
   std::vector<std::string> c;
   for (int i = 1; i <= n; ++i) c.push_back("q" + std::to_string(i));
@@ -43,6 +49,9 @@ inline std::vector<std::string> replay_columns(int n, bool with_tau, bool with_d
   if (with_dt) c.push_back("dt_ctrl");
   return c;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // The first line of a log: its column names.
 std::vector<std::string> log_header(const std::string& path);

@@ -33,6 +33,12 @@ struct StateRow {
   Vec<N> q_raw = Vec<N>::Zero(), q_dot_log = Vec<N>::Zero(), tau = Vec<N>::Zero();
 };
 
+// GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+// inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 template <int N>
 std::vector<std::string> state_columns(const StateStreamOptions& o) {
   std::vector<std::string> c;
@@ -42,6 +48,9 @@ std::vector<std::string> state_columns(const StateStreamOptions& o) {
   for (int i = 1; i <= N; ++i) c.push_back(o.torque + std::to_string(i));
   return c;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // Calls f(t, q, q_dot, q_ddot, row) for every sample with a centred window: q is the raw logged
 // position, q_dot the chosen velocity, q_ddot the smoothed acceleration. Returns the reader's
