@@ -49,13 +49,11 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for our own code only; third-party headers are SYSTEM (see DESIGN.md toolchain notes).
+# No exceptions here: a GCC false positive reported from an inlined system header is silenced with
+# #pragma GCC diagnostic around the one function it lands in, with the reason (grep -r "GCC 12").
 add_library(sasmc_warnings INTERFACE)
 target_compile_options(sasmc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                       -Wno-sign-conversion -Werror
-                       # GCC 12 false positives: odeint stepper copies of Eigen fixed-size states
-                       # (-Wuninitialized, -Wmaybe-uninitialized, reported at Eigen's lines, so the
-                       # SYSTEM include does not hide them) and std::string concatenation (-Wrestrict).
-                       -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
+                       -Wno-sign-conversion -Werror)
 add_library(sasmc::warnings ALIAS sasmc_warnings)
 
 # Sanitizer builds are RelWithDebInfo: GCC's variable tracking on the large monitor template costs
