@@ -10,4 +10,9 @@ namespace sasmc::test {
 
 const std::string& source_dir();
 
+// A fresh, empty folder of this process for one test: TMPDIR/sasmc_test_NAME_PID, emptied if it was
+// there. The process id keeps two test runs at once (a CI clone beside a developer's build, ctest
+// --parallel across binaries) out of each other's files.
+std::string scratch_dir(const std::string& name);
+
 }  // namespace sasmc::test

@@ -41,10 +41,7 @@ std::string slurp(const std::string& p) {
 void spit(const std::string& p, const std::string& b) { std::ofstream(p, std::ios::binary) << b; }
 
 fs::path temp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sasmc_bags_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return sasmc::test::scratch_dir("bags_" + name);
 }
 
 // A message of the fixture .db3 (id 1: a command; id 2: a JointState), read with SQLite.

@@ -12,6 +12,7 @@
 #include "sasmc/analysis/run/output.hpp"
 #include "sasmc/analysis/run/reproduce.hpp"
 #include "sasmc/analysis/cli/reproduce_cmd.hpp"
+#include "source_dir.hpp"
 
 using namespace sasmc;
 
@@ -36,8 +37,7 @@ std::vector<std::string> failures(const ClaimResult& c) {
 }  // namespace
 
 TEST(Reproduce, JsonHasEveryCaseAndIndex) {
-  const auto dir = std::filesystem::temp_directory_path() / "sasmc_test_reproduce";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = sasmc::test::scratch_dir("reproduce");
   ReproduceOptions o;
   o.json_path = (dir / "paper.json").string();
   o.csv_dir = (dir / "csv").string();

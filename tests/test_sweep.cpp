@@ -27,10 +27,7 @@ namespace {
 const std::string src = sasmc::test::source_dir();
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sasmc_test_sweep_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return sasmc::test::scratch_dir("sweep_" + name);
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }

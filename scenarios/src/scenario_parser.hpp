@@ -248,6 +248,12 @@ class Parser {
 
   // -- tables ---------------------------------------------------------------------------------
 
+  // GCC 12 false positive, GCC bug 105651: -Wrestrict on the memcpy of libstdc++'s string insert,
+  // inlined from "literal" + std::string here (sizes of 2^63 bytes, at negative offsets).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
   void check_root(const toml::table& root) const {
     if (const auto worst = toml_read::unknown_key(root, table_names, toml_read::Pick::first_line)) {
       std::string allowed;
@@ -258,6 +264,9 @@ class Parser {
       fail(line_of(*worst.node), std::string(worst.key), fmt(*worst.node), "one of the tables " + allowed);
     }
   }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   Table table(const toml::table& root, std::string_view k) {
     Table t;

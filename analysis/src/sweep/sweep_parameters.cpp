@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <utility>
 
 #include "sweep_file_internal.hpp"
 #include "sasmc/analysis/sweep/sweep.hpp"
@@ -190,7 +191,13 @@ void parse_parameters(const Located& L, const toml::table& root, Sweep& s) {
                           "\"; its initial estimate: design.nominal_error)");
       std::vector<std::string> keys;
       if (p.target)
-        for (const auto& k : p.target->keys) keys.push_back(k + (p.target->element >= 0 ? "[" + std::to_string(p.target->element) + "]" : ""));
+        for (const auto& k : p.target->keys) {
+          // Appended piece by piece: "[" + std::to_string(...) trips GCC 12's -Wrestrict false
+          // positive (bug 105651) in the inlined string insert.
+          std::string key = k;
+          if (p.target->element >= 0) key.append("[").append(std::to_string(p.target->element)).append("]");
+          keys.push_back(std::move(key));
+        }
       else if (alias_key.count(p.name))
         keys.push_back(alias_key.at(p.name));
       for (const auto& k : keys) {
