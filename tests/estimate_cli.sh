@@ -61,6 +61,12 @@ grep -q "simulations 80," "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
 none "stopped: not reached: the highest value seen is" "$dir/known_1e-5.toml" --db "$work/nr.db" --method subset --max-levels 3
 grep -q "no estimate (not_reached)" "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
 none "stopped: not reached: the highest value seen is" "$dir/known_1e-5.toml" --db "$work/nrce.db" --method ce --max-levels 2
+# A threshold beyond a parameter's range (payload above 7 under U[0, 6]): cross-entropy's elite piles
+# on the bound's value, which it must not blame on a status alone; subset simulation says not reached.
+sed "s#^base = .*#base = \"$(cd "$dir/../../scenarios" && pwd)/paper-sim.toml\"#; s/^above = 5.94\$/above = 7.0/" "$dir/known_1e-2.toml" > "$work/out_of_range.toml"
+none "the highest value seen (the threshold is 1), which " "$work/out_of_range.toml" --db "$work/oor_ce.db" --method ce
+grep -qF "either its largest value over the parameters' range" "$work/none.txt" || { cat "$work/none.txt"; exit 1; }
+none "stopped: not reached: the highest value seen is 0.857143" "$work/out_of_range.toml" --db "$work/oor_ss.db" --method subset
 # A union of two regions: one Gaussian is refused before any point; two Gaussians and subset hold p.
 none "refused: the failure is a union of 2 conditions" "$dir/known_union_1.1e-2.toml" --db "$work/u1.db" --method ce
 grep -q "points 0," "$work/none.txt" || { cat "$work/none.txt"; exit 1; }

@@ -15,6 +15,8 @@
 // the estimate, naming --ce-components 2.
 #include "estimate_internal.hpp"
 
+#include <algorithm>
+
 #include <limits>
 #include <numeric>
 #include <ostream>
@@ -252,9 +254,22 @@ EstimateResult cross_entropy(const RareEventProblem& pr, const EstimateOptions& 
     if (!o.quiet) progress << "estimate: iteration " << it << ", elite threshold " << g << "\n";
     if (!(g > g_prev)) {
       r.status = "flat";
-      r.stop = "flat: the elite threshold stopped rising at iteration " + std::to_string(it) + " (" + short_value(g) +
-               "): distinct points share the performance (a failure on a status, a discrete parameter or another "
-               "piecewise constant index); use --method monte_carlo";
+      const auto tied = std::count(y.begin(), y.end(), g);
+      if (g >= r.highest)
+        // A plateau at the top: the elite piles on the largest value seen. That is a piecewise constant
+        // index, or the performance's largest value over the parameters' range (a bound of a
+        // parameter, a saturating index) and the failure out of reach: the elite cannot tell which.
+        r.stop = "flat: the elite threshold stopped rising at iteration " + std::to_string(it) + " at " + short_value(g) +
+                 ", the highest value seen (the threshold is 1), which " + std::to_string(tied) + " of " + std::to_string(N) +
+                 " points share: the performance has a plateau there, either its largest value over the parameters' range "
+                 "(a bound of a parameter's range or a saturating index: the failure may be out of reach) or a piecewise "
+                 "constant index (a status, a discrete parameter); --method subset tells the two apart (\"not reached\" for "
+                 "the first), or use --method monte_carlo";
+      else
+        r.stop = "flat: the elite threshold stopped rising at iteration " + std::to_string(it) + " (" + short_value(g) +
+                 ", below the highest value seen, " + short_value(r.highest) + "): " + std::to_string(tied) +
+                 " points share it (a failure on a status, a discrete parameter or another piecewise constant index); use "
+                 "--method monte_carlo or --method subset";
       break;
     }
     g_prev = g;
