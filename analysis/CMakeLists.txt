@@ -12,6 +12,7 @@ add_library(sasmc_analysis
             src/sweep/estimate.cpp src/sweep/estimate_subset.cpp src/sweep/estimate_ce.cpp src/sweep/sample_cmd.cpp
             src/report/summary.cpp src/report/compare.cpp src/report/chatter.cpp src/report/metric_traits.cpp
             src/report/by_parameter.cpp src/report/report_page.cpp src/report/report_sweep.cpp
+            src/report/report_sweep_stats.cpp src/report/report_sweep_figures.cpp
             src/report/report_reproduce.cpp src/report/report_series.cpp src/report/mutation_table.cpp
             src/cli/reproduce_cmd.cpp src/cli/check_cmd.cpp src/cli/falsify_cmd.cpp src/cli/replay_cmd.cpp
             src/cli/latency_cmd.cpp)
