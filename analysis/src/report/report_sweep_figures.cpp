@@ -17,6 +17,12 @@ std::string xtics_of(const std::vector<std::string>& names) {
   return s + ")\nset xrange [0.3:" + std::to_string(names.size()) + ".7]\n";
 }
 
+// The set-up of a box plot per column, one tic per name, on a log axis when asked.
+std::string boxplot_setup(const std::vector<std::string>& tics, bool log_y) {
+  return "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
+         xtics_of(tics) + (log_y ? "set logscale y\n" : "");
+}
+
 // Columns of different lengths side by side, NaN-padded.
 void wide(Figure& f, const std::vector<std::vector<double>>& cols) {
   std::size_t n = 0;
@@ -130,8 +136,7 @@ Figure box_figure(const std::string& m, const std::vector<ControllerValues>& d, 
               (log_y ? " Logarithmic axis." : "");
   b.columns = names;
   wide(b, cols);
-  b.setup = "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
-            xtics_of(tick) + (log_y ? "set logscale y\n" : "");
+  b.setup = boxplot_setup(tick, log_y);
   b.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i";
   return b;
 }
@@ -177,8 +182,7 @@ Figure ratio_figure(const std::string& m, const std::string& reference, const st
               ") over the samples both ran ok (the line: 1, equal); " + what + ".";
   f.columns = names;
   wide(f, cols);
-  f.setup = "set style fill solid 0.4 border -1\nset style boxplot outliers pointtype 7\nset pointsize 0.4\nset key off\n" +
-            xtics_of(names) + (log_y ? "set logscale y\n" : "");
+  f.setup = boxplot_setup(names, log_y);
   f.plot = "plot for [i=1:" + std::to_string(names.size()) + "] @DATA@ using (i):(column(i)) with boxplot lc i, 1 with lines dt 2 lc rgb \"black\"";
   return f;
 }
